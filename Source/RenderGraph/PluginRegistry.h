@@ -1,0 +1,49 @@
+#pragma once
+#include "RenderGraph/RenderPass.h"
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace viscache {
+
+/// Registry of render-pass types (Falcor's PluginManager). A type that is not registered yet is
+/// loaded on demand from the shared library "<Type>.so" in the plugin search path, which must
+/// export `extern "C" void registerPlugin(viscache::PluginRegistry&)`. The process-wide
+/// instance() is the project's only global mutable state.
+class PluginRegistry {
+public:
+    using Factory = std::function<std::shared_ptr<RenderPass>(std::shared_ptr<Device>, const Properties&)>;
+    struct PassInfo { std::string type; std::string description; Factory factory; std::string library; };
+
+    static PluginRegistry& instance();
+
+    /// Throws if `type` is already registered.
+    void registerPass(const std::string& type, const std::string& description, Factory factory);
+    bool isRegistered(const std::string& type) const;
+    /// Loads the type's plugin if needed, then creates the pass; an unknown type throws naming
+    /// every path searched.
+    std::shared_ptr<RenderPass> createPass(const std::string& type, std::shared_ptr<Device> device,
+                                           const Properties& props);
+    /// Ensures `type` is registered, loading "<type>.so" if necessary.
+    void loadPluginFor(const std::string& type);
+    std::vector<PassInfo> registeredPasses() const;
+
+    /// Directories searched for plugin libraries, in order: VISCACHE_PLUGIN_PATH entries
+    /// (colon separated), then plugins/ next to the framework library.
+    std::vector<std::string> searchPaths() const;
+    void addSearchPath(const std::string& dir);
+
+private:
+    PluginRegistry() = default;
+    std::map<std::string, PassInfo> mPasses;
+    std::vector<std::string> mExtraSearchPaths;
+    std::string mLoadingLibrary;
+    std::vector<void*> mHandles;
+};
+
+} // namespace viscache
+
+/// Declares the plugin entry point of a pass library.
+#define VISCACHE_PLUGIN_EXPORT extern "C" __attribute__((visibility("default")))

@@ -1,0 +1,81 @@
+#pragma once
+#include "RenderGraph/PluginRegistry.h"
+#include "RenderGraph/RenderPass.h"
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace viscache {
+
+/// A graph of render passes (Falcor's RenderGraph). Data edges "A.out" -> "B.in" connect
+/// channels; execution edges "A" -> "B" only order passes. Compilation keeps the passes that
+/// feed a marked output (or are joined to those by execution edges), orders them
+/// topologically, allocates one texture per output field, and calls reflect/compile.
+class RenderGraph {
+public:
+    static std::shared_ptr<RenderGraph> create(std::shared_ptr<Device> device, const std::string& name = "RenderGraph");
+
+    const std::string& getName() const { return mName; }
+
+    /// Creates a pass through the PluginRegistry. Throws on a duplicate name or unknown type.
+    std::shared_ptr<RenderPass> createPass(const std::string& passName, const std::string& passType,
+                                           const Properties& props = {});
+    void addPass(const std::shared_ptr<RenderPass>& pass, const std::string& passName);
+    void removePass(const std::string& passName);
+    std::shared_ptr<RenderPass> getPass(const std::string& passName) const;
+    std::vector<std::string> getPassNames() const;
+
+    /// "A.out" -> "B.in" (data) or "A" -> "B" (execution). Throws on unknown passes/fields, on a
+    /// second edge into one input, and on an edge that would close a cycle.
+    void addEdge(const std::string& src, const std::string& dst);
+    void removeEdge(const std::string& src, const std::string& dst);
+
+    void markOutput(const std::string& name);
+    void unmarkOutput(const std::string& name);
+    std::vector<std::string> getOutputs() const;
+
+    void setScene(RenderContext& ctx, const std::shared_ptr<Scene>& scene);
+    std::shared_ptr<Scene> getScene() const { return mScene; }
+    /// Changes the frame size; the next execute recompiles.
+    void onResize(uvec2 frameDims);
+    uvec2 getFrameDims() const { return mFrameDims; }
+
+    /// Validates and compiles; throws with a message naming the pass/field at fault
+    /// (missing required input, no output marked, ...).
+    void compile(RenderContext& ctx);
+    /// Compiles if needed, then records every pass in order (timed per pass as "<passName>").
+    void execute(RenderContext& ctx);
+    /// After the frame's submission completed: lets passes read back statistics.
+    void endFrame(RenderContext& ctx);
+
+    /// The texture behind a marked output "Pass.field" (valid after execute).
+    std::shared_ptr<Texture> getOutput(const std::string& name) const;
+    const std::vector<std::string>& getExecutionOrder() const { return mExecutionOrder; }
+    Dictionary& getDictionary() { return mDictionary; }
+    uint64_t getFrameIndex() const { return mFrameIndex; }
+    std::map<std::string, PassStatistics> getStatistics() const;
+
+private:
+    RenderGraph(std::shared_ptr<Device> device, std::string name) : mDevice(std::move(device)), mName(std::move(name)) {}
+    struct DataEdge { std::string srcPass, srcField, dstPass, dstField; };
+    struct PassEntry { std::shared_ptr<RenderPass> pass; RenderPassReflection reflection; };
+
+    std::shared_ptr<Device> mDevice;
+    std::string mName;
+    std::map<std::string, PassEntry> mPasses;
+    std::vector<std::string> mPassOrderOfCreation;
+    std::vector<DataEdge> mDataEdges;
+    std::set<std::pair<std::string, std::string>> mExecutionEdges;
+    std::vector<std::string> mOutputs;
+    std::shared_ptr<Scene> mScene;
+    uvec2 mFrameDims{0, 0};
+    bool mCompiled = false;
+    std::vector<std::string> mExecutionOrder;
+    std::map<std::string, std::shared_ptr<Texture>> mResources; ///< "Pass.field" -> texture
+    Dictionary mDictionary;
+    uint64_t mFrameIndex = 0;
+};
+
+} // namespace viscache

@@ -1,0 +1,68 @@
+#pragma once
+#include "Core/AccelerationStructure.h"
+#include "Core/ComputeProgram.h"
+#include "Scene/SceneData.h"
+#include <memory>
+#include <string>
+
+namespace viscache {
+
+/// What changed in a scene since the last update (passes react: a cache must learn that
+/// geometry moved).
+struct SceneUpdateFlags {
+    bool geometryMoved = false;
+    bool lightsChanged = false;
+    bool cameraMoved = false;
+    bool any() const { return geometryMoved || lightsChanged || cameraMoved; }
+};
+
+/// A loaded scene on the GPU: geometry buffers with triangles in BVH presort order, one BLAS
+/// per mesh, a TLAS over the instances, materials, lights and the active camera.
+/// Shaders include "Scene/Scene.glsl" and the pass calls bindShaderData(); getDefines()
+/// specializes shaders to what the scene contains.
+class Scene {
+public:
+    static std::shared_ptr<Scene> load(std::shared_ptr<Device> device, const std::string& path);
+    static std::shared_ptr<Scene> create(std::shared_ptr<Device> device, SceneData data);
+
+    const SceneData& data() const { return mData; }
+    const std::string& path() const { return mData.sourcePath; }
+    Camera& camera() { return mCamera; }
+    const Camera& camera() const { return mCamera; }
+
+    /// Advances animation to `timeSeconds`; returns what changed.
+    SceneUpdateFlags update(double timeSeconds);
+
+    /// Binds gScene (TLAS), the geometry, material and light buffers and the camera uniforms.
+    void bindShaderData(ComputeVars& vars, uvec2 frameDims) const;
+    DefineList getDefines() const;
+
+    std::shared_ptr<TopLevelAS> tlas() const { return mTlas; }
+    uint64_t triangleCount() const { return mTriangleCount; }
+    double loadMs() const { return mLoadMs; }
+    double blasBuildMs() const { return mBlasBuildMs; }
+    /// Camera-to-world matrix and the world-space extent of the scene (for footprints).
+    float sceneRadius() const { return mSceneRadius; }
+
+private:
+    Scene() = default;
+    void upload();
+
+    std::shared_ptr<Device> mDevice;
+    SceneData mData;
+    Camera mCamera;
+    std::vector<std::shared_ptr<BottomLevelAS>> mBlas;
+    std::shared_ptr<TopLevelAS> mTlas;
+    std::shared_ptr<Buffer> mVertexBuffer;   ///< vec4 position
+    std::shared_ptr<Buffer> mNormalBuffer;   ///< vec4 normal
+    std::shared_ptr<Buffer> mIndexBuffer;    ///< uint, presorted per mesh
+    std::shared_ptr<Buffer> mMeshBuffer;     ///< per mesh: offsets
+    std::shared_ptr<Buffer> mInstanceBuffer; ///< per instance: transforms, mesh, material
+    std::shared_ptr<Buffer> mMaterialBuffer;
+    std::shared_ptr<Buffer> mLightBuffer;
+    uint64_t mTriangleCount = 0;
+    double mLoadMs = 0, mBlasBuildMs = 0;
+    float mSceneRadius = 1.0f;
+};
+
+} // namespace viscache

@@ -1,0 +1,38 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared test helpers: the validation-checked GPU device, scene builders, the Embree oracle.
+file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/Support/*.cpp)
+add_library(VisCacheTestSupport STATIC ${SUPPORT_SOURCES})
+target_include_directories(VisCacheTestSupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(VisCacheTestSupport PUBLIC VisCacheFramework GTest::gtest)
+target_compile_definitions(VisCacheTestSupport PUBLIC
+  VISCACHE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" VISCACHE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+# Every test runs with the Khronos validation layer on; the GPU fixtures fail on any message.
+set(VISCACHE_TEST_ENV "VISCACHE_VALIDATION=1" "VISCACHE_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/shader-cache")
+
+# One executable per suite folder; every *Tests.cpp / *Test.cpp in it joins that suite.
+function(add_test_suite SUITE)
+  file(GLOB SUITE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${SUITE}/*.cpp)
+  if(NOT SUITE_SOURCES)
+    return()
+  endif()
+  add_executable(${SUITE}Tests ${SUITE_SOURCES})
+  target_link_libraries(${SUITE}Tests PRIVATE VisCacheTestSupport GTest::gtest_main ${ARGN})
+  add_dependencies(${SUITE}Tests VisCachePlugins)
+  gtest_discover_tests(${SUITE}Tests TEST_PREFIX "${SUITE}." DISCOVERY_MODE PRE_TEST
+    PROPERTIES ENVIRONMENT "${VISCACHE_TEST_ENV}" TIMEOUT 600)
+endfunction()
+
+add_test_suite(Unit)
+add_test_suite(Graph)
+find_package(embree 3 CONFIG REQUIRED)
+add_test_suite(GPU embree)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Python/CMakeLists.txt)
+  add_subdirectory(Python)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Graph/plugins/CMakeLists.txt)
+  add_subdirectory(Graph/plugins)
+endif()
