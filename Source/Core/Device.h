@@ -1,4 +1,5 @@
 #pragma once
+#include "Core/Error.h"
 #include "Core/Math.h"
 #include <vulkan/vulkan.h>
 #include <atomic>
@@ -73,6 +74,8 @@ public:
 
     /// Records commands into a one-time command buffer, submits them and waits for completion.
     void submitAndWait(const std::function<void(VkCommandBuffer)>& record);
+    /// Submits a recorded command buffer (serialized with every other submission).
+    void submitCommandBuffer(VkCommandBuffer cmd, VkFence fence);
     void waitIdle();
     VkCommandPool commandPool() const { return mCommandPool; }
 

@@ -33,16 +33,21 @@ public:
     /// Advances animation to `timeSeconds`; returns what changed.
     SceneUpdateFlags update(double timeSeconds);
 
-    /// Binds gScene (TLAS), the geometry, material and light buffers and the camera uniforms.
-    void bindShaderData(ComputeVars& vars, uvec2 frameDims) const;
+    /// Binds gScene (TLAS) and those scene buffers (SceneConstants, SceneVertexPositions, ...,
+    /// see Shaders/Scene/Scene.glsl) that the program uses.
+    void bindShaderData(ComputeVars& vars) const;
     DefineList getDefines() const;
 
     std::shared_ptr<TopLevelAS> tlas() const { return mTlas; }
     uint64_t triangleCount() const { return mTriangleCount; }
     double loadMs() const { return mLoadMs; }
     double blasBuildMs() const { return mBlasBuildMs; }
-    /// Camera-to-world matrix and the world-space extent of the scene (for footprints).
+    /// Radius of the bounding sphere of all instances (world units).
     float sceneRadius() const { return mSceneRadius; }
+    uint32_t lightCount() const { return mLightCount; }
+    uint32_t emissiveTriangleCount() const { return mEmissiveTriangleCount; }
+    /// Writes the camera into the constants buffer (after camera() was changed).
+    void updateCamera();
 
 private:
     Scene() = default;
@@ -60,6 +65,9 @@ private:
     std::shared_ptr<Buffer> mInstanceBuffer; ///< per instance: transforms, mesh, material
     std::shared_ptr<Buffer> mMaterialBuffer;
     std::shared_ptr<Buffer> mLightBuffer;
+    std::shared_ptr<Buffer> mConstantsBuffer; ///< host visible: camera and counts
+    uint32_t mLightCount = 0;
+    uint32_t mEmissiveTriangleCount = 0;
     uint64_t mTriangleCount = 0;
     double mLoadMs = 0, mBlasBuildMs = 0;
     float mSceneRadius = 1.0f;

@@ -1,0 +1,100 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_EXT_shader_atomic_int64 : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+// Next-event estimation: for each of N light samples, pick a light uniformly, sample a point
+// on it, and trace one shadow ray. L = Le + (1/N) Σ f·cos·Li·V / p(light).
+#include "Scene/Lights.glsl"
+#include "Common/BRDF.glsl"
+#include "Common/Random.glsl"
+
+#ifndef is_valid_gMtlParams
+#define is_valid_gMtlParams 0
+#endif
+#ifndef is_valid_gEmissive
+#define is_valid_gEmissive 0
+#endif
+#ifndef is_valid_gShadowRays
+#define is_valid_gShadowRays 0
+#endif
+
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(std140) uniform DirectLightingParams {
+    uvec2 gFrameDim;
+    uint gFrameIndex;
+    uint gSeed;
+    uint gSamplesPerPixel;
+};
+
+layout(rgba32f) uniform readonly image2D gPosW;
+layout(rgba32f) uniform readonly image2D gNormW;
+layout(rgba32f) uniform readonly image2D gFaceNormalW;
+layout(rgba32f) uniform readonly image2D gAlbedo;
+layout(rgba32f) uniform readonly image2D gViewW;
+#if is_valid_gMtlParams
+layout(rgba32f) uniform readonly image2D gMtlParams;
+#endif
+#if is_valid_gEmissive
+layout(rgba32f) uniform readonly image2D gEmissive;
+#endif
+layout(rgba32f) uniform writeonly image2D gColor;
+#if is_valid_gShadowRays
+layout(r32ui) uniform writeonly uimage2D gShadowRays;
+#endif
+
+layout(std430) buffer DirectLightingCounters { uint64_t gShadowRayCount; };
+
+void main() {
+    uvec2 pixel = gl_GlobalInvocationID.xy;
+    bool inside = all(lessThan(pixel, gFrameDim));
+    ivec2 ip = ivec2(pixel);
+    uint rays = 0u;
+    vec3 L = vec3(0.0);
+    vec4 posW = inside ? imageLoad(gPosW, ip) : vec4(0.0);
+    if (inside && posW.w != 0.0) {
+        vec3 N = imageLoad(gNormW, ip).xyz;
+        vec3 Ng = imageLoad(gFaceNormalW, ip).xyz;
+        vec3 V = imageLoad(gViewW, ip).xyz;
+        SurfaceMaterial mtl;
+        mtl.baseColor = imageLoad(gAlbedo, ip).rgb;
+        mtl.metallic = 0.0;
+        mtl.roughness = 1.0;
+#if is_valid_gMtlParams
+        vec4 mp = imageLoad(gMtlParams, ip);
+        mtl.metallic = mp.x;
+        mtl.roughness = mp.y;
+#endif
+#if is_valid_gEmissive
+        L += imageLoad(gEmissive, ip).rgb;
+#endif
+        uint lightCount = gSceneConstants.lightCount;
+        if (lightCount > 0u) {
+            SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, 0x4c44u);
+            vec3 origin = offsetRayOrigin(posW.xyz, Ng);
+            vec3 sum = vec3(0.0);
+            for (uint s = 0u; s < gSamplesPerPixel; ++s) {
+                uint index = min(uint(sampleNext1D(sg) * float(lightCount)), lightCount - 1u);
+                LightSample ls = sampleLight(gLights[index], posW.xyz, sampleNext2D(sg));
+                if (!ls.valid || dot(ls.dir, Ng) <= 0.0) continue;
+                vec3 f = evalBrdfCosine(mtl, N, V, ls.dir);
+                if (all(equal(f, vec3(0.0)))) continue;
+                // Stop just short of the sampled point so an area light does not shadow itself.
+                float tMax = ls.distance == FLT_MAX ? FLT_MAX : ls.distance * (1.0 - 1e-4);
+                ++rays;
+                if (traceVisibility(origin, ls.dir, tMax)) sum += f * ls.Li;
+            }
+            L += sum * float(lightCount) / float(gSamplesPerPixel);
+        }
+    }
+    if (inside) {
+        imageStore(gColor, ip, vec4(L, 1.0));
+#if is_valid_gShadowRays
+        imageStore(gShadowRays, ip, uvec4(rays));
+#endif
+    }
+    // One atomic per subgroup: lavapipe's contended atomics are slow (LAVAPIPE.md).
+    uint subgroupRays = subgroupAdd(rays);
+    if (subgroupElect() && subgroupRays > 0u) atomicAdd(gShadowRayCount, uint64_t(subgroupRays));
+}

@@ -1,0 +1,104 @@
+#ifndef VISCACHE_SCENE_GLSL
+#define VISCACHE_SCENE_GLSL
+// Scene access for compute shaders: buffers bound by Scene::bindShaderData() (by block name),
+// primary rays, closest-hit and visibility queries with GL_EXT_ray_query.
+#extension GL_EXT_ray_query : require
+#include "Common/Math.glsl"
+#include "Scene/SceneTypes.glsl"
+
+layout(std430) readonly buffer SceneConstants { SceneConstantsData gSceneConstants; };
+layout(std430) readonly buffer SceneVertexPositions { vec4 gVertexPositions[]; };
+layout(std430) readonly buffer SceneVertexNormals { vec4 gVertexNormals[]; };
+layout(std430) readonly buffer SceneIndices { uint gSceneIndices[]; };
+layout(std430) readonly buffer SceneMeshes { MeshData gMeshes[]; };
+layout(std430) readonly buffer SceneInstances { InstanceData gInstances[]; };
+layout(std430) readonly buffer SceneMaterials { MaterialData gMaterials[]; };
+layout(std430) readonly buffer SceneLights { LightData gLights[]; };
+uniform accelerationStructureEXT gScene;
+
+struct Ray {
+    vec3 origin;
+    vec3 dir;
+    float tMin;
+    float tMax;
+};
+
+struct HitInfo {
+    uint instanceIndex;
+    uint primitiveIndex;   // in the mesh's presorted triangle order
+    vec2 barycentrics;
+    float t;
+};
+
+struct SurfaceHit {
+    vec3 posW;
+    vec3 normW;        // interpolated shading normal, facing the incoming ray's side
+    vec3 faceNormalW;  // geometric normal, facing the incoming ray's side
+    uint materialIndex;
+};
+
+/// A pinhole camera ray through `pixel` + `jitter` (jitter in [0,1)^2; 0.5 = pixel centre).
+Ray generatePrimaryRay(uvec2 pixel, uvec2 frameDim, vec2 jitter) {
+    CameraData cam = gSceneConstants.camera;
+    vec2 ndc = (vec2(pixel) + jitter) / vec2(frameDim) * 2.0 - 1.0;
+    float tanHalfFovY = cam.positionW.w;
+    float aspect = float(frameDim.x) / float(frameDim.y);
+    vec3 dir = cam.forwardW.xyz + ndc.x * tanHalfFovY * aspect * cam.rightW.xyz - ndc.y * tanHalfFovY * cam.upW.xyz;
+    Ray ray;
+    ray.origin = cam.positionW.xyz;
+    ray.dir = normalize(dir);
+    ray.tMin = 0.0;
+    ray.tMax = FLT_MAX;
+    return ray;
+}
+
+bool traceClosestHit(Ray ray, out HitInfo hit) {
+    rayQueryEXT q;
+    rayQueryInitializeEXT(q, gScene, gl_RayFlagsOpaqueEXT, 0xff, ray.origin, ray.tMin, ray.dir, ray.tMax);
+    while (rayQueryProceedEXT(q)) {}
+    hit.instanceIndex = 0u;
+    hit.primitiveIndex = 0u;
+    hit.barycentrics = vec2(0.0);
+    hit.t = ray.tMax;
+    if (rayQueryGetIntersectionTypeEXT(q, true) != gl_RayQueryCommittedIntersectionTriangleEXT) return false;
+    hit.instanceIndex = uint(rayQueryGetIntersectionInstanceCustomIndexEXT(q, true));
+    hit.primitiveIndex = uint(rayQueryGetIntersectionPrimitiveIndexEXT(q, true));
+    hit.barycentrics = rayQueryGetIntersectionBarycentricsEXT(q, true);
+    hit.t = rayQueryGetIntersectionTEXT(q, true);
+    return true;
+}
+
+/// True if nothing blocks the segment origin + t·dir, t in (0, tMax). Any hit ends the query:
+/// binary visibility needs no closest hit.
+bool traceVisibility(vec3 origin, vec3 dir, float tMax) {
+    rayQueryEXT q;
+    rayQueryInitializeEXT(q, gScene, gl_RayFlagsOpaqueEXT | gl_RayFlagsTerminateOnFirstHitEXT, 0xff, origin, 0.0, dir, tMax);
+    while (rayQueryProceedEXT(q)) {}
+    return rayQueryGetIntersectionTypeEXT(q, true) == gl_RayQueryCommittedIntersectionNoneEXT;
+}
+
+SurfaceHit loadSurfaceHit(HitInfo hit, vec3 rayDir) {
+    InstanceData inst = gInstances[hit.instanceIndex];
+    MeshData mesh = gMeshes[inst.meshIndex];
+    uint base = mesh.firstIndex + 3u * hit.primitiveIndex;
+    uint i0 = gSceneIndices[base] + mesh.firstVertex;
+    uint i1 = gSceneIndices[base + 1u] + mesh.firstVertex;
+    uint i2 = gSceneIndices[base + 2u] + mesh.firstVertex;
+    vec3 b = vec3(1.0 - hit.barycentrics.x - hit.barycentrics.y, hit.barycentrics.x, hit.barycentrics.y);
+    vec3 p0 = (inst.objectToWorld * vec4(gVertexPositions[i0].xyz, 1.0)).xyz;
+    vec3 p1 = (inst.objectToWorld * vec4(gVertexPositions[i1].xyz, 1.0)).xyz;
+    vec3 p2 = (inst.objectToWorld * vec4(gVertexPositions[i2].xyz, 1.0)).xyz;
+    vec3 n = b.x * gVertexNormals[i0].xyz + b.y * gVertexNormals[i1].xyz + b.z * gVertexNormals[i2].xyz;
+    SurfaceHit s;
+    s.posW = b.x * p0 + b.y * p1 + b.z * p2;
+    s.faceNormalW = normalize(cross(p1 - p0, p2 - p0));
+    s.normW = normalize((inst.normalToWorld * vec4(n, 0.0)).xyz);
+    if (!isFiniteVec(s.normW)) s.normW = s.faceNormalW;
+    // Both normals face the viewer: the renderer treats every surface as two-sided.
+    if (dot(s.faceNormalW, rayDir) > 0.0) s.faceNormalW = -s.faceNormalW;
+    if (dot(s.normW, s.faceNormalW) < 0.0) s.normW = -s.normW;
+    s.materialIndex = inst.materialIndex;
+    return s;
+}
+
+#endif

@@ -1,0 +1,58 @@
+#ifndef VISCACHE_SCENE_TYPES_GLSL
+#define VISCACHE_SCENE_TYPES_GLSL
+// GPU layouts of the scene buffers (std430). Source/Scene/Scene.cpp writes the same layouts;
+// keep the two in step (sizes are asserted there with static_assert).
+
+struct MeshData {
+    uint firstIndex;     // into SceneIndices
+    uint firstVertex;    // into SceneVertexPositions / SceneVertexNormals
+    uint triangleCount;
+    uint materialIndex;
+};
+
+struct InstanceData {
+    mat4 objectToWorld;
+    mat4 normalToWorld;  // inverse transpose of objectToWorld
+    uint meshIndex;
+    uint materialIndex;
+    uint pad0, pad1;
+};
+
+struct MaterialData {
+    vec4 baseColor;
+    vec4 emissive;       // rgb: emitted radiance (factor × strength); a: unused
+    float metallic;
+    float roughness;
+    float pad0, pad1;
+};
+
+const uint kLightPoint = 0u;
+const uint kLightSpot = 1u;
+const uint kLightDirectional = 2u;
+const uint kLightTriangle = 3u;
+
+/// Punctual lights and emissive triangles in one array, so light selection is one index.
+struct LightData {
+    vec4 p0;        // point/spot: position; triangle: vertex 0; w: type (uintBitsToFloat)
+    vec4 p1;        // spot/directional: direction the light travels; triangle: vertex 1; w: range (0 = infinite)
+    vec4 p2;        // triangle: vertex 2; w: spot cos(outer)
+    vec4 radiance;  // rgb: intensity (point/spot, W/sr), irradiance (directional), radiance (triangle); w: spot cos(inner)
+};
+
+struct CameraData {
+    vec4 positionW;   // xyz; w: tan(vertical fov / 2)
+    vec4 forwardW;
+    vec4 rightW;
+    vec4 upW;
+    vec4 nearFar;     // x: near, y: far
+};
+
+struct SceneConstantsData {
+    CameraData camera;
+    uint lightCount;
+    uint instanceCount;
+    uint emissiveTriangleCount;
+    uint punctualLightCount;
+};
+
+#endif

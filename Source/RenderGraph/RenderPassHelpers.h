@@ -1,0 +1,46 @@
+#pragma once
+// Channel tables: a pass lists its inputs/outputs as data (Falcor's ChannelList), and
+// reflect() turns the table into fields. Shaders learn which optional inputs are connected
+// through is_valid_<shaderVariable> defines.
+#include "RenderGraph/RenderPass.h"
+#include <string>
+#include <vector>
+
+namespace viscache {
+
+struct ChannelDesc {
+    std::string name;            ///< field name in the graph, e.g. "posW"
+    std::string shaderVariable;  ///< image variable in the shader, e.g. "gPosW"
+    std::string description;
+    bool optional = false;
+    ResourceFormat format = ResourceFormat::RGBA32Float;
+};
+using ChannelList = std::vector<ChannelDesc>;
+
+inline void addRenderPassInputs(RenderPassReflection& reflector, const ChannelList& channels) {
+    for (const auto& c : channels) reflector.addInput(c.name, c.description).setFormat(c.format).setOptional(c.optional);
+}
+
+inline void addRenderPassOutputs(RenderPassReflection& reflector, const ChannelList& channels) {
+    for (const auto& c : channels) reflector.addOutput(c.name, c.description).setFormat(c.format).setOptional(c.optional);
+}
+
+/// `is_valid_<shaderVariable>` = 1/0 for every channel, from what renderData holds.
+inline DefineList getValidResourceDefines(const ChannelList& channels, const RenderData& renderData) {
+    DefineList defines;
+    for (const auto& c : channels) defines["is_valid_" + c.shaderVariable] = renderData[c.name] ? "1" : "0";
+    return defines;
+}
+
+/// Binds every channel present in renderData to its shader variable (absent optional channels
+/// are bound to `fallback` so the descriptor set stays complete).
+inline void bindChannels(ComputeVars& vars, const ChannelList& channels, const RenderData& renderData,
+                         const std::shared_ptr<Texture>& fallback) {
+    for (const auto& c : channels) {
+        if (!vars.hasVariable(c.shaderVariable)) continue;
+        auto tex = renderData[c.name];
+        vars.setTexture(c.shaderVariable, tex ? tex : fallback);
+    }
+}
+
+} // namespace viscache

@@ -1,0 +1,101 @@
+#include "RenderPasses/DirectLighting/DirectLighting.h"
+#include "RenderGraph/PluginRegistry.h"
+#include "Scene/Scene.h"
+
+namespace viscache {
+
+namespace {
+const ChannelList kInputChannels = {
+    {"posW", "gPosW", "World-space position (w = 1 on surfaces)"},
+    {"normW", "gNormW", "World-space shading normal"},
+    {"faceNormalW", "gFaceNormalW", "World-space geometric normal"},
+    {"albedo", "gAlbedo", "Base color"},
+    {"viewW", "gViewW", "Direction toward the camera"},
+    {"mtlParams", "gMtlParams", "Metallic, roughness (default: dielectric, roughness 1)", true},
+    {"emissive", "gEmissive", "Emitted radiance, added to the result", true},
+};
+const ChannelList kOutputChannels = {
+    {"color", "gColor", "Direct illumination (emission + reflected light)"},
+    {"shadowRays", "gShadowRays", "Shadow rays traced per pixel this frame", true, ResourceFormat::R32Uint},
+};
+const char* kShaderFile = "RenderPasses/DirectLighting/DirectLighting.comp";
+} // namespace
+
+std::shared_ptr<DirectLighting> DirectLighting::create(std::shared_ptr<Device> device, const Properties& props) {
+    return std::shared_ptr<DirectLighting>(new DirectLighting(std::move(device), props));
+}
+
+DirectLighting::DirectLighting(std::shared_ptr<Device> device, const Properties& props) : RenderPass(std::move(device)) {
+    int64_t spp = props.get<int64_t>("samplesPerPixel", 1);
+    if (spp < 1 || spp > 65536) throwError(kType, ": property 'samplesPerPixel' must be in [1, 65536], got ", spp);
+    mSamplesPerPixel = uint32_t(spp);
+    mSeed = props.get<uint32_t>("seed", 0);
+    props.warnUnknownKeys(kType);
+    mCounters = Buffer::create(mDevice, 16, MemoryUsage::Readback);
+}
+
+Properties DirectLighting::getProperties() const {
+    Properties p;
+    p.set("samplesPerPixel", mSamplesPerPixel);
+    p.set("seed", mSeed);
+    return p;
+}
+
+RenderPassReflection DirectLighting::reflect(const CompileData&) {
+    RenderPassReflection r;
+    addRenderPassInputs(r, kInputChannels);
+    addRenderPassOutputs(r, kOutputChannels);
+    return r;
+}
+
+void DirectLighting::setScene(RenderContext&, const std::shared_ptr<Scene>& scene) {
+    mScene = scene;
+    mPass = nullptr;
+}
+
+void DirectLighting::execute(RenderContext& ctx, const RenderData& renderData) {
+    auto color = renderData["color"];
+    if (!mScene) {
+        ctx.clearTexture(*color, vec4(0.0f));
+        return;
+    }
+    uvec2 dims = renderData.getDefaultTextureDims();
+    // Specialize to the scene's light types and to which optional channels are connected.
+    DefineList defines = mScene->getDefines();
+    for (auto& [k, v] : getValidResourceDefines(kInputChannels, renderData)) defines[k] = v;
+    for (auto& [k, v] : getValidResourceDefines(kOutputChannels, renderData)) defines[k] = v;
+    if (!mPass || defines != mPassDefines) {
+        mPass = ComputePass::create(mDevice, kShaderFile, defines);
+        mPassDefines = defines;
+    }
+    if (!mFallbackInput || mFallbackInput->width() != dims.x || mFallbackInput->height() != dims.y)
+        mFallbackInput = Texture::create(mDevice, dims.x, dims.y, ResourceFormat::RGBA32Float);
+    auto& vars = mPass->vars();
+    mScene->bindShaderData(vars);
+    bindChannels(vars, kInputChannels, renderData, mFallbackInput);
+    vars.setTexture("gColor", color);
+    if (vars.hasVariable("gShadowRays")) vars.setTexture("gShadowRays", renderData["shadowRays"]);
+    vars.setBuffer("DirectLightingCounters", mCounters);
+    vars.set("gFrameDim", dims);
+    vars.set("gFrameIndex", uint32_t(renderData.getFrameIndex()));
+    vars.set("gSeed", mSeed);
+    vars.set("gSamplesPerPixel", mSamplesPerPixel);
+    ctx.clearBuffer(*mCounters, 0);
+    mPass->execute(ctx, dims.x, dims.y);
+    mExecuted = true;
+}
+
+void DirectLighting::endFrame(RenderContext&) {
+    if (!mExecuted) return;
+    mLastShadowRays = mCounters->read<uint64_t>(1)[0];
+    mExecuted = false;
+}
+
+PassStatistics DirectLighting::getStatistics() const { return {{"shadowRays", double(mLastShadowRays)}}; }
+
+} // namespace viscache
+
+VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry& registry) {
+    registry.registerPass(viscache::DirectLighting::kType, viscache::DirectLighting::kDesc,
+                          [](std::shared_ptr<viscache::Device> d, const viscache::Properties& p) { return viscache::DirectLighting::create(d, p); });
+}

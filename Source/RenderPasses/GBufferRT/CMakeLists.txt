@@ -1,0 +1,1 @@
+add_render_pass(GBufferRT GBufferRT.cpp)
