@@ -1,0 +1,1052 @@
+#include "Scene/SceneImporter.h"
+#include "Core/Error.h"
+#include "Core/Log.h"
+
+#include <nlohmann/json.hpp>
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <utility>
+
+// Section numbers (§) refer to the glTF 2.0 specification,
+// https://registry.khronos.org/glTF/specs/2.0/glTF-2.0.html
+
+namespace viscache {
+namespace {
+
+constexpr const char* kLightsPunctual = "KHR_lights_punctual";
+constexpr const char* kEmissiveStrength = "KHR_materials_emissive_strength";
+
+/// The extensions this importer understands; every other one is reported and ignored.
+bool isSupportedExtension(const std::string& name) {
+    return name == kLightsPunctual || name == kEmissiveStrength;
+}
+
+/// Extensions that only change how a surface looks: ignoring them still gives the right
+/// geometry and visibility, so the import goes on even when the asset lists them as required.
+/// Anything else that is required (mesh compression, quantization…) changes how the data must
+/// be read, and §3.12 says a loader that does not support a required extension must not load.
+bool onlyAffectsAppearance(const std::string& name) {
+    for (const char* prefix : {"KHR_materials_", "KHR_texture_", "EXT_texture_", "MSFT_texture_"})
+        if (name.rfind(prefix, 0) == 0) return true;
+    return name == "KHR_xmp_json_ld";
+}
+
+const char* primitiveModeName(int mode) {
+    switch (mode) {
+    case TINYGLTF_MODE_POINTS: return "POINTS";
+    case TINYGLTF_MODE_LINE: return "LINES";
+    case TINYGLTF_MODE_LINE_LOOP: return "LINE_LOOP";
+    case TINYGLTF_MODE_LINE_STRIP: return "LINE_STRIP";
+    case TINYGLTF_MODE_TRIANGLES: return "TRIANGLES";
+    case TINYGLTF_MODE_TRIANGLE_STRIP: return "TRIANGLE_STRIP";
+    case TINYGLTF_MODE_TRIANGLE_FAN: return "TRIANGLE_FAN";
+    default: return "unknown";
+    }
+}
+
+const char* accessorTypeName(int type) {
+    switch (type) {
+    case TINYGLTF_TYPE_SCALAR: return "SCALAR";
+    case TINYGLTF_TYPE_VEC2: return "VEC2";
+    case TINYGLTF_TYPE_VEC3: return "VEC3";
+    case TINYGLTF_TYPE_VEC4: return "VEC4";
+    case TINYGLTF_TYPE_MAT2: return "MAT2";
+    case TINYGLTF_TYPE_MAT3: return "MAT3";
+    case TINYGLTF_TYPE_MAT4: return "MAT4";
+    default: return "unknown";
+    }
+}
+
+const char* componentTypeName(int componentType) {
+    switch (componentType) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
+    case TINYGLTF_COMPONENT_TYPE_SHORT: return "SHORT";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "UNSIGNED_SHORT";
+    case TINYGLTF_COMPONENT_TYPE_INT: return "INT";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "UNSIGNED_INT";
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return "FLOAT";
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return "DOUBLE";
+    default: return "unknown";
+    }
+}
+
+bool isIndexComponentType(int componentType) {
+    return componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+           componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ||
+           componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT;
+}
+
+uint32_t readIndexComponent(const uint8_t* bytes, int componentType) {
+    switch (componentType) {
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return bytes[0];
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t value;
+        std::memcpy(&value, bytes, sizeof(value));
+        return value;
+    }
+    default: {
+        uint32_t value;
+        std::memcpy(&value, bytes, sizeof(value));
+        return value;
+    }
+    }
+}
+
+/// a + b and a * b + c on 64 bits, false on overflow: byte ranges come from untrusted JSON.
+bool checkedAdd(uint64_t a, uint64_t b, uint64_t& sum) { return !__builtin_add_overflow(a, b, &sum); }
+bool checkedMulAdd(uint64_t a, uint64_t b, uint64_t c, uint64_t& result) {
+    uint64_t product;
+    return !__builtin_mul_overflow(a, b, &product) && !__builtin_add_overflow(product, c, &result);
+}
+
+bool allFinite(const std::vector<double>& values) {
+    return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+}
+
+bool isFinite(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+std::string formatNumbers(const std::vector<double>& values) {
+    std::string text = "[";
+    for (size_t i = 0; i < values.size(); ++i) text += concat(i ? ", " : "", values[i]);
+    return text + "]";
+}
+
+/// tinygltf embeds whole data URIs in some messages; a line of an error stays readable.
+std::vector<std::string> splitMessageLines(const std::string& text) {
+    constexpr size_t kMaxLineLength = 240;
+    std::vector<std::string> lines;
+    std::istringstream stream(text);
+    for (std::string line; std::getline(stream, line);) {
+        if (line.empty()) continue;
+        if (line.size() > kMaxLineLength) line = line.substr(0, kMaxLineLength) + "…";
+        lines.push_back(line);
+    }
+    return lines;
+}
+
+std::string percentDecode(const std::string& uri) {
+    std::string decoded;
+    for (size_t i = 0; i < uri.size(); ++i) {
+        if (uri[i] == '%' && i + 2 < uri.size() && std::isxdigit(uri[i + 1]) && std::isxdigit(uri[i + 2])) {
+            decoded += static_cast<char>(std::stoi(uri.substr(i + 1, 2), nullptr, 16));
+            i += 2;
+        } else {
+            decoded += uri[i];
+        }
+    }
+    return decoded;
+}
+
+/// Collects the glTF features that are not modelled so that each is reported once, with how
+/// often it occurs and where it first appears, instead of once per occurrence.
+class UnmodelledFeatures {
+public:
+    void note(const std::string& key, const std::string& description, const std::string& firstPath) {
+        auto [it, inserted] = mIndexByKey.emplace(key, mEntries.size());
+        if (inserted) mEntries.push_back({description, firstPath, 0});
+        ++mEntries[it->second].count;
+    }
+
+    std::vector<std::string> messages(const std::string& file) const {
+        std::vector<std::string> result;
+        for (const Entry& entry : mEntries)
+            result.push_back(concat(file, ": ", entry.description, " (", entry.count,
+                                    entry.count == 1 ? " occurrence" : " occurrences", ", first at ",
+                                    entry.firstPath, ")"));
+        return result;
+    }
+
+private:
+    struct Entry {
+        std::string description;
+        std::string firstPath;
+        uint32_t count;
+    };
+    std::vector<Entry> mEntries;
+    std::map<std::string, size_t> mIndexByKey;
+};
+
+/// Where an accessor's elements live once every reference has been bounds-checked.
+struct AccessorLayout {
+    const uint8_t* data = nullptr; ///< nullptr: no bufferView, the elements are zeros (§3.6.2.1)
+    uint64_t stride = 0;
+    uint64_t count = 0;
+    uint64_t elementSize = 0;
+    int componentType = 0;
+};
+
+/// What a reference to an accessor requires of it.
+struct AccessorExpectation {
+    int type;                       ///< TINYGLTF_TYPE_*
+    std::vector<int> componentTypes; ///< any of these
+};
+
+/// One import: the parsed model, the file name for messages and the SceneData being filled.
+/// One member function per glTF concept, so a later feature (animation, more camera choice)
+/// is a new function beside the others.
+class GltfImporter {
+public:
+    explicit GltfImporter(std::string path) : mPath(std::move(path)) {}
+
+    SceneData run() {
+        mScene.sourcePath = mPath;
+        loadModel();
+        checkAssetVersion();
+        checkExtensions();
+        noteUnmodelledModelFeatures();
+        importMaterials();
+        importSceneGraph();
+        addDefaultMaterialIfEmpty();
+        finishCameras();
+        reportWarnings();
+        return std::move(mScene);
+    }
+
+private:
+    template <typename... Args>
+    [[noreturn]] void fail(const std::string& jsonPath, const Args&... what) const {
+        throwError(mPath, ": ", jsonPath, ": ", what...);
+    }
+
+    // ---- File ---------------------------------------------------------------------------------
+
+    std::vector<uint8_t> readFileBytes() const {
+        std::ifstream file(mPath, std::ios::binary | std::ios::ate);
+        if (!file) throwError(mPath, ": cannot open the file; expected a readable .gltf or .glb file");
+        const std::streamsize size = file.tellg();
+        if (size <= 0) throwError(mPath, ": the file is empty; expected glTF 2.0 JSON or a GLB container");
+        // tinygltf takes the length as 32 bits (and GLB's own length field is 32 bits, §4.4.2).
+        if (static_cast<uint64_t>(size) >= (uint64_t(1) << 32))
+            throwError(mPath, ": the file is ", size, " bytes; expected less than 4 GiB");
+        std::vector<uint8_t> bytes(static_cast<size_t>(size));
+        file.seekg(0);
+        if (!file.read(reinterpret_cast<char*>(bytes.data()), size))
+            throwError(mPath, ": reading ", size, " bytes failed");
+        return bytes;
+    }
+
+    static bool isGlb(const std::vector<uint8_t>& bytes) {
+        return bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0; // §4.4.2 magic
+    }
+
+    /// Images are never decoded: textures are not modelled.
+    static bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+                          const unsigned char*, int, void*) {
+        return true;
+    }
+
+    void loadModel() {
+        const std::vector<uint8_t> bytes = readFileBytes();
+        const std::string baseDir = std::filesystem::path(mPath).parent_path().string();
+        tinygltf::TinyGLTF loader;
+        loader.SetImageLoader(&GltfImporter::skipImage, nullptr);
+        std::string error, warning;
+        const bool binary = isGlb(bytes);
+        const bool loaded =
+            binary ? loader.LoadBinaryFromMemory(&mModel, &error, &warning, bytes.data(),
+                                                 static_cast<unsigned>(bytes.size()), baseDir)
+                   : loader.LoadASCIIFromString(&mModel, &error, &warning,
+                                                reinterpret_cast<const char*>(bytes.data()),
+                                                static_cast<unsigned>(bytes.size()), baseDir);
+        for (const std::string& line : splitMessageLines(warning)) addWarning(concat(mPath, ": tinygltf: ", line));
+        if (loaded && error.empty()) return;
+
+        const std::vector<std::string> lines = splitMessageLines(error);
+        std::string tinygltfText;
+        for (const std::string& line : lines) tinygltfText += (tinygltfText.empty() ? "" : " | ") + line;
+        if (tinygltfText.empty()) tinygltfText = "no message";
+        // tinygltf's buffer messages name neither the buffer nor the JSON path; find them.
+        const std::string diagnosis = diagnoseBuffers(bytes, binary, baseDir);
+        if (!diagnosis.empty()) throwError(mPath, ": ", diagnosis, " (tinygltf: ", tinygltfText, ")");
+        throwError(mPath, ": tinygltf could not load the file: ", tinygltfText);
+    }
+
+    /// Re-reads the JSON after tinygltf failed and looks for the buffer that made it fail:
+    /// a missing or wrongly sized external file, a data URI of the wrong length, or a GLB
+    /// whose BIN chunk is shorter than buffers[0].byteLength (§3.6.1, §4.4.3.3).
+    std::string diagnoseBuffers(const std::vector<uint8_t>& bytes, bool binary, const std::string& baseDir) const {
+        std::string jsonText;
+        uint64_t binChunkSize = 0;
+        if (binary) {
+            if (bytes.size() < 20) return {};
+            uint32_t jsonLength = 0;
+            std::memcpy(&jsonLength, bytes.data() + 12, 4);
+            if (uint64_t(20) + jsonLength > bytes.size()) return {};
+            jsonText.assign(reinterpret_cast<const char*>(bytes.data() + 20), jsonLength);
+            const uint64_t binHeader = uint64_t(20) + jsonLength;
+            if (binHeader + 8 <= bytes.size()) {
+                uint32_t binLength = 0;
+                std::memcpy(&binLength, bytes.data() + binHeader, 4);
+                binChunkSize = std::min<uint64_t>(binLength, bytes.size() - binHeader - 8);
+            }
+        } else {
+            jsonText.assign(bytes.begin(), bytes.end());
+        }
+        const nlohmann::json root = nlohmann::json::parse(jsonText, nullptr, /*allow_exceptions*/ false);
+        if (root.is_discarded() || !root.contains("buffers") || !root["buffers"].is_array()) return {};
+
+        const nlohmann::json& buffers = root["buffers"];
+        for (size_t i = 0; i < buffers.size(); ++i) {
+            const nlohmann::json& buffer = buffers[i];
+            const std::string path = concat("buffers[", i, "]");
+            if (!buffer.is_object() || !buffer.contains("byteLength") || !buffer["byteLength"].is_number_unsigned())
+                return concat(path, ".byteLength: missing or not a non-negative integer; expected the buffer size in bytes");
+            const uint64_t byteLength = buffer["byteLength"].get<uint64_t>();
+            const bool hasUri = buffer.contains("uri") && buffer["uri"].is_string();
+            if (!hasUri) {
+                if (!binary || i != 0)
+                    return concat(path, ".uri: missing; expected a data URI or a file name (only buffers[0] of a .glb may omit it, §4.4.3.3)");
+                if (byteLength > binChunkSize)
+                    return concat(path, ".byteLength: ", byteLength, " bytes, but the GLB BIN chunk holds ", binChunkSize,
+                                  "; expected byteLength <= the BIN chunk size (truncated file?)");
+                continue;
+            }
+            const std::string uri = buffer["uri"].get<std::string>();
+            if (uri.rfind("data:", 0) == 0) {
+                const size_t comma = uri.find(',');
+                if (comma == std::string::npos || comma < 12 || uri.compare(comma - 7, 7, ";base64") != 0)
+                    return concat(path, ".uri: a data URI that is not base64; expected 'data:application/octet-stream;base64,…'");
+                const std::string mime = uri.substr(5, comma - 12);
+                if (mime != "application/octet-stream" && mime != "application/gltf-buffer")
+                    return concat(path, ".uri: data URI media type '", mime,
+                                  "'; expected application/octet-stream or application/gltf-buffer");
+                uint64_t encoded = uri.size() - comma - 1;
+                uint64_t padding = 0;
+                while (encoded > 0 && uri[comma + encoded - padding] == '=' && padding < 2) ++padding;
+                const uint64_t decoded = encoded / 4 * 3 - padding;
+                if (decoded != byteLength)
+                    return concat(path, ".uri: the data URI decodes to ", decoded, " bytes; expected byteLength ", byteLength);
+                continue;
+            }
+            const std::string fileName = percentDecode(uri);
+            const std::filesystem::path filePath = std::filesystem::path(baseDir) / fileName;
+            std::error_code ec;
+            if (!std::filesystem::is_regular_file(filePath, ec))
+                return concat(path, ".uri: file '", fileName, "' not found (looked for '", filePath.string(),
+                              "'); expected a file of byteLength ", byteLength, " bytes");
+            const uint64_t fileSize = std::filesystem::file_size(filePath, ec);
+            if (fileSize != byteLength)
+                return concat(path, ".uri: file '", fileName, "' holds ", fileSize, " bytes; expected byteLength ",
+                              byteLength, fileSize < byteLength ? " (truncated file?)" : "");
+        }
+        return {};
+    }
+
+    // ---- Asset and extensions -----------------------------------------------------------------
+
+    void checkAssetVersion() const {
+        // §3.2: the major version must match; a newer minor version is readable.
+        if (mModel.asset.version.rfind("2.", 0) != 0)
+            fail("asset.version", "'", mModel.asset.version, "'; expected 2.x");
+    }
+
+    void checkExtensions() {
+        for (size_t i = 0; i < mModel.extensionsRequired.size(); ++i) {
+            const std::string& name = mModel.extensionsRequired[i];
+            if (!isSupportedExtension(name) && !onlyAffectsAppearance(name))
+                fail(concat("extensionsRequired[", i, "]"), "'", name,
+                     "' is required to read this asset but is not supported; expected only ", kLightsPunctual, ", ",
+                     kEmissiveStrength, " or appearance-only extensions");
+        }
+        for (size_t i = 0; i < mModel.extensionsUsed.size(); ++i)
+            noteExtension(mModel.extensionsUsed[i], concat("extensionsUsed[", i, "]"));
+        noteExtensions(mModel.extensions, "extensions");
+    }
+
+    void noteExtension(const std::string& name, const std::string& path) {
+        if (!isSupportedExtension(name))
+            mFeatures.note("extension:" + name, concat("extension ", name, " is not modelled; ignored"), path);
+    }
+
+    void noteExtensions(const tinygltf::ExtensionMap& extensions, const std::string& ownerPath) {
+        for (const auto& [name, value] : extensions) noteExtension(name, concat(ownerPath, ".extensions.", name));
+    }
+
+    void noteUnmodelledModelFeatures() {
+        if (!mModel.animations.empty())
+            mFeatures.note("animations", "animations are not imported; nodes keep their static transforms", "animations[0]");
+        if (!mModel.skins.empty())
+            mFeatures.note("skins", "skins are not modelled; skinned meshes keep their bind pose", "skins[0]");
+    }
+
+    void reportWarnings() {
+        for (const std::string& message : mFeatures.messages(mPath)) addWarning(message);
+    }
+
+    void addWarning(const std::string& message) {
+        logWarning(message);
+        mScene.warnings.push_back(message);
+    }
+
+    // ---- Materials (§3.9) ---------------------------------------------------------------------
+
+    void importMaterials() {
+        for (size_t i = 0; i < mModel.materials.size(); ++i)
+            mScene.materials.push_back(importMaterial(mModel.materials[i], concat("materials[", i, "]")));
+    }
+
+    Material importMaterial(const tinygltf::Material& source, const std::string& path) {
+        Material material;
+        material.name = source.name.empty() ? path : source.name;
+        const tinygltf::PbrMetallicRoughness& pbr = source.pbrMetallicRoughness;
+        const std::string pbrPath = path + ".pbrMetallicRoughness";
+
+        if (pbr.baseColorFactor.size() != 4 || !allFinite(pbr.baseColorFactor) ||
+            std::any_of(pbr.baseColorFactor.begin(), pbr.baseColorFactor.end(), [](double v) { return v < 0 || v > 1; }))
+            fail(pbrPath + ".baseColorFactor", formatNumbers(pbr.baseColorFactor), "; expected 4 numbers in [0, 1]");
+        material.baseColor = vec4(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2], pbr.baseColorFactor[3]);
+        material.metallic = unitFactor(pbr.metallicFactor, pbrPath + ".metallicFactor");
+        material.roughness = unitFactor(pbr.roughnessFactor, pbrPath + ".roughnessFactor");
+
+        const std::vector<double>& emissive = source.emissiveFactor.empty() ? std::vector<double>{0, 0, 0} : source.emissiveFactor;
+        if (emissive.size() != 3 || !allFinite(emissive) ||
+            std::any_of(emissive.begin(), emissive.end(), [](double v) { return v < 0 || v > 1; }))
+            fail(path + ".emissiveFactor", formatNumbers(emissive), "; expected 3 numbers in [0, 1]");
+        material.emissive = vec3(emissive[0], emissive[1], emissive[2]) * emissiveStrength(source, path);
+
+        noteMaterialTextures(source, path);
+        if (source.alphaMode != "OPAQUE")
+            mFeatures.note("alphaMode", "alphaMode MASK/BLEND is not modelled; surfaces are opaque", path + ".alphaMode");
+        noteExtensions(source.extensions, path);
+        return material;
+    }
+
+    float unitFactor(double value, const std::string& path) const {
+        if (!std::isfinite(value) || value < 0 || value > 1) fail(path, value, "; expected a number in [0, 1]");
+        return static_cast<float>(value);
+    }
+
+    /// KHR_materials_emissive_strength scales emissiveFactor past the core spec's [0, 1].
+    float emissiveStrength(const tinygltf::Material& source, const std::string& path) const {
+        const auto it = source.extensions.find(kEmissiveStrength);
+        if (it == source.extensions.end() || !it->second.Has("emissiveStrength")) return 1.0f;
+        const std::string strengthPath = concat(path, ".extensions.", kEmissiveStrength, ".emissiveStrength");
+        const tinygltf::Value& value = it->second.Get("emissiveStrength");
+        if (!value.IsNumber()) fail(strengthPath, "not a number; expected a number >= 0");
+        const double strength = value.GetNumberAsDouble();
+        if (!std::isfinite(strength) || strength < 0) fail(strengthPath, strength, "; expected a finite number >= 0");
+        return static_cast<float>(strength);
+    }
+
+    void noteMaterialTextures(const tinygltf::Material& source, const std::string& path) {
+        const std::pair<int, const char*> references[] = {
+            {source.pbrMetallicRoughness.baseColorTexture.index, ".pbrMetallicRoughness.baseColorTexture"},
+            {source.pbrMetallicRoughness.metallicRoughnessTexture.index, ".pbrMetallicRoughness.metallicRoughnessTexture"},
+            {source.normalTexture.index, ".normalTexture"},
+            {source.occlusionTexture.index, ".occlusionTexture"},
+            {source.emissiveTexture.index, ".emissiveTexture"},
+        };
+        for (const auto& [index, member] : references)
+            if (index >= 0)
+                mFeatures.note("textures", "textures are not modelled; the material factors are used alone", path + member);
+    }
+
+    /// §3.7.2.1: a primitive without a material uses the default material (all factors at
+    /// their defaults), appended once when first needed.
+    uint32_t materialIndexFor(int gltfMaterial, const std::string& path) {
+        if (gltfMaterial >= 0) {
+            if (static_cast<size_t>(gltfMaterial) >= mModel.materials.size())
+                fail(path, gltfMaterial, "; expected a material index < ", mModel.materials.size());
+            return static_cast<uint32_t>(gltfMaterial);
+        }
+        if (mDefaultMaterialIndex < 0) {
+            mDefaultMaterialIndex = static_cast<int>(mScene.materials.size());
+            Material material;
+            material.name = "default";
+            mScene.materials.push_back(material);
+        }
+        return static_cast<uint32_t>(mDefaultMaterialIndex);
+    }
+
+    void addDefaultMaterialIfEmpty() {
+        if (mScene.materials.empty()) materialIndexFor(-1, "");
+    }
+
+    // ---- Scene graph (§3.5) -------------------------------------------------------------------
+
+    void importSceneGraph() {
+        const std::vector<int> parents = findParents();
+        struct Pending {
+            int node;
+            glm::dmat4 parentWorld;
+        };
+        std::vector<Pending> stack;
+        const std::vector<std::pair<int, std::string>> roots = selectRootNodes(parents);
+        for (auto it = roots.rbegin(); it != roots.rend(); ++it) stack.push_back({it->first, glm::dmat4(1.0)});
+
+        // An explicit stack, not recursion: a hostile file may nest nodes deeply.
+        std::vector<bool> visited(mModel.nodes.size(), false);
+        while (!stack.empty()) {
+            const Pending pending = stack.back();
+            stack.pop_back();
+            const std::string path = concat("nodes[", pending.node, "]");
+            if (visited[pending.node]) fail(path, "reached twice; expected a node hierarchy without cycles (§3.5.3)");
+            visited[pending.node] = true;
+
+            const tinygltf::Node& node = mModel.nodes[pending.node];
+            const glm::dmat4 world = pending.parentWorld * nodeLocalTransform(node, path);
+            importNodeContent(pending.node, world, path);
+            for (auto child = node.children.rbegin(); child != node.children.rend(); ++child)
+                stack.push_back({*child, world});
+        }
+    }
+
+    /// §3.5.3: nodes form disjoint strict trees, so each node has at most one parent.
+    std::vector<int> findParents() const {
+        std::vector<int> parents(mModel.nodes.size(), -1);
+        for (size_t i = 0; i < mModel.nodes.size(); ++i) {
+            const std::vector<int>& children = mModel.nodes[i].children;
+            for (size_t k = 0; k < children.size(); ++k) {
+                const std::string path = concat("nodes[", i, "].children[", k, "]");
+                const int child = children[k];
+                if (child < 0 || static_cast<size_t>(child) >= mModel.nodes.size())
+                    fail(path, child, "; expected a node index < ", mModel.nodes.size());
+                if (static_cast<size_t>(child) == i) fail(path, "nodes[", i, "] is its own child; expected a tree (§3.5.3)");
+                if (parents[child] >= 0)
+                    fail(path, "nodes[", child, "] is already a child of nodes[", parents[child],
+                         "]; expected at most one parent per node (§3.5.3)");
+                parents[child] = static_cast<int>(i);
+            }
+        }
+        return parents;
+    }
+
+    /// §3.5.1: the scene named by `scene`; without it scenes[0]; without scenes, every root node.
+    std::vector<std::pair<int, std::string>> selectRootNodes(const std::vector<int>& parents) const {
+        std::vector<std::pair<int, std::string>> roots;
+        int sceneIndex = mModel.defaultScene;
+        if (sceneIndex >= 0 && static_cast<size_t>(sceneIndex) >= mModel.scenes.size())
+            fail("scene", sceneIndex, "; expected a scene index < ", mModel.scenes.size());
+        if (sceneIndex < 0 && !mModel.scenes.empty()) sceneIndex = 0;
+
+        if (sceneIndex < 0) {
+            for (size_t i = 0; i < parents.size(); ++i)
+                if (parents[i] < 0) roots.emplace_back(static_cast<int>(i), concat("nodes[", i, "]"));
+            return roots;
+        }
+        const std::vector<int>& nodes = mModel.scenes[sceneIndex].nodes;
+        for (size_t k = 0; k < nodes.size(); ++k) {
+            const std::string path = concat("scenes[", sceneIndex, "].nodes[", k, "]");
+            const int node = nodes[k];
+            if (node < 0 || static_cast<size_t>(node) >= mModel.nodes.size())
+                fail(path, node, "; expected a node index < ", mModel.nodes.size());
+            if (parents[node] >= 0)
+                fail(path, "nodes[", node, "] is a child of nodes[", parents[node], "]; expected a root node (§3.5.2)");
+            roots.emplace_back(node, path);
+        }
+        return roots;
+    }
+
+    /// §3.5.2: either a column-major matrix or translation × rotation × scale.
+    glm::dmat4 nodeLocalTransform(const tinygltf::Node& node, const std::string& path) const {
+        if (!node.matrix.empty()) {
+            if (node.matrix.size() != 16 || !allFinite(node.matrix))
+                fail(path + ".matrix", formatNumbers(node.matrix), "; expected 16 finite numbers (column-major)");
+            return glm::make_mat4(node.matrix.data());
+        }
+        glm::dmat4 transform(1.0);
+        if (!node.translation.empty()) {
+            if (node.translation.size() != 3 || !allFinite(node.translation))
+                fail(path + ".translation", formatNumbers(node.translation), "; expected 3 finite numbers");
+            transform = glm::translate(transform, glm::dvec3(node.translation[0], node.translation[1], node.translation[2]));
+        }
+        if (!node.rotation.empty()) {
+            const std::vector<double>& r = node.rotation;
+            if (r.size() != 4 || !allFinite(r))
+                fail(path + ".rotation", formatNumbers(r), "; expected a finite unit quaternion [x, y, z, w]");
+            glm::dquat q(r[3], r[0], r[1], r[2]); // glTF stores x, y, z, w
+            const double length = glm::length(q);
+            if (length < 1e-12) fail(path + ".rotation", formatNumbers(r), "; expected a unit quaternion, got length 0");
+            transform *= glm::mat4_cast(q / length);
+        }
+        if (!node.scale.empty()) {
+            if (node.scale.size() != 3 || !allFinite(node.scale))
+                fail(path + ".scale", formatNumbers(node.scale), "; expected 3 finite numbers");
+            transform = glm::scale(transform, glm::dvec3(node.scale[0], node.scale[1], node.scale[2]));
+        }
+        return transform;
+    }
+
+    void importNodeContent(int nodeIndex, const glm::dmat4& world, const std::string& path) {
+        const tinygltf::Node& node = mModel.nodes[nodeIndex];
+        if (node.skin >= 0)
+            mFeatures.note("skins", "skins are not modelled; skinned meshes keep their bind pose", path + ".skin");
+        if (!node.weights.empty())
+            mFeatures.note("morphTargets", "morph targets are not modelled; the base geometry is used", path + ".weights");
+        noteExtensions(node.extensions, path);
+        if (node.mesh >= 0) importMeshInstances(nodeIndex, world, path);
+        if (node.camera >= 0) importCamera(nodeIndex, world, path);
+        if (node.extensions.count(kLightsPunctual)) importLight(nodeIndex, world, path);
+    }
+
+    // ---- Meshes (§3.7) ------------------------------------------------------------------------
+
+    void importMeshInstances(int nodeIndex, const glm::dmat4& world, const std::string& nodePath) {
+        const int meshIndex = mModel.nodes[nodeIndex].mesh;
+        if (static_cast<size_t>(meshIndex) >= mModel.meshes.size())
+            fail(nodePath + ".mesh", meshIndex, "; expected a mesh index < ", mModel.meshes.size());
+        for (uint32_t sceneMesh : importMesh(meshIndex)) {
+            MeshInstance instance;
+            instance.meshIndex = sceneMesh;
+            instance.nodeIndex = static_cast<uint32_t>(nodeIndex);
+            instance.transform = mat4(world);
+            mScene.instances.push_back(instance);
+        }
+    }
+
+    /// A glTF mesh is read once however many nodes instance it; each of its triangle
+    /// primitives becomes one SceneData mesh.
+    const std::vector<uint32_t>& importMesh(int meshIndex) {
+        auto [it, inserted] = mMeshesByGltfMesh.try_emplace(meshIndex);
+        if (!inserted) return it->second;
+        const tinygltf::Mesh& source = mModel.meshes[meshIndex];
+        const std::string path = concat("meshes[", meshIndex, "]");
+        noteExtensions(source.extensions, path);
+        for (size_t p = 0; p < source.primitives.size(); ++p) {
+            Mesh mesh;
+            mesh.name = concat(source.name.empty() ? path : source.name, "[", p, "]");
+            if (importPrimitive(source.primitives[p], concat(path, ".primitives[", p, "]"), mesh)) {
+                it->second.push_back(static_cast<uint32_t>(mScene.meshes.size()));
+                mScene.meshes.push_back(std::move(mesh));
+            }
+        }
+        return it->second;
+    }
+
+    /// Returns false (after noting why) for a primitive that yields no triangles.
+    bool importPrimitive(const tinygltf::Primitive& primitive, const std::string& path, Mesh& mesh) {
+        const int mode = primitive.mode < 0 ? TINYGLTF_MODE_TRIANGLES : primitive.mode;
+        if (mode < TINYGLTF_MODE_POINTS || mode > TINYGLTF_MODE_TRIANGLE_FAN)
+            fail(path + ".mode", mode, "; expected a primitive mode in 0..6 (§3.7.2.1)");
+        if (mode < TINYGLTF_MODE_TRIANGLES) {
+            mFeatures.note(concat("mode", mode), concat("primitive mode ", primitiveModeName(mode), " is not modelled; skipped"),
+                           path + ".mode");
+            return false;
+        }
+        if (!primitive.targets.empty())
+            mFeatures.note("morphTargets", "morph targets are not modelled; the base geometry is used", path + ".targets");
+        noteExtensions(primitive.extensions, path);
+        for (const auto& [semantic, accessor] : primitive.attributes)
+            if (semantic.rfind("COLOR_", 0) == 0)
+                mFeatures.note("vertexColors", "vertex colors are not modelled; ignored", path + ".attributes." + semantic);
+
+        const auto positionIt = primitive.attributes.find("POSITION");
+        if (positionIt == primitive.attributes.end()) {
+            // §3.7.2.1: without positions a client should skip the primitive.
+            mFeatures.note("noPosition", "primitives without POSITION are skipped", path + ".attributes");
+            return false;
+        }
+        const std::string positionPath = path + ".attributes.POSITION";
+        mesh.positions = readVec3Accessor(positionIt->second, positionPath);
+        for (size_t i = 0; i < mesh.positions.size(); ++i)
+            if (!isFinite(mesh.positions[i]))
+                fail(positionPath, "element ", i, " of accessors[", positionIt->second, "] is (", mesh.positions[i].x, ", ",
+                     mesh.positions[i].y, ", ", mesh.positions[i].z, "); expected finite positions");
+
+        std::vector<uint32_t> vertexIndices;
+        if (primitive.indices >= 0) {
+            vertexIndices = readIndexAccessor(primitive.indices, path + ".indices");
+            checkIndexRange(vertexIndices, mesh.positions.size(), primitive.indices, path + ".indices");
+        } else {
+            vertexIndices.resize(mesh.positions.size());
+            for (size_t i = 0; i < vertexIndices.size(); ++i) vertexIndices[i] = static_cast<uint32_t>(i);
+        }
+        mesh.indices = triangleList(vertexIndices, mode, primitive.indices >= 0 ? path + ".indices" : positionPath);
+
+        std::vector<bool> normalIsValid(mesh.positions.size(), false);
+        const auto normalIt = primitive.attributes.find("NORMAL");
+        if (normalIt != primitive.attributes.end()) {
+            const std::string normalPath = path + ".attributes.NORMAL";
+            mesh.normals = readVec3Accessor(normalIt->second, normalPath);
+            if (mesh.normals.size() != mesh.positions.size())
+                fail(normalPath, "accessors[", normalIt->second, "] has count ", mesh.normals.size(), "; expected ",
+                     mesh.positions.size(), " (the POSITION count, §3.7.2.1)");
+            for (size_t i = 0; i < mesh.normals.size(); ++i) {
+                const float length = glm::length(mesh.normals[i]);
+                normalIsValid[i] = isFinite(mesh.normals[i]) && std::isfinite(length) && length > 0.0f;
+                if (normalIsValid[i]) mesh.normals[i] /= length;
+            }
+        } else {
+            mesh.normals.assign(mesh.positions.size(), vec3(0.0f));
+        }
+
+        dropDegenerateTriangles(mesh);
+        recomputeInvalidNormals(mesh, normalIsValid);
+        if (mesh.indices.empty()) {
+            mFeatures.note("noTriangles", "primitives whose triangles are all degenerate are skipped", path);
+            return false;
+        }
+        mesh.materialIndex = materialIndexFor(primitive.material, path + ".material");
+        return true;
+    }
+
+    void checkIndexRange(const std::vector<uint32_t>& indices, size_t vertexCount, int accessorIndex,
+                         const std::string& path) const {
+        for (size_t i = 0; i < indices.size(); ++i)
+            if (indices[i] >= vertexCount)
+                fail(path, "element ", i, " of accessors[", accessorIndex, "] is ", indices[i],
+                     "; expected an index < ", vertexCount, " (the POSITION count)");
+    }
+
+    /// §3.7.2.1 defines strips and fans through triangle lists; they are converted so that
+    /// everything downstream sees lists only.
+    std::vector<uint32_t> triangleList(const std::vector<uint32_t>& v, int mode, const std::string& path) const {
+        if (mode == TINYGLTF_MODE_TRIANGLES) {
+            if (v.size() % 3 != 0) fail(path, "count ", v.size(), "; expected a multiple of 3 for TRIANGLES (§3.7.2.1)");
+            return v;
+        }
+        if (v.size() < 3) fail(path, "count ", v.size(), "; expected at least 3 for ", primitiveModeName(mode));
+        std::vector<uint32_t> list;
+        list.reserve((v.size() - 2) * 3);
+        for (size_t i = 0; i + 2 < v.size(); ++i) {
+            if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
+                list.insert(list.end(), {v[i], v[i + 1 + i % 2], v[i + 2 - i % 2]});
+            else
+                list.insert(list.end(), {v[i + 1], v[i + 2], v[0]});
+        }
+        return list;
+    }
+
+    /// A zero-area triangle has no normal and no surface for a ray to hit; it is dropped.
+    /// The test is relative to the edge lengths (sine of the angle between two edges), so the
+    /// same triangle is kept or dropped whatever the scene's scale.
+    void dropDegenerateTriangles(Mesh& mesh) {
+        constexpr float kMinSine = 1e-7f;
+        std::vector<uint32_t> kept;
+        kept.reserve(mesh.indices.size());
+        for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+            const vec3& a = mesh.positions[mesh.indices[t]];
+            const vec3 e0 = mesh.positions[mesh.indices[t + 1]] - a;
+            const vec3 e1 = mesh.positions[mesh.indices[t + 2]] - a;
+            const float crossLength = glm::length(glm::cross(e0, e1));
+            if (crossLength <= kMinSine * glm::length(e0) * glm::length(e1)) {
+                ++mScene.droppedDegenerateTriangles;
+                continue;
+            }
+            kept.insert(kept.end(), mesh.indices.begin() + t, mesh.indices.begin() + t + 3);
+        }
+        mesh.indices = std::move(kept);
+    }
+
+    /// Missing or zero-length normals become the area-weighted average of the adjacent face
+    /// normals (the unnormalized cross product already carries twice the area).
+    void recomputeInvalidNormals(Mesh& mesh, const std::vector<bool>& normalIsValid) {
+        const size_t invalidCount = std::count(normalIsValid.begin(), normalIsValid.end(), false);
+        if (invalidCount == 0) return;
+        std::vector<vec3> accumulated(mesh.positions.size(), vec3(0.0f));
+        for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+            const uint32_t i0 = mesh.indices[t], i1 = mesh.indices[t + 1], i2 = mesh.indices[t + 2];
+            const vec3 faceNormal = glm::cross(mesh.positions[i1] - mesh.positions[i0], mesh.positions[i2] - mesh.positions[i0]);
+            for (uint32_t i : {i0, i1, i2}) accumulated[i] += faceNormal;
+        }
+        for (size_t i = 0; i < mesh.positions.size(); ++i) {
+            if (normalIsValid[i]) continue;
+            const float length = glm::length(accumulated[i]);
+            // A vertex no triangle uses still gets a unit normal: SceneData promises unit length.
+            mesh.normals[i] = length > 0.0f && std::isfinite(length) ? accumulated[i] / length : vec3(0.0f, 0.0f, 1.0f);
+        }
+        mScene.recomputedNormals += static_cast<uint32_t>(invalidCount);
+    }
+
+    // ---- Accessors (§3.6) ---------------------------------------------------------------------
+
+    /// Checks the accessor at `accessorIndex` against what `refPath` needs and every byte range
+    /// it implies (accessor → bufferView → buffer) and says where its elements are.
+    AccessorLayout locateAccessor(int accessorIndex, const std::string& refPath, const AccessorExpectation& expected) const {
+        if (accessorIndex < 0 || static_cast<size_t>(accessorIndex) >= mModel.accessors.size())
+            fail(refPath, accessorIndex, "; expected an accessor index < ", mModel.accessors.size());
+        const tinygltf::Accessor& accessor = mModel.accessors[accessorIndex];
+        const std::string path = concat("accessors[", accessorIndex, "]");
+        const std::string usedAs = concat(" (", path, " is ", refPath, ")");
+
+        std::string allowed;
+        for (int componentType : expected.componentTypes)
+            allowed += concat(allowed.empty() ? "" : " or ", componentTypeName(componentType), " (", componentType, ")");
+        if (accessor.type != expected.type)
+            fail(path, "type ", accessorTypeName(accessor.type), "; expected ", accessorTypeName(expected.type), usedAs);
+        if (std::find(expected.componentTypes.begin(), expected.componentTypes.end(), accessor.componentType) ==
+            expected.componentTypes.end())
+            fail(path, "componentType ", componentTypeName(accessor.componentType), " (", accessor.componentType,
+                 "); expected ", allowed, usedAs);
+        if (accessor.count == 0) fail(path, "count 0; expected at least 1 (§5.1)", usedAs);
+        // Vertex and index numbers are stored as 32 bits downstream.
+        if (accessor.count > std::numeric_limits<uint32_t>::max())
+            fail(path, "count ", accessor.count, "; expected at most ", std::numeric_limits<uint32_t>::max(), usedAs);
+
+        AccessorLayout layout;
+        layout.count = accessor.count;
+        layout.componentType = accessor.componentType;
+        layout.elementSize = uint64_t(tinygltf::GetComponentSizeInBytes(accessor.componentType)) *
+                             uint64_t(tinygltf::GetNumComponentsInType(accessor.type));
+        layout.stride = layout.elementSize;
+        if (accessor.bufferView < 0) {
+            if (!accessor.sparse.isSparse && accessor.byteOffset != 0)
+                fail(path, "byteOffset ", accessor.byteOffset, " without a bufferView; expected no byteOffset", usedAs);
+            return layout; // §3.6.2.1: elements without a bufferView are zeros
+        }
+        const std::string viewPath = concat("bufferViews[", accessor.bufferView, "]");
+        const uint8_t* viewData = bufferViewData(accessor.bufferView, path + ".bufferView", usedAs);
+        const tinygltf::BufferView& view = mModel.bufferViews[accessor.bufferView];
+        if (view.byteStride != 0) {
+            if (view.byteStride < layout.elementSize)
+                fail(viewPath, "byteStride ", view.byteStride, " is smaller than the ", layout.elementSize,
+                     "-byte elements of ", path, "; expected byteStride >= the element size (§3.6.2.4)", usedAs);
+            layout.stride = view.byteStride;
+        }
+        uint64_t end = 0;
+        if (!checkedMulAdd(layout.stride, layout.count - 1, layout.elementSize, end) ||
+            !checkedAdd(end, accessor.byteOffset, end) || end > view.byteLength)
+            fail(path, "byteOffset ", accessor.byteOffset, " + byteStride ", layout.stride, " × (count ", layout.count,
+                 " − 1) + element size ", layout.elementSize, " overruns ", viewPath, " (byteLength ", view.byteLength,
+                 "); expected the accessor to fit in its bufferView (§3.6.2.4)", usedAs);
+        layout.data = viewData + accessor.byteOffset;
+        return layout;
+    }
+
+    /// Checks bufferView → buffer and returns the view's first byte.
+    const uint8_t* bufferViewData(int viewIndex, const std::string& refPath, const std::string& usedAs) const {
+        if (viewIndex < 0 || static_cast<size_t>(viewIndex) >= mModel.bufferViews.size())
+            fail(refPath, viewIndex, "; expected a bufferView index < ", mModel.bufferViews.size(), usedAs);
+        const tinygltf::BufferView& view = mModel.bufferViews[viewIndex];
+        const std::string viewPath = concat("bufferViews[", viewIndex, "]");
+        if (view.buffer < 0 || static_cast<size_t>(view.buffer) >= mModel.buffers.size())
+            fail(viewPath + ".buffer", view.buffer, "; expected a buffer index < ", mModel.buffers.size(), usedAs);
+        const tinygltf::Buffer& buffer = mModel.buffers[view.buffer];
+        uint64_t end = 0;
+        if (!checkedAdd(view.byteOffset, view.byteLength, end) || end > buffer.data.size())
+            fail(viewPath, "byteOffset ", view.byteOffset, " + byteLength ", view.byteLength, " overruns buffers[",
+                 view.buffer, "] (", buffer.data.size(), " bytes); expected the bufferView to fit in its buffer", usedAs);
+        return buffer.data.data() + view.byteOffset;
+    }
+
+    /// §3.6.2.3: a sparse accessor replaces `sparse.count` elements of its dense (or zero)
+    /// base; `write(elementIndex, bytes)` receives each replacement.
+    template <typename Write>
+    void applySparse(int accessorIndex, const AccessorLayout& layout, const std::string& usedAs, Write write) const {
+        const tinygltf::Accessor& accessor = mModel.accessors[accessorIndex];
+        if (!accessor.sparse.isSparse) return;
+        const auto& sparse = accessor.sparse;
+        const std::string path = concat("accessors[", accessorIndex, "].sparse");
+        if (sparse.count < 1 || static_cast<uint64_t>(sparse.count) > layout.count)
+            fail(path + ".count", sparse.count, "; expected 1..", layout.count, " (the accessor count)", usedAs);
+        if (!isIndexComponentType(sparse.indices.componentType))
+            fail(path + ".indices.componentType", sparse.indices.componentType,
+                 "; expected UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT", usedAs);
+        const uint64_t indexSize = tinygltf::GetComponentSizeInBytes(sparse.indices.componentType);
+        const uint8_t* indices = sparseRange(sparse.indices.bufferView, sparse.indices.byteOffset, indexSize,
+                                             sparse.count, path + ".indices", usedAs);
+        const uint8_t* values = sparseRange(sparse.values.bufferView, sparse.values.byteOffset, layout.elementSize,
+                                            sparse.count, path + ".values", usedAs);
+        int64_t previous = -1;
+        for (int64_t i = 0; i < sparse.count; ++i) {
+            const uint32_t target = readIndexComponent(indices + i * indexSize, sparse.indices.componentType);
+            if (target >= layout.count || static_cast<int64_t>(target) <= previous)
+                fail(path + ".indices", "element ", i, " is ", target, "; expected strictly increasing indices < ",
+                     layout.count, " (§3.6.2.3)", usedAs);
+            previous = target;
+            write(target, values + i * layout.elementSize);
+        }
+    }
+
+    const uint8_t* sparseRange(int viewIndex, int64_t byteOffset, uint64_t elementSize, int64_t count,
+                               const std::string& path, const std::string& usedAs) const {
+        const uint8_t* data = bufferViewData(viewIndex, path + ".bufferView", usedAs);
+        uint64_t end = 0;
+        if (byteOffset < 0 || !checkedMulAdd(elementSize, uint64_t(count), uint64_t(byteOffset), end) ||
+            end > mModel.bufferViews[viewIndex].byteLength)
+            fail(path, "byteOffset ", byteOffset, " + ", count, " × ", elementSize, " bytes overruns bufferViews[",
+                 viewIndex, "] (byteLength ", mModel.bufferViews[viewIndex].byteLength,
+                 "); expected the sparse data to fit in its bufferView", usedAs);
+        return data + byteOffset;
+    }
+
+    /// POSITION and NORMAL: VEC3 of FLOAT (§3.7.2.1, the core spec allows nothing else).
+    std::vector<vec3> readVec3Accessor(int accessorIndex, const std::string& refPath) const {
+        const AccessorLayout layout =
+            locateAccessor(accessorIndex, refPath, {TINYGLTF_TYPE_VEC3, {TINYGLTF_COMPONENT_TYPE_FLOAT}});
+        std::vector<vec3> values(layout.count, vec3(0.0f));
+        if (layout.data)
+            for (uint64_t i = 0; i < layout.count; ++i) std::memcpy(&values[i], layout.data + i * layout.stride, sizeof(vec3));
+        applySparse(accessorIndex, layout, concat(" (accessors[", accessorIndex, "] is ", refPath, ")"),
+                    [&](uint64_t i, const uint8_t* bytes) { std::memcpy(&values[i], bytes, sizeof(vec3)); });
+        return values;
+    }
+
+    /// Indices: SCALAR of unsigned byte, short or int (§3.7.2.1).
+    std::vector<uint32_t> readIndexAccessor(int accessorIndex, const std::string& refPath) const {
+        const AccessorLayout layout = locateAccessor(
+            accessorIndex, refPath,
+            {TINYGLTF_TYPE_SCALAR,
+             {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT}});
+        std::vector<uint32_t> values(layout.count, 0u);
+        if (layout.data)
+            for (uint64_t i = 0; i < layout.count; ++i)
+                values[i] = readIndexComponent(layout.data + i * layout.stride, layout.componentType);
+        applySparse(accessorIndex, layout, concat(" (accessors[", accessorIndex, "] is ", refPath, ")"),
+                    [&](uint64_t i, const uint8_t* bytes) { values[i] = readIndexComponent(bytes, layout.componentType); });
+        return values;
+    }
+
+    // ---- Lights (KHR_lights_punctual) ---------------------------------------------------------
+
+    void importLight(int nodeIndex, const glm::dmat4& world, const std::string& nodePath) {
+        const std::string refPath = concat(nodePath, ".extensions.", kLightsPunctual, ".light");
+        const tinygltf::Value& extension = mModel.nodes[nodeIndex].extensions.at(kLightsPunctual);
+        if (!extension.IsObject() || !extension.Has("light") || !extension.Get("light").IsInt())
+            fail(refPath, "missing or not an integer; expected a light index");
+        const int lightIndex = extension.Get("light").GetNumberAsInt();
+        if (lightIndex < 0 || static_cast<size_t>(lightIndex) >= mModel.lights.size())
+            fail(refPath, lightIndex, "; expected a light index < ", mModel.lights.size(), " (extensions.",
+                 kLightsPunctual, ".lights)");
+        const tinygltf::Light& source = mModel.lights[lightIndex];
+        const std::string path = concat("extensions.", kLightsPunctual, ".lights[", lightIndex, "]");
+
+        PunctualLight light;
+        light.name = source.name.empty() ? path : source.name;
+        light.nodeIndex = static_cast<uint32_t>(nodeIndex);
+        if (source.type == "point") light.type = LightType::Point;
+        else if (source.type == "spot") light.type = LightType::Spot;
+        else if (source.type == "directional") light.type = LightType::Directional;
+        else fail(path + ".type", "'", source.type, "'; expected point, spot or directional");
+
+        if (!source.color.empty()) {
+            if (source.color.size() != 3 || !allFinite(source.color) ||
+                std::any_of(source.color.begin(), source.color.end(), [](double v) { return v < 0; }))
+                fail(path + ".color", formatNumbers(source.color), "; expected 3 finite numbers >= 0");
+            light.color = vec3(source.color[0], source.color[1], source.color[2]);
+        }
+        if (!std::isfinite(source.intensity) || source.intensity < 0)
+            fail(path + ".intensity", source.intensity, "; expected a finite number >= 0");
+        light.intensity = static_cast<float>(source.intensity);
+        if (!std::isfinite(source.range) || source.range < 0)
+            fail(path + ".range", source.range, "; expected a finite number > 0, or none for infinite");
+        light.range = static_cast<float>(source.range);
+        if (light.type == LightType::Spot) {
+            const double inner = source.spot.innerConeAngle, outer = source.spot.outerConeAngle;
+            if (!(inner >= 0 && inner < outer && outer <= glm::half_pi<double>()))
+                fail(path + ".spot", "innerConeAngle ", inner, ", outerConeAngle ", outer,
+                     "; expected 0 <= innerConeAngle < outerConeAngle <= π/2");
+            light.innerConeAngle = static_cast<float>(inner);
+            light.outerConeAngle = static_cast<float>(outer);
+        }
+
+        light.position = vec3(world[3]);
+        const glm::dvec3 direction = glm::dmat3(world) * glm::dvec3(0.0, 0.0, -1.0); // the light's -Z
+        const double length = glm::length(direction);
+        if (length > 1e-12) light.direction = vec3(direction / length);
+        else if (light.type != LightType::Point)
+            fail(nodePath, "its world transform collapses the light's -Z axis; expected a non-zero scale");
+        mScene.lights.push_back(light);
+    }
+
+    // ---- Cameras (§3.10) ----------------------------------------------------------------------
+
+    void importCamera(int nodeIndex, const glm::dmat4& world, const std::string& nodePath) {
+        const int cameraIndex = mModel.nodes[nodeIndex].camera;
+        if (static_cast<size_t>(cameraIndex) >= mModel.cameras.size())
+            fail(nodePath + ".camera", cameraIndex, "; expected a camera index < ", mModel.cameras.size());
+        const tinygltf::Camera& source = mModel.cameras[cameraIndex];
+        const std::string path = concat("cameras[", cameraIndex, "]");
+        if (source.type != "perspective") {
+            mFeatures.note("orthographic", "only perspective cameras are modelled; others are ignored", path + ".type");
+            return;
+        }
+        if (!mScene.cameras.empty()) {
+            mFeatures.note("extraCameras", "only the first perspective camera is used", nodePath + ".camera");
+            return;
+        }
+        const tinygltf::PerspectiveCamera& perspective = source.perspective;
+        if (!(perspective.yfov > 0 && perspective.yfov < glm::pi<double>()))
+            fail(path + ".perspective.yfov", perspective.yfov, "; expected radians in (0, π)");
+        if (!(perspective.znear > 0 && std::isfinite(perspective.znear)))
+            fail(path + ".perspective.znear", perspective.znear, "; expected a finite number > 0");
+        if (perspective.zfar != 0 && !(perspective.zfar > perspective.znear && std::isfinite(perspective.zfar)))
+            fail(path + ".perspective.zfar", perspective.zfar, "; expected a finite number > znear (",
+                 perspective.znear, "), or none for infinite");
+
+        // §3.10.1: the camera looks down its local -Z with +Y up.
+        const glm::dvec3 forward = glm::dmat3(world) * glm::dvec3(0.0, 0.0, -1.0);
+        const glm::dvec3 up = glm::dmat3(world) * glm::dvec3(0.0, 1.0, 0.0);
+        if (glm::length(forward) < 1e-12 || glm::length(up) < 1e-12 ||
+            glm::length(glm::cross(forward, up)) < 1e-12 * glm::length(forward) * glm::length(up))
+            fail(nodePath, "its world transform collapses the camera's axes; expected a non-degenerate transform");
+
+        Camera camera;
+        camera.name = source.name.empty() ? path : source.name;
+        camera.nodeIndex = static_cast<uint32_t>(nodeIndex);
+        camera.position = vec3(world[3]);
+        camera.target = vec3(glm::dvec3(world[3]) + glm::normalize(forward));
+        camera.up = vec3(glm::normalize(up));
+        camera.verticalFovRadians = static_cast<float>(perspective.yfov);
+        camera.nearZ = static_cast<float>(perspective.znear);
+        camera.farZ = static_cast<float>(perspective.zfar); // 0 (infinite) is resolved in finishCameras()
+        mScene.cameras.push_back(camera);
+    }
+
+    struct Bounds {
+        vec3 lower{std::numeric_limits<float>::max()};
+        vec3 upper{-std::numeric_limits<float>::max()};
+        bool empty() const { return lower.x > upper.x; }
+        vec3 center() const { return empty() ? vec3(0.0f) : 0.5f * (lower + upper); }
+        float radius() const { return empty() ? 1.0f : std::max(0.5f * glm::length(upper - lower), 1e-6f); }
+    };
+
+    Bounds worldBounds() const {
+        Bounds bounds;
+        for (const MeshInstance& instance : mScene.instances)
+            for (const vec3& p : mScene.meshes[instance.meshIndex].positions) {
+                const vec3 world = vec3(instance.transform * vec4(p, 1.0f));
+                bounds.lower = glm::min(bounds.lower, world);
+                bounds.upper = glm::max(bounds.upper, world);
+            }
+        return bounds;
+    }
+
+    /// Without a camera, one looks down -Z at the bounds so their bounding sphere fits the
+    /// vertical field of view; an infinite zfar becomes a finite one past the far side of the
+    /// scene. Both depend only on the bounds, so a scaled scene gets a scaled camera.
+    void finishCameras() {
+        const Bounds bounds = worldBounds();
+        const vec3 center = bounds.center();
+        const float radius = bounds.radius();
+        if (mScene.cameras.empty()) {
+            Camera camera;
+            camera.name = "default";
+            const float distance = radius / std::sin(0.5f * camera.verticalFovRadians);
+            camera.position = center + vec3(0.0f, 0.0f, distance);
+            camera.target = center;
+            camera.up = vec3(0.0f, 1.0f, 0.0f);
+            camera.nearZ = 1e-3f * distance;
+            camera.farZ = 2.0f * (distance + radius);
+            mScene.cameras.push_back(camera);
+            return;
+        }
+        for (Camera& camera : mScene.cameras)
+            if (camera.farZ == 0.0f)
+                camera.farZ = std::max(2.0f * (glm::length(camera.position - center) + radius), 2.0f * camera.nearZ);
+    }
+
+    std::string mPath;
+    tinygltf::Model mModel;
+    SceneData mScene;
+    UnmodelledFeatures mFeatures;
+    std::map<int, std::vector<uint32_t>> mMeshesByGltfMesh;
+    int mDefaultMaterialIndex = -1;
+};
+
+} // namespace
+
+SceneData importScene(const std::string& path) {
+    return GltfImporter(path).run();
+}
+
+} // namespace viscache

@@ -1,0 +1,20 @@
+#pragma once
+// glTF 2.0 import: turns a .gltf (buffers embedded as data URIs or beside it) or a .glb into
+// the host-side SceneData, keeping only what the shaders model (see SceneData.h).
+#include "Scene/SceneData.h"
+#include <string>
+
+namespace viscache {
+
+/// Reads the glTF 2.0 file at `path` (.gltf or .glb; the format is detected from the file's
+/// magic bytes, not its extension) and returns its default scene (glTF 2.0 §3.5.1: `scene`,
+/// else scenes[0], else every root node).
+///
+/// Invalid input throws viscache::Exception whose message names the file, the JSON path of
+/// the offending object (e.g. `meshes[3].primitives[0].attributes.POSITION`, `accessors[2]`)
+/// and what was expected. Repairable input is repaired and counted (degenerate triangles
+/// dropped, missing normals recomputed). Every glTF feature that is not modelled is reported
+/// once, through logWarning and in SceneData::warnings, and otherwise ignored.
+SceneData importScene(const std::string& path);
+
+} // namespace viscache

@@ -1,0 +1,767 @@
+// Specification of the glTF importer: what Scenes/CornellBox.gltf becomes, how hostile files
+// are rejected (each message names the file, the JSON path and what was expected), and how
+// repairable input is repaired and counted.
+#include "Scene/SceneImporter.h"
+#include "Core/Error.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+
+using namespace viscache;
+using nlohmann::json;
+
+namespace {
+
+constexpr int kFloat = 5126, kUnsignedByte = 5121, kUnsignedShort = 5123, kUnsignedInt = 5125;
+
+std::string cornellBoxPath() { return std::string(VISCACHE_SOURCE_DIR) + "/Scenes/CornellBox.gltf"; }
+
+std::string base64(const std::vector<uint8_t>& bytes) {
+    static const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    for (size_t i = 0; i < bytes.size(); i += 3) {
+        const uint32_t chunk = uint32_t(bytes[i]) << 16 | (i + 1 < bytes.size() ? uint32_t(bytes[i + 1]) << 8 : 0) |
+                               (i + 2 < bytes.size() ? uint32_t(bytes[i + 2]) : 0);
+        out += alphabet[chunk >> 18 & 63];
+        out += alphabet[chunk >> 12 & 63];
+        out += i + 1 < bytes.size() ? alphabet[chunk >> 6 & 63] : '=';
+        out += i + 2 < bytes.size() ? alphabet[chunk & 63] : '=';
+    }
+    return out;
+}
+
+/// A fresh directory per test for the files the test writes.
+std::filesystem::path testDirectory() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const std::filesystem::path dir =
+        std::filesystem::path(::testing::TempDir()) / "SceneImporterTests" / info->name();
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+/// Builds small glTF documents with one binary buffer, written as a data URI, as a .bin
+/// beside the .gltf, or as a .glb.
+class GltfWriter {
+public:
+    json doc = {{"asset", {{"version", "2.0"}}}};
+    std::vector<uint8_t> bin;
+
+    int addBufferView(const void* data, size_t size, size_t byteStride = 0) {
+        while (bin.size() % 4) bin.push_back(0);
+        json view = {{"buffer", 0}, {"byteOffset", bin.size()}, {"byteLength", size}};
+        if (byteStride) view["byteStride"] = byteStride;
+        const auto* bytes = static_cast<const uint8_t*>(data);
+        bin.insert(bin.end(), bytes, bytes + size);
+        doc["bufferViews"].push_back(view);
+        return int(doc["bufferViews"].size()) - 1;
+    }
+
+    int addAccessor(int view, int componentType, size_t count, const std::string& type, size_t byteOffset = 0) {
+        json accessor = {{"bufferView", view}, {"componentType", componentType}, {"count", count}, {"type", type}};
+        if (byteOffset) accessor["byteOffset"] = byteOffset;
+        doc["accessors"].push_back(accessor);
+        return int(doc["accessors"].size()) - 1;
+    }
+
+    int addVec3(const std::vector<vec3>& values) {
+        return addAccessor(addBufferView(values.data(), values.size() * sizeof(vec3)), kFloat, values.size(), "VEC3");
+    }
+
+    template <typename Index>
+    int addIndices(const std::vector<Index>& values, int componentType) {
+        return addAccessor(addBufferView(values.data(), values.size() * sizeof(Index)), componentType, values.size(), "SCALAR");
+    }
+
+    /// Adds a mesh with one primitive and returns the primitive for the test to adjust.
+    json& addMesh(int positions, int indices = -1, int normals = -1) {
+        json primitive = {{"attributes", {{"POSITION", positions}}}};
+        if (indices >= 0) primitive["indices"] = indices;
+        if (normals >= 0) primitive["attributes"]["NORMAL"] = normals;
+        doc["meshes"].push_back({{"primitives", json::array({primitive})}});
+        return doc["meshes"].back()["primitives"][0];
+    }
+
+    int addNode(json node) {
+        doc["nodes"].push_back(std::move(node));
+        const int index = int(doc["nodes"].size()) - 1;
+        return index;
+    }
+
+    /// One triangle in the z = 0 plane facing +Z, instanced by one root node.
+    json& addTriangleScene() {
+        const int positions = addVec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+        json& primitive = addMesh(positions, addIndices<uint16_t>({0, 1, 2}, kUnsignedShort));
+        setRoots({addNode({{"mesh", int(doc["meshes"].size()) - 1}})});
+        return primitive;
+    }
+
+    void setRoots(const std::vector<int>& roots) {
+        doc["scene"] = 0;
+        doc["scenes"] = json::array({{{"nodes", roots}}});
+    }
+
+    std::string writeGltf(const std::filesystem::path& dir, const std::string& name) {
+        doc["buffers"] = json::array({{{"byteLength", bin.size()},
+                                       {"uri", "data:application/octet-stream;base64," + base64(bin)}}});
+        return writeText(dir / name, doc.dump());
+    }
+
+    /// The buffer goes to `binName` beside the .gltf; `binBytesWritten` < bin.size() truncates it.
+    std::string writeGltfWithBin(const std::filesystem::path& dir, const std::string& name, const std::string& binName,
+                                 size_t binBytesWritten) {
+        doc["buffers"] = json::array({{{"byteLength", bin.size()}, {"uri", binName}}});
+        std::ofstream(dir / binName, std::ios::binary).write(reinterpret_cast<const char*>(bin.data()), binBytesWritten);
+        return writeText(dir / name, doc.dump());
+    }
+
+    /// GLB container (glTF 2.0 §4.4); `binBytesWritten` < bin.size() makes a short BIN chunk.
+    std::string writeGlb(const std::filesystem::path& dir, const std::string& name, size_t binBytesWritten) {
+        doc["buffers"] = json::array({{{"byteLength", bin.size()}}});
+        std::string jsonChunk = doc.dump();
+        while (jsonChunk.size() % 4) jsonChunk += ' ';
+        std::vector<uint8_t> binChunk(bin.begin(), bin.begin() + binBytesWritten);
+        while (binChunk.size() % 4) binChunk.push_back(0);
+        std::vector<uint8_t> file;
+        auto put32 = [&](uint32_t v) { for (int i = 0; i < 4; ++i) file.push_back(uint8_t(v >> (8 * i))); };
+        put32(0x46546C67); // "glTF"
+        put32(2);
+        put32(uint32_t(12 + 8 + jsonChunk.size() + 8 + binChunk.size()));
+        put32(uint32_t(jsonChunk.size()));
+        put32(0x4E4F534A); // "JSON"
+        file.insert(file.end(), jsonChunk.begin(), jsonChunk.end());
+        put32(uint32_t(binChunk.size()));
+        put32(0x004E4942); // "BIN\0"
+        file.insert(file.end(), binChunk.begin(), binChunk.end());
+        const std::filesystem::path path = dir / name;
+        std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(file.data()), file.size());
+        return path.string();
+    }
+
+private:
+    static std::string writeText(const std::filesystem::path& path, const std::string& text) {
+        std::ofstream(path) << text;
+        return path.string();
+    }
+};
+
+/// The message importScene throws for `path` (a test failure if it does not throw).
+std::string importError(const std::string& path) {
+    try {
+        importScene(path);
+    } catch (const Exception& e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "importScene(\"" << path << "\") did not throw";
+    return {};
+}
+
+void expectContainsAll(const std::string& text, std::initializer_list<std::string> parts) {
+    for (const std::string& part : parts)
+        EXPECT_NE(text.find(part), std::string::npos) << "expected \"" << part << "\" in: " << text;
+}
+
+size_t countWarningsContaining(const SceneData& scene, const std::string& part) {
+    size_t count = 0;
+    for (const std::string& warning : scene.warnings) count += warning.find(part) != std::string::npos;
+    return count;
+}
+
+void expectNear(const vec3& actual, const vec3& expected, float tolerance = 1e-5f) {
+    EXPECT_NEAR(actual.x, expected.x, tolerance);
+    EXPECT_NEAR(actual.y, expected.y, tolerance);
+    EXPECT_NEAR(actual.z, expected.z, tolerance);
+}
+
+} // namespace
+
+// ---- The default scene ------------------------------------------------------------------------
+
+TEST(SceneImporter, CornellBoxHasRoomBlocksAndCeilingLightMeshes) {
+    const SceneData scene = importScene(cornellBoxPath());
+    // Room (white, red, green primitives) + one block mesh instanced twice + the ceiling quad.
+    EXPECT_EQ(scene.meshes.size(), 5u);
+    EXPECT_EQ(scene.instances.size(), 6u);
+    EXPECT_EQ(scene.materials.size(), 4u);
+    EXPECT_EQ(scene.meshes[0].name, "Room[0]");
+    EXPECT_EQ(scene.instances[3].meshIndex, scene.instances[4].meshIndex) << "the two blocks share one mesh";
+}
+
+TEST(SceneImporter, CornellBoxImportsCleanly) {
+    const SceneData scene = importScene(cornellBoxPath());
+    EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front();
+    EXPECT_EQ(scene.droppedDegenerateTriangles, 0u);
+    EXPECT_EQ(scene.recomputedNormals, 0u);
+    EXPECT_EQ(scene.sourcePath, cornellBoxPath());
+}
+
+TEST(SceneImporter, CornellBoxHasFourPointLightsNearTheCeiling) {
+    const SceneData scene = importScene(cornellBoxPath());
+    ASSERT_EQ(scene.lights.size(), 4u);
+    for (const PunctualLight& light : scene.lights) {
+        EXPECT_EQ(light.type, LightType::Point);
+        EXPECT_GT(light.intensity, 0.0f);
+        EXPECT_GT(light.position.y, 1.5f);
+        EXPECT_LT(light.position.y, 2.0f);
+        EXPECT_LT(std::abs(light.position.x), 1.0f);
+        EXPECT_LT(std::abs(light.position.z), 1.0f);
+    }
+}
+
+TEST(SceneImporter, CornellBoxCeilingQuadIsEmissiveWithStrength) {
+    const SceneData scene = importScene(cornellBoxPath());
+    const Mesh& quad = scene.meshes.back();
+    EXPECT_EQ(quad.name, "CeilingLight[0]");
+    expectNear(scene.materials[quad.materialIndex].emissive, vec3(1.0f, 0.85f, 0.7f) * 6.0f);
+    expectNear(quad.normals[0], vec3(0, -1, 0));
+}
+
+TEST(SceneImporter, CornellBoxCameraLooksIntoTheBox) {
+    const SceneData scene = importScene(cornellBoxPath());
+    ASSERT_EQ(scene.cameras.size(), 1u);
+    const Camera& camera = scene.cameras[0];
+    expectNear(camera.position, vec3(0.0f, 1.0f, 3.9f));
+    expectNear(glm::normalize(camera.target - camera.position), vec3(0, 0, -1));
+    expectNear(camera.up, vec3(0, 1, 0));
+    EXPECT_NEAR(camera.verticalFovRadians, 0.69f, 1e-6f);
+    EXPECT_NEAR(camera.nearZ, 0.01f, 1e-7f);
+    EXPECT_NEAR(camera.farZ, 100.0f, 1e-4f);
+}
+
+TEST(SceneImporter, CornellBoxTallBlockIsPlacedByTranslationRotationScale) {
+    const SceneData scene = importScene(cornellBoxPath());
+    const MeshInstance& tall = scene.instances[3];
+    const vec3 top = vec3(tall.transform * vec4(0.0f, 0.5f, 0.0f, 1.0f)); // unit block's top centre
+    expectNear(top, vec3(-0.35f, 1.2f, -0.3f));
+}
+
+// ---- Hostile files: errors ---------------------------------------------------------------------
+
+TEST(SceneImporter, MissingFileIsReportedWithItsName) {
+    const std::string message = importError((testDirectory() / "absent.gltf").string());
+    expectContainsAll(message, {"absent.gltf", "cannot open"});
+}
+
+TEST(SceneImporter, AccessorOverrunningItsBufferViewIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["accessors"][0]["count"] = 100; // 3 vertices stored
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "overrun.gltf"));
+    expectContainsAll(message, {"overrun.gltf", "accessors[0]", "meshes[0].primitives[0].attributes.POSITION",
+                                "bufferViews[0] (byteLength 36)", "expected the accessor to fit"});
+}
+
+TEST(SceneImporter, AccessorByteOffsetNear64BitsDoesNotWrapAround) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["accessors"][0]["byteOffset"] = uint64_t(18446744073709551600ull);
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "wrap.gltf"));
+    expectContainsAll(message, {"wrap.gltf", "accessors[0]", "expected the accessor to fit"});
+}
+
+TEST(SceneImporter, BufferViewOverrunningItsBufferIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["bufferViews"][0]["byteLength"] = 4000;
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "view.gltf"));
+    expectContainsAll(message, {"view.gltf", "bufferViews[0]", "overruns buffers[0]", "expected the bufferView to fit"});
+}
+
+TEST(SceneImporter, ByteStrideSmallerThanTheElementIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["bufferViews"][0]["byteStride"] = 8;
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "stride.gltf"));
+    expectContainsAll(message, {"stride.gltf", "bufferViews[0]", "byteStride 8", "expected byteStride >= the element size"});
+}
+
+TEST(SceneImporter, IndexOutOfRangeIsRejected) {
+    GltfWriter gltf;
+    const int positions = gltf.addVec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+    gltf.addMesh(positions, gltf.addIndices<uint16_t>({0, 1, 7}, kUnsignedShort));
+    gltf.setRoots({gltf.addNode({{"mesh", 0}})});
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "index.gltf"));
+    expectContainsAll(message, {"index.gltf", "meshes[0].primitives[0].indices", "element 2 of accessors[1] is 7",
+                                "expected an index < 3"});
+}
+
+TEST(SceneImporter, NaNPositionIsRejected) {
+    GltfWriter gltf;
+    const float nan = std::nanf("");
+    gltf.addMesh(gltf.addVec3({{0, 0, 0}, {nan, 0, 0}, {0, 1, 0}}));
+    gltf.setRoots({gltf.addNode({{"mesh", 0}})});
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "nan.gltf"));
+    expectContainsAll(message, {"nan.gltf", "meshes[0].primitives[0].attributes.POSITION", "element 1 of accessors[0]",
+                                "expected finite positions"});
+}
+
+TEST(SceneImporter, NodeMatrixOfWrongLengthIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["nodes"][0]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0};
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "matrix.gltf"));
+    expectContainsAll(message, {"matrix.gltf", "nodes[0].matrix", "expected 16 finite numbers"});
+}
+
+TEST(SceneImporter, ZeroQuaternionRotationIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["nodes"][0]["rotation"] = {0, 0, 0, 0};
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "rotation.gltf"));
+    expectContainsAll(message, {"rotation.gltf", "nodes[0].rotation", "expected a unit quaternion"});
+}
+
+TEST(SceneImporter, OverflowingNumberSurfacesTinygltfMessageWithFileName) {
+    // JSON has no NaN or Inf literal; an overflowing number is how one would arrive, and the
+    // JSON parser refuses it.
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    const std::string path = gltf.writeGltf(testDirectory(), "inf.gltf");
+    std::string text;
+    {
+        std::ifstream in(path);
+        text.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    text.replace(text.find("{\"mesh\":0}"), 10, "{\"mesh\":0,\"translation\":[1e999,0,0]}");
+    std::ofstream(path) << text;
+    const std::string message = importError(path);
+    expectContainsAll(message, {"inf.gltf", "tinygltf", "1e999"});
+}
+
+TEST(SceneImporter, PositionOfWrongComponentTypeIsRejected) {
+    GltfWriter gltf;
+    const std::vector<uint16_t> quantized = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    gltf.addMesh(gltf.addAccessor(gltf.addBufferView(quantized.data(), 18), kUnsignedShort, 3, "VEC3"));
+    gltf.setRoots({gltf.addNode({{"mesh", 0}})});
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "quantized.gltf"));
+    expectContainsAll(message, {"quantized.gltf", "accessors[0]", "componentType UNSIGNED_SHORT (5123)",
+                                "expected FLOAT (5126)", "meshes[0].primitives[0].attributes.POSITION"});
+}
+
+TEST(SceneImporter, IndicesOfWrongTypeAreRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["accessors"][1]["type"] = "VEC3";
+    gltf.doc["accessors"][1]["count"] = 1;
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "vecindex.gltf"));
+    expectContainsAll(message, {"vecindex.gltf", "accessors[1]", "type VEC3; expected SCALAR",
+                                "meshes[0].primitives[0].indices"});
+}
+
+TEST(SceneImporter, MissingExternalBufferFileIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    const std::filesystem::path dir = testDirectory();
+    const std::string path = gltf.writeGltfWithBin(dir, "external.gltf", "geometry.bin", gltf.bin.size());
+    std::filesystem::remove(dir / "geometry.bin");
+    const std::string message = importError(path);
+    expectContainsAll(message, {"external.gltf", "buffers[0].uri", "'geometry.bin' not found", "expected a file of byteLength"});
+}
+
+TEST(SceneImporter, TruncatedExternalBufferFileIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    const std::string path = gltf.writeGltfWithBin(testDirectory(), "short.gltf", "short.bin", 10);
+    const std::string message = importError(path);
+    expectContainsAll(message, {"short.gltf", "buffers[0].uri", "'short.bin' holds 10 bytes",
+                                "expected byteLength 42", "truncated"});
+}
+
+TEST(SceneImporter, TruncatedDataUriIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    const size_t storedBytes = gltf.bin.size();
+    gltf.bin.resize(24); // the URI carries fewer bytes than byteLength says
+    const std::string path = gltf.writeGltf(testDirectory(), "datauri.gltf");
+    std::string text;
+    {
+        std::ifstream in(path);
+        text.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    const std::string length = "\"byteLength\":24,\"uri\":\"data:";
+    text.replace(text.find(length), length.size(), concat("\"byteLength\":", storedBytes, ",\"uri\":\"data:"));
+    std::ofstream(path) << text;
+    const std::string message = importError(path);
+    expectContainsAll(message, {"datauri.gltf", "buffers[0].uri", "decodes to 24 bytes", "expected byteLength 42"});
+}
+
+TEST(SceneImporter, TruncatedGlbBinChunkIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    const std::string message = importError(gltf.writeGlb(testDirectory(), "short.glb", 20));
+    expectContainsAll(message, {"short.glb", "buffers[0].byteLength", "expected byteLength <= the BIN chunk size"});
+}
+
+TEST(SceneImporter, MalformedJsonSurfacesTinygltfMessageWithFileName) {
+    const std::filesystem::path path = testDirectory() / "broken.gltf";
+    std::ofstream(path) << "{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [";
+    const std::string message = importError(path.string());
+    expectContainsAll(message, {"broken.gltf", "tinygltf"});
+}
+
+TEST(SceneImporter, NodeWithTwoParentsIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    const int child = gltf.addNode({{"mesh", 0}});
+    gltf.doc["nodes"][0]["children"] = {child};
+    const int second = gltf.addNode({{"children", {child}}});
+    gltf.setRoots({0, second});
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "parents.gltf"));
+    expectContainsAll(message, {"parents.gltf", "nodes[2].children[0]", "already a child of nodes[0]",
+                                "expected at most one parent"});
+}
+
+TEST(SceneImporter, NodeCycleIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["nodes"][0]["children"] = {0};
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "cycle.gltf"));
+    expectContainsAll(message, {"cycle.gltf", "nodes[0].children[0]", "expected a tree"});
+}
+
+TEST(SceneImporter, MeshIndexOutOfRangeIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["nodes"][0]["mesh"] = 5;
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "mesh.gltf"));
+    expectContainsAll(message, {"mesh.gltf", "nodes[0].mesh", "expected a mesh index < 1"});
+}
+
+TEST(SceneImporter, UnsupportedRequiredExtensionIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+    gltf.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "draco.gltf"));
+    expectContainsAll(message, {"draco.gltf", "extensionsRequired[0]", "KHR_draco_mesh_compression"});
+}
+
+TEST(SceneImporter, OutOfRangeMaterialFactorIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene()["material"] = 0;
+    gltf.doc["materials"] = json::array({{{"pbrMetallicRoughness", {{"metallicFactor", 1.5}}}}});
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "metal.gltf"));
+    expectContainsAll(message, {"metal.gltf", "materials[0].pbrMetallicRoughness.metallicFactor", "expected a number in [0, 1]"});
+}
+
+// ---- Repairs -----------------------------------------------------------------------------------
+
+TEST(SceneImporter, DegenerateTriangleIsDroppedAndCounted) {
+    GltfWriter gltf;
+    const int positions = gltf.addVec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}});
+    gltf.addMesh(positions, gltf.addIndices<uint16_t>({0, 1, 2, 0, 1, 3, 2, 2, 1}, kUnsignedShort)); // collinear, repeated
+    gltf.setRoots({gltf.addNode({{"mesh", 0}})});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "degenerate.gltf"));
+    EXPECT_EQ(scene.droppedDegenerateTriangles, 2u);
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    EXPECT_EQ(scene.meshes[0].indices, (std::vector<uint32_t>{0, 1, 2}));
+}
+
+TEST(SceneImporter, SmallButNonDegenerateTriangleIsKeptAtAnyScale) {
+    GltfWriter gltf;
+    gltf.addMesh(gltf.addVec3({{0, 0, 0}, {1e-4f, 0, 0}, {0, 1e-4f, 0}}));
+    gltf.setRoots({gltf.addNode({{"mesh", 0}})});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "tiny.gltf"));
+    EXPECT_EQ(scene.droppedDegenerateTriangles, 0u);
+    EXPECT_EQ(scene.meshes.size(), 1u);
+}
+
+TEST(SceneImporter, MissingNormalsAreRecomputedFromFaces) {
+    GltfWriter gltf;
+    const int positions = gltf.addVec3({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}});
+    gltf.addMesh(positions, gltf.addIndices<uint16_t>({0, 1, 2, 0, 2, 3}, kUnsignedShort));
+    gltf.setRoots({gltf.addNode({{"mesh", 0}})});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "nonormals.gltf"));
+    EXPECT_EQ(scene.recomputedNormals, 4u);
+    ASSERT_EQ(scene.meshes[0].normals.size(), 4u);
+    for (const vec3& normal : scene.meshes[0].normals) expectNear(normal, vec3(0, 0, 1));
+}
+
+TEST(SceneImporter, RecomputedNormalIsAreaWeighted) {
+    GltfWriter gltf;
+    // Vertex 0 is shared by a large triangle facing +Z (twice its area: 4) and a small one
+    // facing -X (twice its area: 0.01).
+    const int positions = gltf.addVec3({{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {0, 0.1f, 0}, {0, 0, -0.1f}});
+    gltf.addMesh(positions, gltf.addIndices<uint16_t>({0, 1, 2, 0, 3, 4}, kUnsignedShort));
+    gltf.setRoots({gltf.addNode({{"mesh", 0}})});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "weighted.gltf"));
+    expectNear(scene.meshes[0].normals[0], glm::normalize(vec3(-0.01f, 0.0f, 4.0f)));
+}
+
+TEST(SceneImporter, ZeroLengthNormalIsRecomputedAloneAndOthersNormalized) {
+    GltfWriter gltf;
+    const int positions = gltf.addVec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+    const int normals = gltf.addVec3({{0, 0, 0}, {0, 0, 2}, {0, 0, 1}});
+    gltf.addMesh(positions, -1, normals);
+    gltf.setRoots({gltf.addNode({{"mesh", 0}})});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "zeronormal.gltf"));
+    EXPECT_EQ(scene.recomputedNormals, 1u);
+    for (const vec3& normal : scene.meshes[0].normals) expectNear(normal, vec3(0, 0, 1));
+}
+
+TEST(SceneImporter, NormalCountDifferentFromPositionCountIsRejected) {
+    GltfWriter gltf;
+    const int positions = gltf.addVec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}});
+    const int normals = gltf.addVec3({{0, 0, 1}, {0, 0, 1}});
+    gltf.addMesh(positions, -1, normals);
+    gltf.setRoots({gltf.addNode({{"mesh", 0}})});
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "normalcount.gltf"));
+    expectContainsAll(message, {"normalcount.gltf", "meshes[0].primitives[0].attributes.NORMAL", "count 2; expected 3"});
+}
+
+// ---- Warnings for what is not modelled -------------------------------------------------------
+
+TEST(SceneImporter, NonTrianglePrimitivesAreSkippedWithOneWarning) {
+    GltfWriter gltf;
+    json& triangles = gltf.addTriangleScene();
+    json lines = triangles;
+    lines["mode"] = 1;
+    gltf.doc["meshes"][0]["primitives"].push_back(lines);
+    gltf.doc["meshes"][0]["primitives"].push_back(lines);
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "lines.gltf"));
+    EXPECT_EQ(scene.meshes.size(), 1u);
+    EXPECT_EQ(countWarningsContaining(scene, "primitive mode LINES"), 1u);
+    expectContainsAll(scene.warnings.at(0), {"lines.gltf", "2 occurrences", "meshes[0].primitives[1].mode"});
+}
+
+TEST(SceneImporter, UnknownUsedExtensionGivesOneWarningNamingIt) {
+    GltfWriter gltf;
+    gltf.addTriangleScene()["material"] = 0;
+    gltf.doc["extensionsUsed"] = {"KHR_materials_clearcoat"};
+    gltf.doc["materials"] = json::array({{{"extensions", {{"KHR_materials_clearcoat", {{"clearcoatFactor", 1.0}}}}}}});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "clearcoat.gltf"));
+    EXPECT_EQ(countWarningsContaining(scene, "KHR_materials_clearcoat"), 1u);
+    EXPECT_EQ(scene.warnings.size(), 1u);
+}
+
+TEST(SceneImporter, TexturesGiveOneWarningAndFactorsAreKept) {
+    GltfWriter gltf;
+    gltf.addTriangleScene()["material"] = 0;
+    gltf.doc["extensionsUsed"] = {"KHR_texture_transform"};
+    gltf.doc["images"] = json::array({{{"uri", "albedo.png"}}});
+    gltf.doc["textures"] = json::array({{{"source", 0}}});
+    gltf.doc["materials"] = json::array(
+        {{{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.25, 1.0, 1.0}}, {"baseColorTexture", {{"index", 0}}}}},
+          {"emissiveTexture", {{"index", 0}}}}});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "textured.gltf"));
+    EXPECT_EQ(countWarningsContaining(scene, "textures are not modelled"), 1u);
+    EXPECT_EQ(countWarningsContaining(scene, "KHR_texture_transform"), 1u);
+    expectNear(vec3(scene.materials[0].baseColor), vec3(0.5f, 0.25f, 1.0f));
+}
+
+TEST(SceneImporter, SkinsAndMorphTargetsAreWarnedAboutOnce) {
+    GltfWriter gltf;
+    json& primitive = gltf.addTriangleScene();
+    primitive["targets"] = json::array({{{"POSITION", 0}}});
+    gltf.doc["nodes"][0]["skin"] = 0;
+    gltf.doc["skins"] = json::array({{{"joints", {0}}, {"inverseBindMatrices", 0}}});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "skinned.gltf"));
+    EXPECT_EQ(countWarningsContaining(scene, "skins are not modelled"), 1u);
+    EXPECT_EQ(countWarningsContaining(scene, "morph targets are not modelled"), 1u);
+    EXPECT_EQ(scene.meshes.size(), 1u);
+}
+
+// ---- Transforms, formats, defaults --------------------------------------------------------------
+
+TEST(SceneImporter, TrsAndMatrixNodesGiveTheSameWorldTransform) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    const glm::dquat rotation = glm::angleAxis(0.7, glm::normalize(glm::dvec3(1, 2, 3)));
+    const glm::dmat4 expected = glm::translate(glm::dmat4(1.0), glm::dvec3(1, -2, 3)) * glm::mat4_cast(rotation) *
+                                glm::scale(glm::dmat4(1.0), glm::dvec3(2, 0.5, 1.5));
+    gltf.doc["nodes"][0]["translation"] = {1, -2, 3};
+    gltf.doc["nodes"][0]["rotation"] = {rotation.x, rotation.y, rotation.z, rotation.w};
+    gltf.doc["nodes"][0]["scale"] = {2, 0.5, 1.5};
+    json matrixNode = {{"mesh", 0}, {"matrix", json::array()}};
+    for (int column = 0; column < 4; ++column)
+        for (int row = 0; row < 4; ++row) matrixNode["matrix"].push_back(expected[column][row]);
+    gltf.setRoots({0, gltf.addNode(matrixNode)});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "trs.gltf"));
+    ASSERT_EQ(scene.instances.size(), 2u);
+    EXPECT_EQ(scene.meshes.size(), 1u) << "both nodes instance one mesh";
+    for (int column = 0; column < 4; ++column)
+        for (int row = 0; row < 4; ++row) {
+            EXPECT_NEAR(scene.instances[0].transform[column][row], float(expected[column][row]), 1e-5f);
+            EXPECT_NEAR(scene.instances[1].transform[column][row], float(expected[column][row]), 1e-5f);
+        }
+}
+
+TEST(SceneImporter, ChildTransformIsComposedWithItsParent) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["nodes"][0].erase("mesh");
+    gltf.doc["nodes"][0]["translation"] = {10, 0, 0};
+    gltf.doc["nodes"][0]["scale"] = {2, 2, 2};
+    gltf.doc["nodes"][0]["children"] = {gltf.addNode({{"mesh", 0}, {"translation", {0, 1, 0}}})};
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "child.gltf"));
+    ASSERT_EQ(scene.instances.size(), 1u);
+    EXPECT_EQ(scene.instances[0].nodeIndex, 1u);
+    expectNear(vec3(scene.instances[0].transform * vec4(0, 0, 0, 1)), vec3(10, 2, 0));
+}
+
+TEST(SceneImporter, GlbWithEmbeddedBinChunkLoads) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    const SceneData scene = importScene(gltf.writeGlb(testDirectory(), "triangle.glb", gltf.bin.size()));
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    EXPECT_EQ(scene.meshes[0].indices, (std::vector<uint32_t>{0, 1, 2}));
+    expectNear(scene.meshes[0].positions[1], vec3(1, 0, 0));
+}
+
+TEST(SceneImporter, ExternalBufferFileLoads) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    const SceneData scene =
+        importScene(gltf.writeGltfWithBin(testDirectory(), "external.gltf", "geometry.bin", gltf.bin.size()));
+    EXPECT_EQ(scene.meshes.size(), 1u);
+}
+
+TEST(SceneImporter, ByteAndIntIndicesAreRead) {
+    GltfWriter gltf;
+    const int positions = gltf.addVec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}});
+    gltf.addMesh(positions, gltf.addIndices<uint8_t>({0, 1, 2}, kUnsignedByte));
+    gltf.addMesh(positions, gltf.addIndices<uint32_t>({1, 3, 2}, kUnsignedInt));
+    gltf.setRoots({gltf.addNode({{"mesh", 0}}), gltf.addNode({{"mesh", 1}})});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "indices.gltf"));
+    ASSERT_EQ(scene.meshes.size(), 2u);
+    EXPECT_EQ(scene.meshes[0].indices, (std::vector<uint32_t>{0, 1, 2}));
+    EXPECT_EQ(scene.meshes[1].indices, (std::vector<uint32_t>{1, 3, 2}));
+}
+
+TEST(SceneImporter, InterleavedAttributesHonourByteStride) {
+    GltfWriter gltf;
+    // position, normal, position, normal, ... in one bufferView with a 24-byte stride.
+    const std::vector<vec3> interleaved = {{0, 0, 0}, {0, 0, 1}, {1, 0, 0}, {0, 0, 1}, {0, 1, 0}, {0, 0, 1}};
+    const int view = gltf.addBufferView(interleaved.data(), interleaved.size() * sizeof(vec3), 24);
+    const int positions = gltf.addAccessor(view, kFloat, 3, "VEC3");
+    const int normals = gltf.addAccessor(view, kFloat, 3, "VEC3", 12);
+    gltf.addMesh(positions, -1, normals);
+    gltf.setRoots({gltf.addNode({{"mesh", 0}})});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "interleaved.gltf"));
+    expectNear(scene.meshes[0].positions[2], vec3(0, 1, 0));
+    expectNear(scene.meshes[0].normals[2], vec3(0, 0, 1));
+    EXPECT_EQ(scene.recomputedNormals, 0u);
+    EXPECT_EQ(scene.meshes[0].indices, (std::vector<uint32_t>{0, 1, 2})) << "non-indexed: one vertex per corner";
+}
+
+TEST(SceneImporter, TriangleStripBecomesATriangleList) {
+    GltfWriter gltf;
+    gltf.addMesh(gltf.addVec3({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}))["mode"] = 5;
+    gltf.setRoots({gltf.addNode({{"mesh", 0}})});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "strip.gltf"));
+    // §3.7.2.1: odd triangles swap their last two vertices to keep the winding.
+    EXPECT_EQ(scene.meshes[0].indices, (std::vector<uint32_t>{0, 1, 2, 1, 3, 2}));
+}
+
+TEST(SceneImporter, SparseAccessorReplacesItsElements) {
+    GltfWriter gltf;
+    json& primitive = gltf.addTriangleScene();
+    const std::vector<uint8_t> sparseIndex = {2};
+    const std::vector<vec3> sparseValue = {{0, 5, 0}};
+    const int indexView = gltf.addBufferView(sparseIndex.data(), 1);
+    const int valueView = gltf.addBufferView(sparseValue.data(), sizeof(vec3));
+    gltf.doc["accessors"][int(primitive["attributes"]["POSITION"])]["sparse"] = {
+        {"count", 1},
+        {"indices", {{"bufferView", indexView}, {"componentType", kUnsignedByte}}},
+        {"values", {{"bufferView", valueView}}}};
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "sparse.gltf"));
+    expectNear(scene.meshes[0].positions[2], vec3(0, 5, 0));
+    expectNear(scene.meshes[0].positions[1], vec3(1, 0, 0));
+}
+
+TEST(SceneImporter, DefaultMaterialIsAddedWhenThereIsNone) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "nomaterial.gltf"));
+    ASSERT_EQ(scene.materials.size(), 1u);
+    EXPECT_EQ(scene.meshes[0].materialIndex, 0u);
+    EXPECT_EQ(scene.materials[0].metallic, 1.0f) << "glTF's default material (§3.9.6)";
+}
+
+TEST(SceneImporter, DefaultCameraFramesTheSceneBounds) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["nodes"][0]["scale"] = {100, 100, 100}; // bounds: [0, 100]² at z = 0
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "nocamera.gltf"));
+    ASSERT_EQ(scene.cameras.size(), 1u);
+    const Camera& camera = scene.cameras[0];
+    expectNear(camera.target, vec3(50, 50, 0), 1e-3f);
+    const float radius = 50.0f * std::sqrt(2.0f);
+    EXPECT_NEAR(glm::length(camera.position - camera.target), radius / std::sin(0.5f * camera.verticalFovRadians), 1e-2f);
+    EXPECT_GT(camera.farZ, glm::length(camera.position - camera.target) + radius);
+    EXPECT_GT(camera.nearZ, 0.0f);
+}
+
+TEST(SceneImporter, EmissiveStrengthScalesEmissiveFactor) {
+    GltfWriter gltf;
+    gltf.addTriangleScene()["material"] = 0;
+    gltf.doc["materials"] = json::array(
+        {{{"emissiveFactor", {1.0, 0.5, 0.25}}, {"extensions", {{"KHR_materials_emissive_strength", {{"emissiveStrength", 8.0}}}}}}});
+    gltf.doc["extensionsUsed"] = {"KHR_materials_emissive_strength"};
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "strength.gltf"));
+    expectNear(scene.materials[0].emissive, vec3(8.0f, 4.0f, 2.0f));
+    EXPECT_TRUE(scene.warnings.empty());
+}
+
+TEST(SceneImporter, SpotAndDirectionalLightsPointAlongTheNodesMinusZ) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["extensionsUsed"] = {"KHR_lights_punctual"};
+    gltf.doc["extensions"]["KHR_lights_punctual"]["lights"] = json::array(
+        {{{"type", "spot"}, {"intensity", 30.0}, {"range", 5.0}, {"spot", {{"innerConeAngle", 0.2}, {"outerConeAngle", 0.5}}}},
+         {{"type", "directional"}, {"intensity", 3.0}, {"color", {1.0, 0.5, 0.0}}}});
+    // Rotating -Z by 90° about +X gives -Y (a light pointing down).
+    const double s = std::sqrt(0.5);
+    const int spot = gltf.addNode({{"translation", {1, 2, 3}}, {"rotation", {-s, 0, 0, s}},
+                                   {"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    const int sun = gltf.addNode({{"rotation", {-s, 0, 0, s}}, {"extensions", {{"KHR_lights_punctual", {{"light", 1}}}}}});
+    gltf.setRoots({0, spot, sun});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "lights.gltf"));
+    ASSERT_EQ(scene.lights.size(), 2u);
+    EXPECT_EQ(scene.lights[0].type, LightType::Spot);
+    expectNear(scene.lights[0].position, vec3(1, 2, 3));
+    expectNear(scene.lights[0].direction, vec3(0, -1, 0));
+    EXPECT_NEAR(scene.lights[0].innerConeAngle, 0.2f, 1e-6f);
+    EXPECT_NEAR(scene.lights[0].outerConeAngle, 0.5f, 1e-6f);
+    EXPECT_EQ(scene.lights[0].range, 5.0f);
+    EXPECT_EQ(scene.lights[1].type, LightType::Directional);
+    expectNear(scene.lights[1].direction, vec3(0, -1, 0));
+    expectNear(scene.lights[1].color, vec3(1, 0.5f, 0));
+    EXPECT_EQ(scene.lights[1].nodeIndex, uint32_t(sun));
+}
+
+TEST(SceneImporter, LightIndexOutOfRangeIsRejected) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["nodes"][0]["extensions"] = {{"KHR_lights_punctual", {{"light", 3}}}};
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "light.gltf"));
+    expectContainsAll(message, {"light.gltf", "nodes[0].extensions.KHR_lights_punctual.light", "expected a light index < 0"});
+}
+
+TEST(SceneImporter, OnlyTheDefaultSceneIsImported) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    const int other = gltf.addNode({{"mesh", 0}, {"translation", {5, 0, 0}}});
+    gltf.doc["scenes"].push_back({{"nodes", {other}}});
+    gltf.doc["scene"] = 1;
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "scenes.gltf"));
+    ASSERT_EQ(scene.instances.size(), 1u);
+    EXPECT_EQ(scene.instances[0].nodeIndex, uint32_t(other));
+}
+
+TEST(SceneImporter, WithoutScenesEveryRootNodeIsImported) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc.erase("scene");
+    gltf.doc.erase("scenes");
+    gltf.doc["nodes"][0]["children"] = {gltf.addNode({{"mesh", 0}})};
+    gltf.addNode({{"mesh", 0}});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "noscenes.gltf"));
+    EXPECT_EQ(scene.instances.size(), 3u);
+}
