@@ -1,0 +1,150 @@
+#include "RenderPasses/AccumulatePass/AccumulatePass.h"
+#include "RenderGraph/PluginRegistry.h"
+#include <limits>
+
+namespace viscache {
+namespace {
+
+const char* const kShaderFile = "RenderPasses/AccumulatePass/Accumulate.comp";
+
+// Property keys.
+const char* const kEnabled = "enabled";
+const char* const kMaxFrameCount = "maxFrameCount";
+
+struct Channel {
+    const char* name;
+    const char* shaderVariable;
+    const char* description;
+    bool optional;
+    ResourceFormat format;
+};
+
+// The input may have any float format (the shader is compiled for it); the listed format is
+// what the graph allocates when it has to create the input itself.
+const Channel kInput{"input", "gInput", "Color to accumulate (any float format)", false, ResourceFormat::RGBA32Float};
+const Channel kOutput{"output", "gOutput", "Mean of the input over the accumulated frames", false,
+                      ResourceFormat::RGBA32Float};
+const Channel kInputChannels[] = {kInput};
+const Channel kOutputChannels[] = {kOutput};
+
+// Must match MODE_* in Accumulate.comp.
+enum class Mode : uint32_t { PassThrough = 0, Accumulate = 1, Hold = 2 };
+
+/// The storage-image format qualifier the shader must declare for a texture of `format`
+/// (Vulkan requires the declared format to match the bound view's format).
+const char* glslImageFormat(ResourceFormat format, const char* passName, const char* channel) {
+    switch (format) {
+    case ResourceFormat::RGBA32Float: return "rgba32f";
+    case ResourceFormat::RGBA16Float: return "rgba16f";
+    case ResourceFormat::RG32Float: return "rg32f";
+    case ResourceFormat::R32Float: return "r32f";
+    case ResourceFormat::RGBA8Unorm: return "rgba8";
+    case ResourceFormat::R32Uint: break;
+    }
+    throwError(passName, ": channel '", channel, "' must have a float format, got ", toString(format));
+}
+
+uint32_t parseFrameCount(const Properties& props) {
+    const int64_t value = props.get<int64_t>(kMaxFrameCount, 0);
+    if (value < 0 || value > int64_t(std::numeric_limits<uint32_t>::max()))
+        throwError(AccumulatePass::kType, ": property '", kMaxFrameCount, "' must be in [0, ",
+                   std::numeric_limits<uint32_t>::max(), "] (0 = unlimited), got ", value);
+    return uint32_t(value);
+}
+
+} // namespace
+
+std::shared_ptr<AccumulatePass> AccumulatePass::create(std::shared_ptr<Device> device, const Properties& props) {
+    auto pass = std::shared_ptr<AccumulatePass>(new AccumulatePass(std::move(device), props));
+    pass->setType(kType);
+    return pass;
+}
+
+AccumulatePass::AccumulatePass(std::shared_ptr<Device> device, const Properties& props) : RenderPass(std::move(device)) {
+    mEnabled = props.get<bool>(kEnabled, true);
+    mMaxFrameCount = parseFrameCount(props);
+    props.warnUnknownKeys(kType);
+}
+
+Properties AccumulatePass::getProperties() const {
+    Properties props;
+    props.set(kEnabled, mEnabled);
+    props.set(kMaxFrameCount, mMaxFrameCount);
+    return props;
+}
+
+RenderPassReflection AccumulatePass::reflect(const CompileData& compileData) {
+    RenderPassReflection reflector;
+    for (const Channel& c : kInputChannels) {
+        // The shader is compiled for whatever float format is connected, so the input declares
+        // that format (the graph requires the two ends of an edge to agree).
+        ResourceFormat format = c.format;
+        auto connected = compileData.connectedInputs.find(c.name);
+        if (connected != compileData.connectedInputs.end()) {
+            glslImageFormat(connected->second, kType, c.name); // throws on a non-float format
+            format = connected->second;
+        }
+        reflector.addInput(c.name, c.description).setFormat(format).setOptional(c.optional);
+    }
+    for (const Channel& c : kOutputChannels)
+        reflector.addOutput(c.name, c.description).setFormat(c.format).setOptional(c.optional);
+    return reflector;
+}
+
+void AccumulatePass::setScene(RenderContext& ctx, const std::shared_ptr<Scene>& scene) { reset(); }
+
+PassStatistics AccumulatePass::getStatistics() const { return {{"accumulatedFrames", double(mFrameCount)}}; }
+
+void AccumulatePass::prepareProgram(ResourceFormat inputFormat) {
+    if (mPass && mProgramInputFormat == inputFormat) return;
+    mPass = ComputePass::create(mDevice, kShaderFile,
+                                {{"INPUT_FORMAT", glslImageFormat(inputFormat, kType, kInput.name)}});
+    mProgramInputFormat = inputFormat;
+}
+
+void AccumulatePass::execute(RenderContext& ctx, const RenderData& renderData) {
+    const std::shared_ptr<Texture> input = renderData[kInput.name];
+    const std::shared_ptr<Texture> output = renderData[kOutput.name];
+    if (!input || !output)
+        throwError(getName().empty() ? kType : getName(), ": channel '", input ? kOutput.name : kInput.name,
+                   "' is not bound");
+    if (input->width() != output->width() || input->height() != output->height())
+        throwError(getName().empty() ? kType : getName(), ": input is ", input->width(), "x", input->height(),
+                   " but output is ", output->width(), "x", output->height());
+    if (output->format() != kOutput.format)
+        throwError(getName().empty() ? kType : getName(), ": output must be ", toString(kOutput.format), ", got ",
+                   toString(output->format()));
+
+    const uvec2 frameDim(output->width(), output->height());
+    if (!mMean || mMean->width() != frameDim.x || mMean->height() != frameDim.y) {
+        mMean = Texture::create(mDevice, frameDim.x, frameDim.y, ResourceFormat::RGBA32Float);
+        reset();
+    }
+    prepareProgram(input->format());
+
+    Mode mode = Mode::PassThrough;
+    if (mEnabled) {
+        if (mMaxFrameCount != 0 && mFrameCount >= mMaxFrameCount) {
+            mode = Mode::Hold;
+        } else {
+            mode = Mode::Accumulate;
+            ++mFrameCount;
+        }
+    }
+
+    ComputeVars& vars = mPass->vars();
+    vars.setTexture(kInput.shaderVariable, input);
+    vars.setTexture(kOutput.shaderVariable, output);
+    vars.setTexture("gMean", mMean);
+    vars.set("gFrameDim", frameDim);
+    vars.set("gMode", uint32_t(mode));
+    vars.set("gSampleCount", mFrameCount);
+    mPass->execute(ctx, frameDim.x, frameDim.y);
+}
+
+} // namespace viscache
+
+VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry& registry) {
+    registry.registerPass(viscache::AccumulatePass::kType, viscache::AccumulatePass::kDesc,
+                          viscache::AccumulatePass::create);
+}
