@@ -1,0 +1,79 @@
+#include "Mogwai/FrameCapture.h"
+#include "Core/ImageIO.h"
+#include "Core/Log.h"
+#include "Core/Texture.h"
+#include "RenderGraph/RenderGraph.h"
+#include <filesystem>
+
+namespace viscache {
+
+void FrameCapture::setBaseFilename(const std::string& name) {
+    if (name.empty() || name.find('/') != std::string::npos)
+        throwError("frameCapture.baseFilename: expected a file-name prefix without '/', got '", name, "'");
+    mBaseFilename = name;
+}
+
+void FrameCapture::addFrames(const std::string& graphName, const std::vector<uint64_t>& frames) {
+    auto& scheduled = mScheduled[graphName];
+    scheduled.insert(frames.begin(), frames.end());
+}
+
+std::vector<uint64_t> FrameCapture::pendingFrames(const std::string& graphName) const {
+    auto it = mScheduled.find(graphName);
+    if (it == mScheduled.end()) return {};
+    return {it->second.begin(), it->second.end()};
+}
+
+bool FrameCapture::takeScheduled(const std::string& graphName, uint64_t frame) {
+    auto it = mScheduled.find(graphName);
+    if (it == mScheduled.end()) return false;
+    return it->second.erase(frame) != 0;
+}
+
+std::string FrameCapture::path(const std::string& outputName, uint64_t frame, const std::string& extension) const {
+    std::filesystem::path dir(mOutputDir.empty() ? "." : mOutputDir);
+    return (dir / concat(mBaseFilename, ".", outputName, ".", frame, ".", extension)).string();
+}
+
+std::vector<std::string> FrameCapture::capture(const RenderGraph& graph, uint64_t frame) const {
+    std::vector<std::string> outputs = graph.getOutputs();
+    if (outputs.empty()) throwError("frameCapture: graph '", graph.getName(), "' has no marked output to capture");
+
+    std::error_code ec;
+    std::filesystem::create_directories(mOutputDir.empty() ? "." : mOutputDir, ec);
+    if (ec) throwError("frameCapture: cannot create output directory '", mOutputDir, "': ", ec.message());
+
+    std::vector<std::string> written;
+    for (const std::string& name : outputs) {
+        std::shared_ptr<Texture> texture = graph.getOutput(name);
+        if (!texture)
+            throwError("frameCapture: output '", name, "' of graph '", graph.getName(),
+                       "' has no texture (render a frame before capturing)");
+        ImageRGBA image;
+        image.width = texture->width();
+        image.height = texture->height();
+        image.pixels = texture->readRGBA();
+        if (image.pixels.size() != size_t(image.width) * image.height * 4)
+            throwError("frameCapture: read-back of '", name, "' returned ", image.pixels.size(), " floats, expected ",
+                       size_t(image.width) * image.height * 4);
+
+        std::string exrPath = path(name, frame, "exr");
+        writeExr(exrPath, image);
+        written.push_back(exrPath);
+        logInfo("captured ", exrPath);
+
+        // A PNG only makes sense for values already mapped to [0,1]; for radiance it would clip.
+        std::string passName = name.substr(0, name.find('.'));
+        std::shared_ptr<RenderPass> pass = graph.getPass(passName);
+        bool displayReferred = texture->format() == ResourceFormat::RGBA8Unorm || (pass && pass->getType() == "ToneMapper");
+        if (displayReferred) {
+            std::string pngPath = path(name, frame, "png");
+            writePng(pngPath, image);
+            written.push_back(pngPath);
+            logInfo("captured ", pngPath);
+        }
+    }
+    return written;
+}
+
+} // namespace viscache

@@ -1,0 +1,264 @@
+// The headless runner: `mogwai [--headless] [-S scene] [-s script] [--frames N] [--output-dir DIR]`.
+// It creates the device, loads the scene, runs the script with `m` predefined, renders the
+// remaining frames, captures, and prints one stats line. Every failure ends in one message on
+// stderr (a full traceback for Python errors) and exit code 1; bad flags exit with 2.
+#include "Core/Device.h"
+#include "Core/Log.h"
+#include "Mogwai/FalcorBindings.h"
+#include "Mogwai/Mogwai.h"
+#include <pybind11/embed.h>
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string>
+
+namespace py = pybind11;
+
+PYBIND11_EMBEDDED_MODULE(falcor, module) { viscache::bindFalcor(module); }
+
+namespace viscache {
+namespace {
+
+struct Options {
+    std::string script;
+    std::string scene;
+    uint32_t width = 256; // small default: every pixel costs real CPU time on lavapipe
+    uint32_t height = 256;
+    std::optional<uint64_t> frames;
+    int verbosity = static_cast<int>(LogLevel::Warning);
+    std::string outputDir;
+    bool validation = false;
+};
+
+const char* const kUsage =
+    "usage: mogwai [options]\n"
+    "  --headless           accepted for Falcor compatibility (there is never a window)\n"
+    "  -s, --script FILE    Python render-graph script, run with `m` (the runner) predefined\n"
+    "  -S, --scene FILE     glTF scene loaded before the script runs\n"
+    "  --width N            frame width in pixels (default 256)\n"
+    "  --height N           frame height in pixels (default 256)\n"
+    "  --frames N           total frames to render, counting those the script rendered\n"
+    "                       (default: up to the last scheduled capture, at least 1)\n"
+    "  --output-dir DIR     capture directory; the marked outputs of the last frame are written there\n"
+    "  -v, --verbosity N    0 error, 1 warning (default), 2 info, 3 debug\n"
+    "  --validation         enable the Vulkan validation layer (also VISCACHE_VALIDATION=1)\n"
+    "  -h, --help           this text\n";
+
+struct UsageError {
+    std::string message;
+};
+
+uint64_t parseNumber(const std::string& flag, const std::string& text, uint64_t min, uint64_t max) {
+    size_t used = 0;
+    unsigned long long value = 0;
+    try {
+        if (!text.empty() && text[0] != '-') value = std::stoull(text, &used, 10);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    if (text.empty() || used != text.size() || value < min || value > max)
+        throw UsageError{concat(flag, ": expected an integer in ", min, "..", max, ", got '", text, "'")};
+    return value;
+}
+
+/// Returns false if --help was given.
+bool parseArguments(int argc, char** argv, Options& options) {
+    for (int i = 1; i < argc; ++i) {
+        std::string arg = argv[i];
+        // Accept both "--flag value" and "--flag=value".
+        std::string inlineValue;
+        bool hasInline = false;
+        if (arg.rfind("--", 0) == 0 && arg.find('=') != std::string::npos) {
+            inlineValue = arg.substr(arg.find('=') + 1);
+            arg = arg.substr(0, arg.find('='));
+            hasInline = true;
+        }
+        auto value = [&]() -> std::string {
+            if (hasInline) return inlineValue;
+            if (i + 1 >= argc) throw UsageError{concat(arg, ": missing value")};
+            return argv[++i];
+        };
+        auto noValue = [&]() {
+            if (hasInline) throw UsageError{concat(arg, ": takes no value")};
+        };
+        if (arg == "-h" || arg == "--help") return false;
+        else if (arg == "--headless") noValue();
+        else if (arg == "--validation") { noValue(); options.validation = true; }
+        else if (arg == "-s" || arg == "--script") options.script = value();
+        else if (arg == "-S" || arg == "--scene") options.scene = value();
+        else if (arg == "--width") options.width = uint32_t(parseNumber(arg, value(), 1, 16384));
+        else if (arg == "--height") options.height = uint32_t(parseNumber(arg, value(), 1, 16384));
+        else if (arg == "--frames") options.frames = parseNumber(arg, value(), 0, 1u << 30);
+        else if (arg == "-v" || arg == "--verbosity") options.verbosity = int(parseNumber(arg, value(), 0, 3));
+        else if (arg == "--output-dir") {
+            options.outputDir = value();
+            if (options.outputDir.empty()) throw UsageError{"--output-dir: empty directory name"};
+        } else throw UsageError{concat("unknown argument '", arg, "'")};
+    }
+    return true;
+}
+
+/// Outcome of running the script: go on, stop rendering (the script called exit()), or fail.
+struct ScriptResult {
+    bool exitRequested = false;
+    int exitCode = 0;
+};
+
+/// Python buffers sys.stdout apart from C's stdout: flushed here, a script's prints come before
+/// the runner's own lines instead of at interpreter shutdown.
+void flushPythonStreams() {
+    try {
+        py::module_ sys = py::module_::import("sys");
+        for (const char* stream : {"stdout", "stderr"}) {
+            py::object file = sys.attr(stream);
+            if (!file.is_none()) file.attr("flush")();
+        }
+    } catch (py::error_already_set&) {
+        // A script that replaced or closed sys.stdout leaves nothing to flush.
+    }
+}
+
+/// Runs the script in __main__ with `m` defined. Python errors print their traceback and
+/// become exit code 1; SystemExit ends the run with its code (Falcor scripts end with exit()).
+ScriptResult runScript(const std::string& path, const std::shared_ptr<Mogwai>& mogwai) {
+    ScriptResult result;
+    try {
+        py::module_ falcor = py::module_::import("falcor");
+        setCurrentDevice(mogwai->device());
+        py::dict globals = py::module_::import("__main__").attr("__dict__");
+        globals["m"] = py::cast(mogwai);
+        globals["__file__"] = path;
+        py::eval_file(path, globals);
+        flushPythonStreams();
+    } catch (py::error_already_set& e) {
+        result.exitRequested = true;
+        flushPythonStreams();
+        if (e.matches(PyExc_SystemExit)) {
+            py::object code = e.value().attr("code");
+            if (code.is_none()) result.exitCode = 0;
+            else if (py::isinstance<py::int_>(code)) result.exitCode = code.cast<int>();
+            else {
+                std::cerr << py::str(code).cast<std::string>() << std::endl;
+                result.exitCode = 1;
+            }
+        } else {
+            std::cerr << "error: script '" << path << "' failed:" << std::endl;
+            e.restore();  // hands the exception back to Python so PyErr_Print shows the full traceback
+            PyErr_Print();
+            flushPythonStreams();
+            result.exitCode = 1;
+        }
+    }
+    return result;
+}
+
+/// Frames still to render after the script: --frames counts the script's frames too; without
+/// it, render up to the last scheduled capture of the active graph, and at least one frame.
+uint64_t framesToRender(const Options& options, Mogwai& mogwai) {
+    uint64_t done = mogwai.framesRendered();
+    if (options.frames) return *options.frames > done ? *options.frames - done : 0;
+    uint64_t remaining = done == 0 ? 1 : 0;
+    if (auto graph = mogwai.activeGraph()) {
+        std::vector<uint64_t> pending = mogwai.frameCapture().pendingFrames(graph->getName());
+        uint64_t now = mogwai.clock().frame();
+        if (!pending.empty() && !mogwai.clock().isPaused() && pending.back() >= now)
+            remaining = std::max(remaining, pending.back() + 1 - now);
+    }
+    return remaining;
+}
+
+void printStats(const Options& options, Mogwai& mogwai) {
+    auto graph = mogwai.activeGraph();
+    uvec2 dims = mogwai.frameDims();
+    double raysPerPixel = mogwai.framesRendered() ? mogwai.lastFrame().shadowRays / (double(dims.x) * dims.y) : 0.0;
+    std::printf("stats: graph=%s scene=%s resolution=%ux%u frames=%llu ms/frame=%.3f shadow rays/pixel=%.4f\n",
+                graph ? graph->getName().c_str() : "none",
+                mogwai.scenePath().empty() ? "none" : mogwai.scenePath().c_str(), dims.x, dims.y,
+                (unsigned long long)mogwai.framesRendered(), mogwai.meanFrameMs(), raysPerPixel);
+    std::fflush(stdout);
+}
+
+/// With validation on, reports what the layer said; a clean run says nothing.
+void reportValidation(const Device& device) {
+    if (!device.validationEnabled() || device.validationMessageCount() == 0) return;
+    std::vector<std::string> messages = device.validationMessages();
+    logWarning("the Vulkan validation layer reported ", device.validationMessageCount(), " message(s)");
+    for (size_t i = 0; i < messages.size() && i < 5; ++i) logWarning("  ", messages[i]);
+}
+
+int run(const Options& options) {
+    // Checked before the device exists so a mistyped path fails in milliseconds.
+    if (!options.script.empty() && !std::ifstream(options.script))
+        throwError("script '", options.script, "': cannot open the file");
+    DeviceDesc desc;
+    desc.enableValidation = options.validation;
+    std::shared_ptr<Device> device = Device::create(desc);
+    std::shared_ptr<Mogwai> mogwai = Mogwai::create(device, uvec2(options.width, options.height));
+    if (!options.outputDir.empty()) mogwai->frameCapture().setOutputDir(options.outputDir);
+    if (!options.scene.empty()) mogwai->loadScene(options.scene);
+
+    // The interpreter lives until the end of the run: the script's objects (and `m`) must stay
+    // valid while the remaining frames render and are only released before the device is.
+    std::optional<py::scoped_interpreter> interpreter;
+    ScriptResult script;
+    if (!options.script.empty()) {
+        const char* scriptArgv[] = {options.script.c_str()};
+        interpreter.emplace(true, 1, scriptArgv);
+        script = runScript(options.script, mogwai);
+        if (script.exitRequested && script.exitCode != 0) return script.exitCode;
+    }
+
+    try {
+        if (!script.exitRequested) {
+            uint64_t frames = framesToRender(options, *mogwai);
+            if (frames > 0 && !mogwai->activeGraph())
+                throwError(options.script.empty() ? "no render graph: give a script (-s) that calls m.addGraph(g)"
+                                                  : concat("no render graph: script '", options.script,
+                                                           "' did not call m.addGraph(g)"));
+            for (uint64_t i = 0; i < frames; ++i) mogwai->renderFrame();
+        }
+        if (!options.outputDir.empty() && mogwai->framesRendered() > 0) {
+            mogwai->frameCapture().setOutputDir(options.outputDir);
+            mogwai->capture();
+        }
+        printStats(options, *mogwai);
+    } catch (py::error_already_set& e) {
+        // Python code reached from C++ (there is none in the frame loop today) still reports fully.
+        e.restore();
+        PyErr_Print();
+        return 1;
+    }
+    reportValidation(*device);
+    return script.exitCode;
+}
+
+} // namespace
+} // namespace viscache
+
+int main(int argc, char** argv) {
+    using namespace viscache;
+    Options options;
+    try {
+        if (!parseArguments(argc, argv, options)) {
+            std::fputs(kUsage, stdout);
+            return 0;
+        }
+    } catch (const UsageError& e) {
+        std::fprintf(stderr, "mogwai: %s\n%s", e.message.c_str(), kUsage);
+        return 2;
+    }
+    setLogVerbosity(static_cast<LogLevel>(options.verbosity));
+    try {
+        return run(options);
+    } catch (const Exception& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "error: %s\n", e.what());
+    } catch (...) {
+        std::fprintf(stderr, "error: unknown exception\n");
+    }
+    return 1;
+}
