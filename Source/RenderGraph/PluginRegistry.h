@@ -3,6 +3,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -28,18 +29,31 @@ public:
                                            const Properties& props);
     /// Ensures `type` is registered, loading "<type>.so" if necessary.
     void loadPluginFor(const std::string& type);
+    /// Loads "<libraryName>.so" from the search paths and runs its registerPlugin (a library
+    /// may register several types); returns the library's path. Loading a library twice is a
+    /// no-op.
+    std::string loadPluginLibrary(const std::string& libraryName);
     std::vector<PassInfo> registeredPasses() const;
 
     /// Directories searched for plugin libraries, in order: VISCACHE_PLUGIN_PATH entries
-    /// (colon separated), then plugins/ next to the framework library.
+    /// (colon separated), then those given to addSearchPath(), then plugins/ next to the
+    /// framework library.
     std::vector<std::string> searchPaths() const;
     void addSearchPath(const std::string& dir);
+    /// The plugins/ directory beside libVisCacheFramework.so (Falcor's layout).
+    static std::string frameworkPluginDirectory();
 
 private:
     PluginRegistry() = default;
+    /// Runs the registerPlugin entry point of a freshly opened library; throws naming it.
+    void registerFromLibrary(void* handle, const std::string& libraryName, const std::string& path);
+
+    // Recursive: a library's registerPlugin() calls registerPass() while the load holds the lock.
+    mutable std::recursive_mutex mMutex;
     std::map<std::string, PassInfo> mPasses;
     std::vector<std::string> mExtraSearchPaths;
     std::string mLoadingLibrary;
+    std::map<std::string, std::string> mLoadedLibraries; ///< library name -> path
     std::vector<void*> mHandles;
 };
 

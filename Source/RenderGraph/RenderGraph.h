@@ -50,17 +50,36 @@ public:
     /// After the frame's submission completed: lets passes read back statistics.
     void endFrame(RenderContext& ctx);
 
-    /// The texture behind a marked output "Pass.field" (valid after execute).
+    /// The texture behind a marked output "Pass.field" (valid after execute). Any output field
+    /// of a pass that was kept can be read this way, which helps when debugging a graph.
     std::shared_ptr<Texture> getOutput(const std::string& name) const;
     const std::vector<std::string>& getExecutionOrder() const { return mExecutionOrder; }
     Dictionary& getDictionary() { return mDictionary; }
     uint64_t getFrameIndex() const { return mFrameIndex; }
+    /// The statistics of every kept pass that reports any, by pass name.
     std::map<std::string, PassStatistics> getStatistics() const;
 
 private:
     RenderGraph(std::shared_ptr<Device> device, std::string name) : mDevice(std::move(device)), mName(std::move(name)) {}
     struct DataEdge { std::string srcPass, srcField, dstPass, dstField; };
     struct PassEntry { std::shared_ptr<RenderPass> pass; RenderPassReflection reflection; };
+
+    /// Prefixes every error with the graph's name, so a script with several graphs says which.
+    template <typename... Args> [[noreturn]] void fail(const Args&... args) const;
+    PassEntry& findPass(const std::string& passName, const char* what);
+    const PassEntry& findPass(const std::string& passName, const char* what) const;
+    /// Splits "Pass.field" (field empty for a bare "Pass"); throws naming `text` if malformed.
+    std::pair<std::string, std::string> splitName(const std::string& text, bool requireField) const;
+    /// Reflects `passName` as an edge or output is added (Falcor: with the frame size only).
+    const RenderPassReflection& reflectForEditing(const std::string& passName);
+    /// The passes a pass depends on (data and execution edges combined).
+    std::vector<std::string> predecessors(const std::string& passName) const;
+    /// A path of edges from `from` to `to` (both included), empty if there is none.
+    std::vector<std::string> findPath(const std::string& from, const std::string& to) const;
+    void throwIfCycle(const std::string& srcPass, const std::string& dstPass, const std::string& edgeText) const;
+    const DataEdge* findIncomingEdge(const std::string& dstPass, const std::string& dstField) const;
+    void invalidate();
+    bool needsCompile();
 
     std::shared_ptr<Device> mDevice;
     std::string mName;
@@ -70,10 +89,15 @@ private:
     std::set<std::pair<std::string, std::string>> mExecutionEdges;
     std::vector<std::string> mOutputs;
     std::shared_ptr<Scene> mScene;
+    /// Passes added after setScene(): they receive the scene at the next compile, which is the
+    /// first point where a RenderContext is at hand.
+    std::set<std::string> mPassesAwaitingScene;
     uvec2 mFrameDims{0, 0};
     bool mCompiled = false;
     std::vector<std::string> mExecutionOrder;
     std::map<std::string, std::shared_ptr<Texture>> mResources; ///< "Pass.field" -> texture
+    /// Per pass: field name -> texture, the RenderData handed to execute().
+    std::map<std::string, std::map<std::string, std::shared_ptr<Texture>>> mPassResources;
     Dictionary mDictionary;
     uint64_t mFrameIndex = 0;
 };
