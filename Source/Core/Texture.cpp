@@ -9,17 +9,18 @@ namespace {
 struct FormatInfo {
     ResourceFormat format;
     const char* name;
+    const char* glsl;
     VkFormat vk;
     uint32_t bytes;
     uint32_t channels;
 };
 constexpr FormatInfo kFormats[] = {
-    {ResourceFormat::RGBA32Float, "RGBA32Float", VK_FORMAT_R32G32B32A32_SFLOAT, 16, 4},
-    {ResourceFormat::RGBA16Float, "RGBA16Float", VK_FORMAT_R16G16B16A16_SFLOAT, 8, 4},
-    {ResourceFormat::RG32Float, "RG32Float", VK_FORMAT_R32G32_SFLOAT, 8, 2},
-    {ResourceFormat::R32Float, "R32Float", VK_FORMAT_R32_SFLOAT, 4, 1},
-    {ResourceFormat::R32Uint, "R32Uint", VK_FORMAT_R32_UINT, 4, 1},
-    {ResourceFormat::RGBA8Unorm, "RGBA8Unorm", VK_FORMAT_R8G8B8A8_UNORM, 4, 4},
+    {ResourceFormat::RGBA32Float, "RGBA32Float", "rgba32f", VK_FORMAT_R32G32B32A32_SFLOAT, 16, 4},
+    {ResourceFormat::RGBA16Float, "RGBA16Float", "rgba16f", VK_FORMAT_R16G16B16A16_SFLOAT, 8, 4},
+    {ResourceFormat::RG32Float, "RG32Float", "rg32f", VK_FORMAT_R32G32_SFLOAT, 8, 2},
+    {ResourceFormat::R32Float, "R32Float", "r32f", VK_FORMAT_R32_SFLOAT, 4, 1},
+    {ResourceFormat::R32Uint, "R32Uint", "r32ui", VK_FORMAT_R32_UINT, 4, 1},
+    {ResourceFormat::RGBA8Unorm, "RGBA8Unorm", "rgba8", VK_FORMAT_R8G8B8A8_UNORM, 4, 4},
 };
 const FormatInfo& info(ResourceFormat f) {
     for (auto& i : kFormats)
@@ -49,6 +50,8 @@ VkFormat toVkFormat(ResourceFormat format) { return info(format).vk; }
 uint32_t bytesPerPixel(ResourceFormat format) { return info(format).bytes; }
 uint32_t channelCount(ResourceFormat format) { return info(format).channels; }
 const char* toString(ResourceFormat format) { return info(format).name; }
+const char* glslImageFormat(ResourceFormat format) { return info(format).glsl; }
+bool isFloatFormat(ResourceFormat format) { return format != ResourceFormat::R32Uint; }
 ResourceFormat parseResourceFormat(const std::string& name) {
     for (auto& i : kFormats)
         if (name == i.name) return i.format;

@@ -13,6 +13,10 @@ VkFormat toVkFormat(ResourceFormat format);
 uint32_t bytesPerPixel(ResourceFormat format);
 uint32_t channelCount(ResourceFormat format);
 const char* toString(ResourceFormat format);
+/// The GLSL storage-image format qualifier for `format` ("rgba32f", "r32ui", ...); Vulkan requires
+/// a shader's declared format to match the bound view's.
+const char* glslImageFormat(ResourceFormat format);
+bool isFloatFormat(ResourceFormat format);
 /// Parses the name toString() gives; throws naming the text on anything else.
 ResourceFormat parseResourceFormat(const std::string& name);
 

@@ -43,4 +43,11 @@ inline void bindChannels(ComputeVars& vars, const ChannelList& channels, const R
     }
 }
 
+/// The GLSL format qualifier of a channel that must hold floats; throws naming the pass and the
+/// channel for an integer format.
+inline const char* floatImageFormat(ResourceFormat format, const std::string& passName, const std::string& channel) {
+    if (!isFloatFormat(format)) throwError(passName, ": channel '", channel, "' must have a float format, got ", toString(format));
+    return glslImageFormat(format);
+}
+
 } // namespace viscache

@@ -1,5 +1,6 @@
 #include "RenderPasses/AccumulatePass/AccumulatePass.h"
 #include "RenderGraph/PluginRegistry.h"
+#include "RenderGraph/RenderPassHelpers.h"
 #include <limits>
 
 namespace viscache {
@@ -30,19 +31,6 @@ const Channel kOutputChannels[] = {kOutput};
 // Must match MODE_* in Accumulate.comp.
 enum class Mode : uint32_t { PassThrough = 0, Accumulate = 1, Hold = 2 };
 
-/// The storage-image format qualifier the shader must declare for a texture of `format`
-/// (Vulkan requires the declared format to match the bound view's format).
-const char* glslImageFormat(ResourceFormat format, const char* passName, const char* channel) {
-    switch (format) {
-    case ResourceFormat::RGBA32Float: return "rgba32f";
-    case ResourceFormat::RGBA16Float: return "rgba16f";
-    case ResourceFormat::RG32Float: return "rg32f";
-    case ResourceFormat::R32Float: return "r32f";
-    case ResourceFormat::RGBA8Unorm: return "rgba8";
-    case ResourceFormat::R32Uint: break;
-    }
-    throwError(passName, ": channel '", channel, "' must have a float format, got ", toString(format));
-}
 
 uint32_t parseFrameCount(const Properties& props) {
     const int64_t value = props.get<int64_t>(kMaxFrameCount, 0);
@@ -81,7 +69,7 @@ RenderPassReflection AccumulatePass::reflect(const CompileData& compileData) {
         ResourceFormat format = c.format;
         auto connected = compileData.connectedInputs.find(c.name);
         if (connected != compileData.connectedInputs.end()) {
-            glslImageFormat(connected->second, kType, c.name); // throws on a non-float format
+            floatImageFormat(connected->second, kType, c.name); // throws on a non-float format
             format = connected->second;
         }
         reflector.addInput(c.name, c.description).setFormat(format).setOptional(c.optional);
@@ -98,7 +86,7 @@ PassStatistics AccumulatePass::getStatistics() const { return {{"accumulatedFram
 void AccumulatePass::prepareProgram(ResourceFormat inputFormat) {
     if (mPass && mProgramInputFormat == inputFormat) return;
     mPass = ComputePass::create(mDevice, kShaderFile,
-                                {{"INPUT_FORMAT", glslImageFormat(inputFormat, kType, kInput.name)}});
+                                {{"INPUT_FORMAT", floatImageFormat(inputFormat, kType, kInput.name)}});
     mProgramInputFormat = inputFormat;
 }
 

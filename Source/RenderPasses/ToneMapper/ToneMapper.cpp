@@ -1,5 +1,6 @@
 #include "RenderPasses/ToneMapper/ToneMapper.h"
 #include "RenderGraph/PluginRegistry.h"
+#include "RenderGraph/RenderPassHelpers.h"
 #include <cmath>
 
 namespace viscache {
@@ -35,19 +36,6 @@ const Channel kDst{"dst", "gDst", "Tone-mapped, sRGB-encoded color in [0,1] (whe
 const Channel kInputChannels[] = {kSrc};
 const Channel kOutputChannels[] = {kDst};
 
-/// The storage-image format qualifier the shader must declare for a texture of `format`
-/// (Vulkan requires the declared format to match the bound view's format).
-const char* glslImageFormat(ResourceFormat format, const char* passName, const char* channel) {
-    switch (format) {
-    case ResourceFormat::RGBA32Float: return "rgba32f";
-    case ResourceFormat::RGBA16Float: return "rgba16f";
-    case ResourceFormat::RG32Float: return "rg32f";
-    case ResourceFormat::R32Float: return "r32f";
-    case ResourceFormat::RGBA8Unorm: return "rgba8";
-    case ResourceFormat::R32Uint: break;
-    }
-    throwError(passName, ": channel '", channel, "' must have a float format, got ", toString(format));
-}
 
 } // namespace
 
@@ -100,7 +88,7 @@ RenderPassReflection ToneMapper::reflect(const CompileData& compileData) {
         ResourceFormat format = c.format;
         auto connected = compileData.connectedInputs.find(c.name);
         if (connected != compileData.connectedInputs.end()) {
-            glslImageFormat(connected->second, kType, c.name); // throws on a non-float format
+            floatImageFormat(connected->second, kType, c.name); // throws on a non-float format
             format = connected->second;
         }
         reflector.addInput(c.name, c.description).setFormat(format).setOptional(c.optional);
@@ -112,7 +100,7 @@ RenderPassReflection ToneMapper::reflect(const CompileData& compileData) {
 
 void ToneMapper::preparePrograms(ResourceFormat inputFormat) {
     if (mToneMapPass && mProgramInputFormat == inputFormat) return;
-    const char* format = glslImageFormat(inputFormat, kType, kSrc.name);
+    const char* format = floatImageFormat(inputFormat, kType, kSrc.name);
     // Operator and auto exposure are fixed for the pass's life (set at creation), so they are
     // compiled in: no per-pixel branch, and no exposure texture to bind when it is not used.
     mToneMapPass = ComputePass::create(mDevice, kToneMapShader,
