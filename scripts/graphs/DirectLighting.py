@@ -13,7 +13,7 @@ def render_graph_DirectLighting():
     g.create_pass("DirectLighting", "DirectLighting", {"samplesPerPixel": 1})
     g.create_pass("AccumulatePass", "AccumulatePass", {"enabled": True})
     g.create_pass("ToneMapper", "ToneMapper", {"exposure": 0.0, "autoExposure": False})
-    for channel in ["posW", "normW", "faceNormalW", "albedo", "viewW"]:
+    for channel in ["posW", "normW", "faceNormalW", "albedo", "viewW", "mtlParams", "emissive"]:
         g.add_edge("GBufferRT." + channel, "DirectLighting." + channel)
     g.add_edge("DirectLighting.color", "AccumulatePass.input")
     g.add_edge("AccumulatePass.output", "ToneMapper.src")
