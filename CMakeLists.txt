@@ -49,6 +49,7 @@ target_link_libraries(VisCacheFramework PUBLIC
 add_subdirectory(Source/Core)
 add_subdirectory(Source/Scene)
 add_subdirectory(Source/RenderGraph)
+add_subdirectory(Source/VisCache)
 add_subdirectory(Source/RenderPasses)
 add_subdirectory(Source/Mogwai)
 

@@ -5,7 +5,8 @@ include(GoogleTest)
 file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/Support/*.cpp)
 add_library(VisCacheTestSupport STATIC ${SUPPORT_SOURCES})
 target_include_directories(VisCacheTestSupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(VisCacheTestSupport PUBLIC VisCacheFramework GTest::gtest)
+find_package(embree 3 CONFIG REQUIRED) # the CPU ray-tracing oracle
+target_link_libraries(VisCacheTestSupport PUBLIC VisCacheFramework GTest::gtest embree)
 target_compile_definitions(VisCacheTestSupport PUBLIC
   VISCACHE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" VISCACHE_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
@@ -27,8 +28,7 @@ endfunction()
 
 add_test_suite(Unit)
 add_test_suite(Graph)
-find_package(embree 3 CONFIG REQUIRED)
-add_test_suite(GPU embree)
+add_test_suite(GPU)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Python/CMakeLists.txt)
   add_subdirectory(Python)

@@ -1,0 +1,154 @@
+// Keys: what a visibility query is cached under, at one level of detail.
+//
+// Mode PosNormDirDist: shading-point cell (position at the level's cell size) + quantized
+// normal × octahedral direction bin (finer per level) + log-distance bin (63 = infinite, for
+// directional lights). Mode PosPos: two position cells. Both fit the same 8-word key, so both
+// live in one table; the header word carries mode and level, so no two modes or levels alias.
+//
+// Cell sizes come from the pixel footprint, never from metric constants: at distance d from the
+// camera a pixel covers d·footprintScale; the distance LOD k = floor(log2(d / referenceDistance))
+// picks cells of cellPixels·footprintScale·referenceDistance·2^k at the finest level and twice
+// that per coarser level. referenceDistance is scene-relative (it scales with the scene), so a
+// scene scaled by s with its camera produces the same keys.
+#ifndef VISCACHE_KEY_GLSL
+#define VISCACHE_KEY_GLSL
+#include "VisCache/Params.glsl"
+
+VC_BEGIN_NAMESPACE
+
+struct VisCacheKey {
+    uvec4 lo;
+    uvec4 hi;
+};
+
+/// One visibility query. `distance` may be +inf (or >= 3.0e38) for directional lights.
+struct VisCacheQuery {
+    vec3 posW;      ///< shading point (PosPos: endpoint A)
+    vec3 normalW;   ///< unit surface normal (PosNormDirDist)
+    vec3 dirW;      ///< unit direction toward the light (PosNormDirDist)
+    float distance; ///< to the light sample (PosNormDirDist)
+    vec3 posB;      ///< endpoint B (PosPos)
+    uint mode;
+};
+
+const float kInfiniteDistance = 3.0e38;
+const int kMaxLod = 30;
+const int kMaxCellCoord = 1073741824; // 2^30: coordinates are clamped, never wrapped
+const int kDistanceBinOffset = 8;     // bins below the cell size: 8/binsPerOctave octaves
+
+VC_FUNC bool isFiniteFloat(float x) { return !(isnan(x) || isinf(x)); }
+VC_FUNC bool isFiniteVec3(vec3 v) { return isFiniteFloat(v.x) && isFiniteFloat(v.y) && isFiniteFloat(v.z); }
+
+/// NaN/Inf anywhere (but an infinite distance) makes a query uncacheable: it is traced and not
+/// inserted, so bad data can never poison the table.
+VC_FUNC bool isCacheableQuery(VisCacheQuery q) {
+    if (!isFiniteVec3(q.posW)) return false;
+    if (q.mode == kModePosPos) return isFiniteVec3(q.posB);
+    if (q.mode != kModePosNormDirDist) return false;
+    if (!isFiniteVec3(q.normalW) || !isFiniteVec3(q.dirW)) return false;
+    if (dot(q.normalW, q.normalW) < 1e-12 || dot(q.dirW, q.dirW) < 1e-12) return false;
+    return !isnan(q.distance) && q.distance >= 0.0;
+}
+
+/// Distance LOD: floor(log2(d / referenceDistance)), 0 when distance LOD is off.
+VC_FUNC int distanceLod(vec3 posW, VisCacheParams p) {
+    if ((p.flags & kFlagDistanceLod) == 0u) return 0;
+    vec3 toCamera = posW - vec3(p.cameraPosW.x, p.cameraPosW.y, p.cameraPosW.z);
+    float ratio = sqrt(dot(toCamera, toCamera)) / p.referenceDistance;
+    if (!(ratio > 0.0)) return -kMaxLod;
+    return clamp(int(floor(log2(ratio))), -kMaxLod, kMaxLod);
+}
+
+/// Cell size of `level` (0 = coarsest) at distance LOD `lod`, in world units.
+VC_FUNC float cellSize(uint level, int lod, VisCacheParams p) {
+    int octave = lod + int(p.levelCount) - 1 - int(level);
+    return p.cellPixels * p.footprintScale * p.referenceDistance * exp2(float(octave));
+}
+
+/// floor(x / size + jitter - 0.5), clamped to ±2^30 so huge coordinates saturate instead of
+/// wrapping onto other cells.
+VC_FUNC int quantizeCoordinate(float x, float size, float jitter) {
+    float c = floor(x / size + (jitter - 0.5));
+    c = clamp(c, -float(kMaxCellCoord), float(kMaxCellCoord));
+    return int(c);
+}
+
+VC_FUNC uvec3 quantizePosition(vec3 posW, float size, vec3 jitter) {
+    return uvec3(uint(quantizeCoordinate(posW.x, size, jitter.x)), uint(quantizeCoordinate(posW.y, size, jitter.y)),
+                 uint(quantizeCoordinate(posW.z, size, jitter.z)));
+}
+
+/// Octahedral map of a unit vector onto [0,1]^2 (Cigolle et al. 2014), binned res × res.
+VC_FUNC uint octahedralBin(vec3 v, uint res) {
+    vec3 n = v / (abs(v.x) + abs(v.y) + abs(v.z));
+    vec2 e = vec2(n.x, n.y);
+    if (n.z < 0.0) {
+        e = vec2((1.0 - abs(n.y)) * (n.x >= 0.0 ? 1.0 : -1.0), (1.0 - abs(n.x)) * (n.y >= 0.0 ? 1.0 : -1.0));
+    }
+    vec2 uv = e * 0.5f + vec2(0.5f);
+    uint ix = min(uint(max(uv.x, 0.0) * float(res)), res - 1u);
+    uint iy = min(uint(max(uv.y, 0.0) * float(res)), res - 1u);
+    return ix + iy * res;
+}
+
+VC_FUNC uint directionResolution(uint level, VisCacheParams p) { return min(p.dirResolution << level, 256u); }
+
+/// Log-distance bin: binsPerOctave bins per doubling, relative to the level's cell size; bin 0
+/// also holds everything nearer, bin 62 everything farther (but finite), 63 is infinity.
+VC_FUNC uint distanceBin(float distance, float size, VisCacheParams p) {
+    if (distance >= kInfiniteDistance || isinf(distance)) return kInfiniteDistanceBin;
+    if (!(distance > 0.0)) return 0u;
+    float t = floor(log2(distance / size) * float(p.distanceBinsPerOctave)) + float(kDistanceBinOffset);
+    return uint(clamp(t, 0.0, float(kDistanceBinCount - 1u)));
+}
+
+/// [lower, upper) distances of a finite bin (bin 0 starts at 0, bin 62 never ends).
+VC_FUNC vec2 distanceBinRange(uint bin, float size, VisCacheParams p) {
+    float bpo = float(p.distanceBinsPerOctave);
+    float lower = bin == 0u ? 0.0 : size * exp2((float(bin) - float(kDistanceBinOffset)) / bpo);
+    float upper = bin >= kDistanceBinCount - 1u ? kInfiniteDistance
+                                                : size * exp2((float(bin) + 1.0 - float(kDistanceBinOffset)) / bpo);
+    return vec2(lower, upper);
+}
+
+/// The parts of a PosNormDirDist key that do not depend on the distance bin.
+struct KeyFrame {
+    VisCacheKey key;  ///< with distance bin 0
+    float cellSize;
+};
+
+VC_FUNC KeyFrame makeKeyFrame(VisCacheQuery q, uint level, VisCacheParams p, vec3 jitter) {
+    int lod = distanceLod(q.posW, p);
+    KeyFrame f;
+    f.cellSize = cellSize(level, lod, p);
+    vec3 j = (p.flags & kFlagJitter) != 0u ? jitter : vec3(0.5);
+    uvec3 cellA = quantizePosition(q.posW, f.cellSize, j);
+    f.key.lo = uvec4(q.mode | (level << 2u), cellA.x, cellA.y, cellA.z);
+    if (q.mode == kModePosPos) {
+        uvec3 cellB = quantizePosition(q.posB, f.cellSize, j);
+        f.key.hi = uvec4(cellB.x, cellB.y, cellB.z, uint(lod));
+    } else {
+        uint normalBin = octahedralBin(q.normalW, p.normalResolution);
+        uint dirBin = octahedralBin(q.dirW, directionResolution(level, p));
+        f.key.lo.x |= normalBin << 6u;
+        f.key.hi = uvec4(dirBin, uint(lod), 0u, 0u);
+    }
+    return f;
+}
+
+/// Header bits 16..21 hold the distance bin (PosNormDirDist only).
+VC_FUNC VisCacheKey withDistanceBin(VisCacheKey k, uint bin) {
+    VisCacheKey r = k;
+    r.lo.x = (k.lo.x & ~(63u << 16u)) | (bin << 16u);
+    return r;
+}
+
+VC_FUNC VisCacheKey makeKey(VisCacheQuery q, uint level, VisCacheParams p, vec3 jitter) {
+    KeyFrame f = makeKeyFrame(q, level, p, jitter);
+    if (q.mode == kModePosPos) return f.key;
+    return withDistanceBin(f.key, distanceBin(q.distance, f.cellSize, p));
+}
+
+VC_END_NAMESPACE
+
+#endif

@@ -1,0 +1,41 @@
+// Counter slots of the statistics buffer (64-bit each). Threads count locally and flush once.
+#ifndef VISCACHE_STATISTICS_GLSL
+#define VISCACHE_STATISTICS_GLSL
+#include "VisCache/Params.glsl"
+
+VC_BEGIN_NAMESPACE
+
+const uint kStatLookups = 0u;
+const uint kStatTraced = 1u;
+const uint kStatSkipped = 2u;
+const uint kStatMisses = 3u;          ///< no trusted level: traced unconditionally
+const uint kStatInserts = 4u;         ///< entry updates that landed (one per CAS success)
+const uint kStatCasRetries = 5u;
+const uint kStatDroppedUpdates = 6u;  ///< gave up after maxCasRetries, or rejected by a full bucket
+const uint kStatEvictions = 7u;
+const uint kStatClaims = 8u;          ///< new entries
+const uint kStatProbeSlots = 9u;      ///< bucket slots examined by lookups + inserts
+const uint kStatMonotoneUpdates = 10u;
+const uint kStatCombinedLanes = 11u;  ///< lanes whose samples rode on another lane's CAS
+const uint kStatRejectedNonFinite = 12u;
+const uint kStatDecayed = 13u;        ///< entries aged by the decay sweep
+const uint kStatDecayCleared = 14u;
+const uint kStatSamplesLanded = 15u;  ///< samples carried by successful CASes (combined lanes included)
+const uint kStatHitsLevel0 = 16u;     ///< + level: lookups answered by that level
+const uint kStatSamplesDropped = 24u; ///< samples of dropped updates
+const uint kStatCounterCount = 25u;
+
+/// Per-thread counters, flushed to the statistics buffer once per thread (or per subgroup).
+struct VisCacheLocalStats {
+    uint counters[kStatCounterCount];
+};
+
+VC_FUNC VisCacheLocalStats makeLocalStats() {
+    VisCacheLocalStats s;
+    for (uint i = 0u; i < kStatCounterCount; ++i) s.counters[i] = 0u;
+    return s;
+}
+
+VC_END_NAMESPACE
+
+#endif
