@@ -14,7 +14,10 @@ std::shared_ptr<Buffer> Buffer::create(std::shared_ptr<Device> device, VkDeviceS
     bci.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT |
                 VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT | VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | extraUsage;
     bci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-    checkVk(vkCreateBuffer(device->vk(), &bci, nullptr, &buffer->mBuffer), "vkCreateBuffer");
+    VkResult created = vkCreateBuffer(device->vk(), &bci, nullptr, &buffer->mBuffer);
+    if (created != VK_SUCCESS)
+        throwError("cannot allocate a buffer of ", size, " bytes on ", device->name(), " (vkCreateBuffer: VkResult ", int(created),
+                   "; device-local memory: ", device->deviceLocalMemoryBytes(), " bytes)");
 
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(device->vk(), buffer->mBuffer, &req);

@@ -1,0 +1,147 @@
+// GBufferRT + DirectLighting against closed-form direct lighting: one point light over a
+// diffuse-ish plane is deterministic (one light, one sample), so every lit pixel must equal
+// f·cosθ·I/d² computed on the CPU, and pixels behind an occluder must be exactly black.
+#include "RenderGraph/RenderGraph.h"
+#include "Scene/Scene.h"
+#include "Support/GpuTest.h"
+#include <cmath>
+
+namespace viscache::test {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+
+Mesh quadMesh(const std::string& name, vec3 center, vec2 halfSize, uint32_t material) {
+    Mesh m;
+    m.name = name;
+    m.positions = {center + vec3(-halfSize.x, 0, -halfSize.y), center + vec3(halfSize.x, 0, -halfSize.y),
+                   center + vec3(halfSize.x, 0, halfSize.y), center + vec3(-halfSize.x, 0, halfSize.y)};
+    m.normals.assign(4, vec3(0, 1, 0));
+    m.indices = {0, 2, 1, 0, 3, 2};
+    m.materialIndex = material;
+    return m;
+}
+
+/// The glTF 2.0 metallic-roughness BRDF times cos (spec Appendix B), written from the spec as
+/// an independent oracle of the shader.
+vec3 gltfBrdfCosine(vec3 baseColor, float metallic, float roughness, vec3 N, vec3 V, vec3 L) {
+    float NdotL = glm::dot(N, L), NdotV = glm::dot(N, V);
+    if (NdotL <= 0 || NdotV <= 0) return vec3(0);
+    vec3 H = glm::normalize(V + L);
+    float NdotH = glm::dot(N, H), VdotH = glm::dot(V, H);
+    float a2 = std::pow(std::max(roughness, 0.02f), 4.0f);
+    float d = NdotH * NdotH * (a2 - 1) + 1;
+    float D = a2 / (kPi * d * d);
+    float Vis = 0.5f / (NdotL * std::sqrt(NdotV * NdotV * (1 - a2) + a2) + NdotV * std::sqrt(NdotL * NdotL * (1 - a2) + a2));
+    vec3 f0 = glm::mix(vec3(0.04f), baseColor, metallic);
+    vec3 F = f0 + (vec3(1) - f0) * std::pow(1 - VdotH, 5.0f);
+    vec3 diffuse = (vec3(1) - F) * (1 - metallic) * baseColor / kPi;
+    return (diffuse + F * D * Vis) * NdotL;
+}
+
+class DirectLightingTest : public GpuTest {
+protected:
+    std::shared_ptr<Scene> makeScene(bool withOccluder) {
+        SceneData data;
+        data.sourcePath = "analytic-plane";
+        Material ground;
+        ground.baseColor = vec4(0.6f, 0.5f, 0.4f, 1);
+        ground.metallic = 0.0f;
+        ground.roughness = 0.8f;
+        data.materials = {ground};
+        data.meshes.push_back(quadMesh("ground", vec3(0), vec2(4), 0));
+        data.instances.push_back({0, 0, mat4(1)});
+        if (withOccluder) {
+            // A 1x1 quad at height 1 above (1.5, 0, 0): the light at height 2 casts its shadow
+            // onto the ground at twice the offset: x in [2, 4], z in [-1, 1].
+            data.meshes.push_back(quadMesh("occluder", vec3(1.5f, 1.0f, 0), vec2(0.5f), 0));
+            data.instances.push_back({1, 1, mat4(1)});
+        }
+        PunctualLight light;
+        light.type = LightType::Point;
+        light.position = vec3(0, 2, 0);
+        light.intensity = 10.0f;
+        data.lights = {light};
+        Camera cam;
+        cam.position = vec3(0, 6, 0.01f);
+        cam.target = vec3(0);
+        cam.up = vec3(0, 0, -1);
+        cam.verticalFovRadians = 1.2f;
+        data.cameras = {cam};
+        return Scene::create(device, data);
+    }
+
+    struct Frame { std::vector<float> color, posW; double shadowRays; };
+
+    Frame render(const std::shared_ptr<Scene>& scene, uvec2 dims) {
+        auto graph = RenderGraph::create(device, "DirectLightingTest");
+        graph->createPass("GBufferRT", "GBufferRT");
+        graph->createPass("DirectLighting", "DirectLighting");
+        for (const char* c : {"posW", "normW", "faceNormalW", "albedo", "viewW", "mtlParams", "emissive"})
+            graph->addEdge(std::string("GBufferRT.") + c, std::string("DirectLighting.") + c);
+        graph->markOutput("DirectLighting.color");
+        graph->markOutput("GBufferRT.posW");
+        graph->onResize(dims);
+        graph->setScene(*ctx, scene);
+        ctx->begin();
+        graph->execute(*ctx);
+        ctx->submit();
+        graph->endFrame(*ctx);
+        return {graph->getOutput("DirectLighting.color")->readRGBA(), graph->getOutput("GBufferRT.posW")->readRGBA(),
+                graph->getStatistics().at("DirectLighting").at("shadowRays")};
+    }
+};
+
+TEST_F(DirectLightingTest, PointLightOverPlaneMatchesClosedForm) {
+    auto scene = makeScene(false);
+    const uvec2 dims(48, 48);
+    Frame f = render(scene, dims);
+    const vec3 lightPos(0, 2, 0), camPos(0, 6, 0.01f);
+    size_t surfacePixels = 0;
+    double maxRelError = 0;
+    for (size_t i = 0; i < size_t(dims.x) * dims.y; ++i) {
+        ASSERT_TRUE(std::isfinite(f.color[i * 4]) && std::isfinite(f.color[i * 4 + 1]) && std::isfinite(f.color[i * 4 + 2]));
+        if (f.posW[i * 4 + 3] == 0.0f) {
+            EXPECT_EQ(f.color[i * 4], 0.0f);
+            continue;
+        }
+        ++surfacePixels;
+        vec3 p(f.posW[i * 4], f.posW[i * 4 + 1], f.posW[i * 4 + 2]);
+        vec3 toLight = lightPos - p;
+        float d2 = glm::dot(toLight, toLight);
+        vec3 L = toLight / std::sqrt(d2), V = glm::normalize(camPos - p);
+        vec3 expected = gltfBrdfCosine(vec3(0.6f, 0.5f, 0.4f), 0.0f, 0.8f, vec3(0, 1, 0), V, L) * 10.0f / d2;
+        for (int c = 0; c < 3; ++c) {
+            double rel = std::abs(f.color[i * 4 + c] - expected[c]) / std::max(expected[c], 1e-6f);
+            maxRelError = std::max(maxRelError, rel);
+        }
+    }
+    EXPECT_GT(surfacePixels, dims.x * dims.y / 2);
+    EXPECT_LT(maxRelError, 1e-3) << "largest relative error over " << surfacePixels << " surface pixels";
+    // One light sample per surface pixel, each one shadow ray (the light is above every point).
+    EXPECT_EQ(f.shadowRays, double(surfacePixels));
+}
+
+TEST_F(DirectLightingTest, OccluderCastsAnExactlyBlackShadow) {
+    auto scene = makeScene(true);
+    const uvec2 dims(64, 64);
+    Frame f = render(scene, dims);
+    size_t inShadow = 0, lit = 0;
+    for (size_t i = 0; i < size_t(dims.x) * dims.y; ++i) {
+        vec3 p(f.posW[i * 4], f.posW[i * 4 + 1], f.posW[i * 4 + 2]);
+        if (f.posW[i * 4 + 3] == 0.0f || p.y > 0.5f) continue; // background or the occluder itself
+        // Well inside the shadow footprint x in [2,4], z in [-1,1] (a margin absorbs pixel size).
+        if (p.x > 2.2f && p.x < 3.8f && std::abs(p.z) < 0.8f) {
+            ++inShadow;
+            EXPECT_EQ(f.color[i * 4 + 1], 0.0f) << "shadowed ground at (" << p.x << ", " << p.z << ")";
+        } else if (p.x < 1.8f || std::abs(p.z) > 1.2f) {
+            ++lit;
+            EXPECT_GT(f.color[i * 4 + 1], 0.0f) << "lit ground at (" << p.x << ", " << p.z << ")";
+        }
+    }
+    EXPECT_GT(inShadow, 20u);
+    EXPECT_GT(lit, 500u);
+}
+
+} // namespace
+} // namespace viscache::test
