@@ -23,9 +23,11 @@ def mogwai_path():
     return path
 
 
-def run_mogwai(*args, timeout=600):
-    """Runs the runner with `args`; returns the CompletedProcess (text stdout/stderr)."""
-    return subprocess.run([mogwai_path(), *args], capture_output=True, text=True, timeout=timeout)
+def run_mogwai(*args, timeout=600, env=None):
+    """Runs the runner with `args` (and extra environment variables `env`); returns the
+    CompletedProcess (text stdout/stderr)."""
+    environment = dict(os.environ, **(env or {}))
+    return subprocess.run([mogwai_path(), *args], capture_output=True, text=True, timeout=timeout, env=environment)
 
 
 def script(name):

@@ -97,6 +97,14 @@ class Failures(unittest.TestCase):
         result = run_mogwai("--headless", "-s", script("exits.py"))
         self.assertEqual(result.returncode, 3, describe(result))
 
+    def test_device_without_ray_queries_names_the_missing_feature(self):
+        result = run_mogwai("--headless", "-S", CORNELL_BOX, "-s", DIRECT_LIGHTING,
+                            env={"VISCACHE_DISABLE_FEATURES": "rayQuery"})
+        self.assertEqual(result.returncode, 1, describe(result))
+        self.assertIn("no Vulkan device supports what VisCache needs", result.stderr)
+        self.assertIn("missing rayQuery", result.stderr)
+        self.assertNotIn("Traceback", result.stderr)
+
     def test_missing_script_is_one_clear_error(self):
         result = run_mogwai("--headless", "-s", "/nonexistent/graph.py")
         self.assertEqual(result.returncode, 1, describe(result))
