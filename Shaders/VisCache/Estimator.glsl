@@ -26,24 +26,29 @@ struct VisCacheDecision {
 VC_FUNC VisCacheDecision visCacheDecide(uint visible, uint total, float contribution, float u, VisCacheParams p) {
     VisCacheDecision d;
     d.trusted = total >= max(p.trustThreshold, 1u);
-    d.mu = 0.0;
-    d.p = 1.0;
+    d.mu = 0.0f;
+    d.p = 1.0f;
     d.trace = true;
     if (!d.trusted) return d;
-    d.mu = float(min(visible, total)) / float(total);
-    float var = d.mu * (1.0 - d.mu);
-    float pMin = clamp(p.pMin, 1e-6, 1.0);
-    float pFloor = pMin;
-    if (p.fireflyBudget > 0.0) {
-        bool badContribution = !isFiniteFloat(contribution) || !(contribution >= 0.0);
-        float c = badContribution ? 3.0e38 : contribution;
-        pFloor = clamp(c * max(d.mu, 1.0 - d.mu) / p.fireflyBudget, pMin, 1.0);
-    } else if (!isFiniteFloat(contribution) || !(contribution >= 0.0)) {
-        pFloor = 1.0;
+    // Float literals carry the f suffix: in C++ a bare 1.0 would turn µ(1-µ) into double
+    // arithmetic and the two builds would round differently (see Portable.glsl).
+    VC_PRECISE float mu = float(min(visible, total)) / float(total);
+    VC_PRECISE float notMu = 1.0f - mu;
+    VC_PRECISE float var = mu * notMu;
+    float pMin = clamp(p.pMin, 1e-6f, 1.0f);
+    VC_PRECISE float pFloor = pMin;
+    if (p.fireflyBudget > 0.0f) {
+        bool badContribution = !isFiniteFloat(contribution) || !(contribution >= 0.0f);
+        float c = badContribution ? 3.0e38f : contribution;
+        VC_PRECISE float bound = c * max(mu, notMu) / p.fireflyBudget;
+        pFloor = clamp(bound, pMin, 1.0f);
+    } else if (!isFiniteFloat(contribution) || !(contribution >= 0.0f)) {
+        pFloor = 1.0f;
     }
-    float ratio = p.varThreshold > 0.0 ? var / p.varThreshold : 1.0;
-    d.p = clamp(ratio, pFloor, 1.0);
-    if (!(d.p >= pMin)) d.p = 1.0; // NaN guard
+    VC_PRECISE float ratio = p.varThreshold > 0.0f ? var / p.varThreshold : 1.0f;
+    d.mu = mu;
+    d.p = clamp(ratio, pFloor, 1.0f);
+    if (!(d.p >= pMin)) d.p = 1.0f; // NaN guard
     d.trace = !isFiniteFloat(u) || u < d.p;
     return d;
 }
@@ -57,9 +62,9 @@ VC_FUNC float visCacheEstimate(VisCacheDecision d, float V) {
 /// RIS selection weight: the prediction floored at muMin (so a light that the cache believes
 /// occluded keeps a nonzero chance and the resampling stays unbiased); 1 when untrusted.
 VC_FUNC float visCacheSelectionWeight(uint visible, uint total, VisCacheParams p) {
-    if (total < max(p.trustThreshold, 1u)) return 1.0;
+    if (total < max(p.trustThreshold, 1u)) return 1.0f;
     float mu = float(min(visible, total)) / float(total);
-    return max(mu, clamp(p.muMin, 1e-6, 1.0));
+    return max(mu, clamp(p.muMin, 1e-6f, 1.0f));
 }
 
 VC_END_NAMESPACE

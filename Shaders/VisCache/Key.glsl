@@ -10,6 +10,10 @@
 // picks cells of cellPixels·footprintScale·referenceDistance·2^k at the finest level and twice
 // that per coarser level. referenceDistance is scene-relative (it scales with the scene), so a
 // scene scaled by s with its camera produces the same keys.
+//
+// Keys must come out bit for bit the same on every device and in the C++ build (a key one bit
+// off is another entry): the arithmetic here follows the rules in Portable.glsl (float
+// literals with the f suffix, VC_PRECISE intermediates, powers of two from exponent bits).
 #ifndef VISCACHE_KEY_GLSL
 #define VISCACHE_KEY_GLSL
 #include "VisCache/Params.glsl"
@@ -31,7 +35,7 @@ struct VisCacheQuery {
     uint mode;
 };
 
-const float kInfiniteDistance = 3.0e38;
+const float kInfiniteDistance = 3.0e38f;
 const int kMaxLod = 30;
 const int kMaxCellCoord = 1073741824; // 2^30: coordinates are clamped, never wrapped
 const int kDistanceBinOffset = 8;     // bins below the cell size: 8/binsPerOctave octaves
@@ -46,29 +50,43 @@ VC_FUNC bool isCacheableQuery(VisCacheQuery q) {
     if (q.mode == kModePosPos) return isFiniteVec3(q.posB);
     if (q.mode != kModePosNormDirDist) return false;
     if (!isFiniteVec3(q.normalW) || !isFiniteVec3(q.dirW)) return false;
-    if (dot(q.normalW, q.normalW) < 1e-12 || dot(q.dirW, q.dirW) < 1e-12) return false;
-    return !isnan(q.distance) && q.distance >= 0.0;
+    if (dot(q.normalW, q.normalW) < 1e-12f || dot(q.dirW, q.dirW) < 1e-12f) return false;
+    return !isnan(q.distance) && q.distance >= 0.0f;
 }
 
-/// Distance LOD: floor(log2(d / referenceDistance)), 0 when distance LOD is off.
+/// floor(log2(x)) of a positive float, exact, from its exponent bits (lavapipe's log2 is a
+/// polynomial approximation, so a ratio just above a power of two could land on either side).
+/// Subnormals give -127 (their true value is lower still; callers clamp far above), +inf 128.
+VC_FUNC int floorLog2(float x) { return int((floatBitsToUint(x) >> 23u) & 0xffu) - 127; }
+
+/// 2^e, exact, built from its exponent bits (e is clamped to the normal range [-126, 127]).
+VC_FUNC float exp2Int(int e) { return uintBitsToFloat(uint(clamp(e, -126, 127) + 127) << 23u); }
+
+/// Distance LOD: floor(log2(d / referenceDistance)), 0 when distance LOD is off. A distance
+/// whose square overflows is as far as it gets (kMaxLod).
 VC_FUNC int distanceLod(vec3 posW, VisCacheParams p) {
     if ((p.flags & kFlagDistanceLod) == 0u) return 0;
-    vec3 toCamera = posW - vec3(p.cameraPosW.x, p.cameraPosW.y, p.cameraPosW.z);
-    float ratio = sqrt(dot(toCamera, toCamera)) / p.referenceDistance;
-    if (!(ratio > 0.0)) return -kMaxLod;
-    return clamp(int(floor(log2(ratio))), -kMaxLod, kMaxLod);
+    VC_PRECISE vec3 toCamera = posW - vec3(p.cameraPosW.x, p.cameraPosW.y, p.cameraPosW.z);
+    VC_PRECISE float squared = (toCamera.x * toCamera.x + toCamera.y * toCamera.y) + toCamera.z * toCamera.z;
+    VC_PRECISE float ratio = sqrt(squared) / p.referenceDistance;
+    if (!(ratio > 0.0f)) return -kMaxLod;
+    return clamp(floorLog2(ratio), -kMaxLod, kMaxLod);
 }
 
 /// Cell size of `level` (0 = coarsest) at distance LOD `lod`, in world units.
 VC_FUNC float cellSize(uint level, int lod, VisCacheParams p) {
     int octave = lod + int(p.levelCount) - 1 - int(level);
-    return p.cellPixels * p.footprintScale * p.referenceDistance * exp2(float(octave));
+    VC_PRECISE float finest = p.cellPixels * p.footprintScale * p.referenceDistance;
+    VC_PRECISE float size = finest * exp2Int(octave);
+    return size;
 }
 
 /// floor(x / size + jitter - 0.5), clamped to ±2^30 so huge coordinates saturate instead of
 /// wrapping onto other cells.
 VC_FUNC int quantizeCoordinate(float x, float size, float jitter) {
-    float c = floor(x / size + (jitter - 0.5));
+    VC_PRECISE float shift = jitter - 0.5f;
+    VC_PRECISE float scaled = x / size;
+    VC_PRECISE float c = floor(scaled + shift);
     c = clamp(c, -float(kMaxCellCoord), float(kMaxCellCoord));
     return int(c);
 }
@@ -80,14 +98,17 @@ VC_FUNC uvec3 quantizePosition(vec3 posW, float size, vec3 jitter) {
 
 /// Octahedral map of a unit vector onto [0,1]^2 (Cigolle et al. 2014), binned res × res.
 VC_FUNC uint octahedralBin(vec3 v, uint res) {
-    vec3 n = v / (abs(v.x) + abs(v.y) + abs(v.z));
-    vec2 e = vec2(n.x, n.y);
-    if (n.z < 0.0) {
-        e = vec2((1.0 - abs(n.y)) * (n.x >= 0.0 ? 1.0 : -1.0), (1.0 - abs(n.x)) * (n.y >= 0.0 ? 1.0 : -1.0));
+    VC_PRECISE float l1 = (abs(v.x) + abs(v.y)) + abs(v.z);
+    VC_PRECISE vec3 n = v / l1;
+    VC_PRECISE vec2 e = vec2(n.x, n.y);
+    if (n.z < 0.0f) {
+        e = vec2((1.0f - abs(n.y)) * (n.x >= 0.0f ? 1.0f : -1.0f), (1.0f - abs(n.x)) * (n.y >= 0.0f ? 1.0f : -1.0f));
     }
-    vec2 uv = e * 0.5f + vec2(0.5f);
-    uint ix = min(uint(max(uv.x, 0.0) * float(res)), res - 1u);
-    uint iy = min(uint(max(uv.y, 0.0) * float(res)), res - 1u);
+    VC_PRECISE vec2 uv = e * 0.5f + vec2(0.5f);
+    VC_PRECISE float sx = max(uv.x, 0.0f) * float(res);
+    VC_PRECISE float sy = max(uv.y, 0.0f) * float(res);
+    uint ix = min(uint(sx), res - 1u);
+    uint iy = min(uint(sy), res - 1u);
     return ix + iy * res;
 }
 
@@ -95,19 +116,29 @@ VC_FUNC uint directionResolution(uint level, VisCacheParams p) { return min(p.di
 
 /// Log-distance bin: binsPerOctave bins per doubling, relative to the level's cell size; bin 0
 /// also holds everything nearer, bin 62 everything farther (but finite), 63 is infinity.
+/// floor(log2(r)·bpo) = e·bpo + floor(log2(m^bpo)) for r = m·2^e, m in [1, 2): the mantissa's
+/// power by repeated (correctly rounded) multiplication and its exponent bits give the bin
+/// without log2, so every device and the C++ build agree (see floorLog2).
 VC_FUNC uint distanceBin(float distance, float size, VisCacheParams p) {
     if (distance >= kInfiniteDistance || isinf(distance)) return kInfiniteDistanceBin;
-    if (!(distance > 0.0)) return 0u;
-    float t = floor(log2(distance / size) * float(p.distanceBinsPerOctave)) + float(kDistanceBinOffset);
-    return uint(clamp(t, 0.0, float(kDistanceBinCount - 1u)));
+    if (!(distance > 0.0f)) return 0u;
+    VC_PRECISE float ratio = distance / size;
+    if (!(ratio > 0.0f)) return 0u;
+    if (isinf(ratio)) return kDistanceBinCount - 1u;
+    int bpo = int(clamp(p.distanceBinsPerOctave, 1u, 8u));
+    VC_PRECISE float mantissa = uintBitsToFloat((floatBitsToUint(ratio) & 0x007fffffu) | 0x3f800000u);
+    VC_PRECISE float power = mantissa;
+    for (int i = 1; i < bpo; ++i) power *= mantissa;
+    int t = floorLog2(ratio) * bpo + min(floorLog2(power), bpo - 1) + kDistanceBinOffset;
+    return uint(clamp(t, 0, int(kDistanceBinCount - 1u)));
 }
 
 /// [lower, upper) distances of a finite bin (bin 0 starts at 0, bin 62 never ends).
 VC_FUNC vec2 distanceBinRange(uint bin, float size, VisCacheParams p) {
     float bpo = float(p.distanceBinsPerOctave);
-    float lower = bin == 0u ? 0.0 : size * exp2((float(bin) - float(kDistanceBinOffset)) / bpo);
+    float lower = bin == 0u ? 0.0f : size * exp2((float(bin) - float(kDistanceBinOffset)) / bpo);
     float upper = bin >= kDistanceBinCount - 1u ? kInfiniteDistance
-                                                : size * exp2((float(bin) + 1.0 - float(kDistanceBinOffset)) / bpo);
+                                                : size * exp2((float(bin) + 1.0f - float(kDistanceBinOffset)) / bpo);
     return vec2(lower, upper);
 }
 
@@ -121,7 +152,7 @@ VC_FUNC KeyFrame makeKeyFrame(VisCacheQuery q, uint level, VisCacheParams p, vec
     int lod = distanceLod(q.posW, p);
     KeyFrame f;
     f.cellSize = cellSize(level, lod, p);
-    vec3 j = (p.flags & kFlagJitter) != 0u ? jitter : vec3(0.5);
+    vec3 j = (p.flags & kFlagJitter) != 0u ? jitter : vec3(0.5f);
     uvec3 cellA = quantizePosition(q.posW, f.cellSize, j);
     f.key.lo = uvec4(q.mode | (level << 2u), cellA.x, cellA.y, cellA.z);
     if (q.mode == kModePosPos) {

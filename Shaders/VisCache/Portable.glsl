@@ -5,6 +5,18 @@
 //   VC_TABLE_PARAM/ARG    the table a function works on: a buffer in GLSL (global), a view in C++
 //   VC_TABLE_LOAD/CAS     a 64-bit load and compare-and-swap of one table entry
 //   VC_STATS_*            statistics counters
+//   VC_PRECISE            `precise` in GLSL (no contraction or reassociation), nothing in C++
+// Bit-for-bit agreement between the two builds (Tests/GPU/VisCacheAgreementTests.cpp) rests on
+// these rules for the float arithmetic that feeds a key or an estimator decision:
+//  - float literals carry the f suffix: in C++ a bare 1.0 or 0.5 makes the expression double
+//    and it rounds once at the end instead of after every operation as GLSL does (this put
+//    quantized coordinates one cell apart and the trace probability 1 ulp apart);
+//  - no log2/exp2: lavapipe evaluates them by polynomial approximation (about 8% of log2 and
+//    65% of exp2 results differ from std::), so their integer uses go through the exponent
+//    bits (floorLog2, exp2Int in Key.glsl); only + - * / sqrt, conversions, floor, min/max,
+//    which both sides round correctly;
+//  - intermediates are VC_PRECISE: lavapipe happens not to fuse or reassociate them, but
+//    SPIR-V allows any driver to (an FMA rounds once), and `precise` forbids it.
 #ifndef VISCACHE_PORTABLE_GLSL
 #define VISCACHE_PORTABLE_GLSL
 
@@ -75,6 +87,9 @@ struct VisCacheTableView {
 #define VC_TABLE_LOAD(index) table.load(index)
 #define VC_TABLE_CAS(index, expected, desired) table.cas(index, expected, desired)
 #define VC_COUNTER_ADD(counter, n) table.addCounter(counter, uint64_t(n))
+// C++: the default x86-64 target has no FMA, so GCC has nothing to contract into; a build with
+// -mfma or -march=native needs -ffp-contract=off to keep the agreement.
+#define VC_PRECISE
 #define VC_BEGIN_NAMESPACE namespace viscache::shader {
 #define VC_END_NAMESPACE }
 
@@ -92,6 +107,7 @@ struct VisCacheTableView {
 #define VC_TABLE_LOAD(index) gVisCacheEntries[index]
 #define VC_TABLE_CAS(index, expected, desired) atomicCompSwap(gVisCacheEntries[index], expected, desired)
 #define VC_COUNTER_ADD(counter, n) atomicAdd(gVisCacheCounters[counter], uint64_t(n))
+#define VC_PRECISE precise
 #define VC_BEGIN_NAMESPACE
 #define VC_END_NAMESPACE
 

@@ -85,7 +85,7 @@ VC_FUNC uvec2 insertSamples(VC_TABLE_PARAM VisCacheSlot s, uint addVisible, uint
             counts = addToCounts(0u, 0u, addVisible, addTotal, p.maxHistory);
         } else {
             // Full bucket: a newcomer replaces the weakest entry with probability 1/total.
-            bool evict = (p.flags & kFlagEviction) != 0u && weakest >= 0 && uEvict * float(weakestTotal) < 1.0;
+            bool evict = (p.flags & kFlagEviction) != 0u && weakest >= 0 && uEvict * float(weakestTotal) < 1.0f;
             if (!evict) {
                 stats.counters[kStatDroppedUpdates] += 1u;
                 stats.counters[kStatSamplesDropped] += addTotal;

@@ -65,7 +65,7 @@ VC_FUNC void applyDistanceMonotonicity(VC_TABLE_PARAM VisCacheQuery q, KeyFrame 
     uint queryBin = distanceBin(q.distance, f.cellSize, p);
     uint budget = p.maxMonotoneBins;
     if (!visible) {
-        if (!isFiniteFloat(hitT) || !(hitT >= 0.0)) return;
+        if (!isFiniteFloat(hitT) || !(hitT >= 0.0f)) return;
         for (uint b = distanceBin(hitT, f.cellSize, p) + 1u; b < kDistanceBinCount && budget > 0u; ++b) {
             if (b == queryBin) continue;
             visCacheInsert(VC_TABLE_ARG slotOfKey(withDistanceBin(f.key, b), p), 0u, 1u, uEvict, p, stats);
@@ -104,8 +104,10 @@ VC_FUNC uint visCacheRecord(VC_TABLE_PARAM VisCacheQuery q, bool visible, float 
         if ((p.flags & kFlagVarianceGatedWrites) == 0u) continue;
         if (before.y == 0xffffffffu) break;                  // dropped: the bucket is contested
         if (before.y < max(p.trustThreshold, 1u)) continue;  // bootstrap: write every level
-        float mu = float(before.x) / float(before.y);
-        if (mu * (1.0 - mu) < p.refineVariance) break;       // smooth: finer levels are not needed
+        // f literals and VC_PRECISE: the refinement decision must be the same in both builds.
+        VC_PRECISE float mu = float(before.x) / float(before.y);
+        VC_PRECISE float variance = mu * (1.0f - mu);
+        if (variance < p.refineVariance) break;              // smooth: finer levels are not needed
     }
     if ((p.flags & kFlagMonotonicity) != 0u && q.mode == kModePosNormDirDist && written > 0u)
         applyDistanceMonotonicity(VC_TABLE_ARG q, finest, visible, hitT, uEvict, p, stats);
