@@ -195,7 +195,10 @@ struct AccessorExpectation {
 /// is a new function beside the others.
 class GltfImporter {
 public:
-    explicit GltfImporter(std::string path) : mPath(std::move(path)) {}
+    /// `path` names the input in every message; without `bytes` the file at `path` is read,
+    /// with them `path` is only a name. External buffer files resolve relative to `baseDir`.
+    GltfImporter(std::string path, std::string baseDir, const std::vector<uint8_t>* bytes = nullptr)
+        : mPath(std::move(path)), mBaseDir(std::move(baseDir)), mBytes(bytes) {}
 
     SceneData run() {
         mScene.sourcePath = mPath;
@@ -244,13 +247,105 @@ private:
         return true;
     }
 
+    /// tinygltf's own reader takes a directory or a device for a file and sizes its buffer by
+    /// seeking to the end (2^63 - 1 bytes for a directory): only regular files are read.
+    static bool readRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(path, ec)) {
+            if (err) *err += concat("'", path, "' is not a regular file\n");
+            return false;
+        }
+        const uint64_t size = std::filesystem::file_size(path, ec);
+        if (ec || size >= (uint64_t(1) << 32)) {
+            if (err) *err += concat("'", path, "' is ", size, " bytes; expected less than 4 GiB\n");
+            return false;
+        }
+        out->resize(size);
+        std::ifstream file(path, std::ios::binary);
+        if (!file || (size > 0 && !file.read(reinterpret_cast<char*>(out->data()), static_cast<std::streamsize>(size)))) {
+            if (err) *err += concat("reading '", path, "' failed\n");
+            return false;
+        }
+        return true;
+    }
+
+    /// The JSON text: the whole input, or a GLB's JSON chunk (empty when the GLB header does
+    /// not frame one), with the BIN chunk's size where there is one (§4.4.3).
+    static std::string jsonDocument(const std::vector<uint8_t>& bytes, bool binary, uint64_t* binChunkSize = nullptr) {
+        if (!binary) return std::string(bytes.begin(), bytes.end());
+        if (bytes.size() < 20) return {};
+        uint32_t jsonLength = 0;
+        std::memcpy(&jsonLength, bytes.data() + 12, 4);
+        if (uint64_t(20) + jsonLength > bytes.size()) return {};
+        const uint64_t binHeader = uint64_t(20) + jsonLength;
+        if (binChunkSize && binHeader + 8 <= bytes.size()) {
+            uint32_t binLength = 0;
+            std::memcpy(&binLength, bytes.data() + binHeader, 4);
+            *binChunkSize = std::min<uint64_t>(binLength, bytes.size() - binHeader - 8);
+        }
+        return std::string(reinterpret_cast<const char*>(bytes.data() + 20), jsonLength);
+    }
+
+    /// tinygltf converts `extras` and `extensions` to its Value type by recursion, one stack
+    /// frame per level, so a document nested deeper than any real asset is refused before it
+    /// runs (100 000 nested arrays overflow the stack).
+    void checkJsonNesting(const std::string& json) const {
+        constexpr int kMaxJsonNesting = 128;
+        int depth = 0;
+        bool inString = false;
+        for (size_t i = 0; i < json.size(); ++i) {
+            const char c = json[i];
+            if (inString) {
+                if (c == '\\') ++i;
+                else if (c == '"') inString = false;
+            } else if (c == '"') {
+                inString = true;
+            } else if (c == '[' || c == '{') {
+                if (++depth > kMaxJsonNesting)
+                    throwError(mPath, ": JSON nesting deeper than ", kMaxJsonNesting, " levels at byte ", i,
+                               "; expected at most ", kMaxJsonNesting, " nested arrays and objects");
+            } else if ((c == ']' || c == '}') && depth > 0) {
+                --depth;
+            }
+        }
+    }
+
+    /// tinygltf reads these optional fields as 0 when they are negative or fractional, which
+    /// would silently read the wrong bytes; §5.1 and §5.11 require integers >= 0.
+    void checkByteFieldsAreUnsigned(const std::string& json) const {
+        const nlohmann::json root = nlohmann::json::parse(json, nullptr, /*allow_exceptions*/ false);
+        if (root.is_discarded() || !root.is_object()) return;
+        const std::pair<const char*, std::vector<const char*>> fieldsByArray[] = {
+            {"accessors", {"byteOffset"}}, {"bufferViews", {"byteOffset", "byteStride"}}};
+        for (const auto& [array, fields] : fieldsByArray) {
+            const auto it = root.find(array);
+            if (it == root.end() || !it->is_array()) continue;
+            for (size_t i = 0; i < it->size(); ++i) {
+                const nlohmann::json& element = (*it)[i];
+                if (!element.is_object()) continue;
+                for (const char* field : fields)
+                    if (element.contains(field) && !element[field].is_number_unsigned())
+                        fail(concat(array, "[", i, "].", field), element[field].dump(), "; expected an integer >= 0");
+            }
+        }
+    }
+
     void loadModel() {
-        const std::vector<uint8_t> bytes = readFileBytes();
-        const std::string baseDir = std::filesystem::path(mPath).parent_path().string();
+        std::vector<uint8_t> fileBytes;
+        if (!mBytes) fileBytes = readFileBytes();
+        const std::vector<uint8_t>& bytes = mBytes ? *mBytes : fileBytes;
+        if (bytes.empty()) throwError(mPath, ": the input is empty; expected glTF 2.0 JSON or a GLB container");
+        if (uint64_t(bytes.size()) >= (uint64_t(1) << 32))
+            throwError(mPath, ": the input is ", bytes.size(), " bytes; expected less than 4 GiB");
+        const std::string& baseDir = mBaseDir;
+        const bool binary = isGlb(bytes);
+        const std::string json = jsonDocument(bytes, binary);
+        checkJsonNesting(json);
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(&GltfImporter::skipImage, nullptr);
+        loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &GltfImporter::readRegularFile,
+                               &tinygltf::WriteWholeFile, nullptr});
         std::string error, warning;
-        const bool binary = isGlb(bytes);
         const bool loaded =
             binary ? loader.LoadBinaryFromMemory(&mModel, &error, &warning, bytes.data(),
                                                  static_cast<unsigned>(bytes.size()), baseDir)
@@ -258,7 +353,11 @@ private:
                                                 reinterpret_cast<const char*>(bytes.data()),
                                                 static_cast<unsigned>(bytes.size()), baseDir);
         for (const std::string& line : splitMessageLines(warning)) addWarning(concat(mPath, ": tinygltf: ", line));
-        if (loaded && error.empty()) return;
+        if (loaded && error.empty()) {
+            checkByteFieldsAreUnsigned(json);
+            return;
+        }
+
 
         const std::vector<std::string> lines = splitMessageLines(error);
         std::string tinygltfText;
@@ -274,23 +373,8 @@ private:
     /// a missing or wrongly sized external file, a data URI of the wrong length, or a GLB
     /// whose BIN chunk is shorter than buffers[0].byteLength (§3.6.1, §4.4.3.3).
     std::string diagnoseBuffers(const std::vector<uint8_t>& bytes, bool binary, const std::string& baseDir) const {
-        std::string jsonText;
         uint64_t binChunkSize = 0;
-        if (binary) {
-            if (bytes.size() < 20) return {};
-            uint32_t jsonLength = 0;
-            std::memcpy(&jsonLength, bytes.data() + 12, 4);
-            if (uint64_t(20) + jsonLength > bytes.size()) return {};
-            jsonText.assign(reinterpret_cast<const char*>(bytes.data() + 20), jsonLength);
-            const uint64_t binHeader = uint64_t(20) + jsonLength;
-            if (binHeader + 8 <= bytes.size()) {
-                uint32_t binLength = 0;
-                std::memcpy(&binLength, bytes.data() + binHeader, 4);
-                binChunkSize = std::min<uint64_t>(binLength, bytes.size() - binHeader - 8);
-            }
-        } else {
-            jsonText.assign(bytes.begin(), bytes.end());
-        }
+        const std::string jsonText = jsonDocument(bytes, binary, &binChunkSize);
         const nlohmann::json root = nlohmann::json::parse(jsonText, nullptr, /*allow_exceptions*/ false);
         if (root.is_discarded() || !root.contains("buffers") || !root["buffers"].is_array()) return {};
 
@@ -319,6 +403,11 @@ private:
                 if (mime != "application/octet-stream" && mime != "application/gltf-buffer")
                     return concat(path, ".uri: data URI media type '", mime,
                                   "'; expected application/octet-stream or application/gltf-buffer");
+                const size_t badCharacter = uri.find_first_not_of(
+                    "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/=", comma + 1);
+                if (badCharacter != std::string::npos)
+                    return concat(path, ".uri: character ", badCharacter - comma - 1,
+                                  " of the base64 data is not base64; expected only A-Z, a-z, 0-9, '+', '/' and '=' padding");
                 uint64_t encoded = uri.size() - comma - 1;
                 uint64_t padding = 0;
                 while (encoded > 0 && uri[comma + encoded - padding] == '=' && padding < 2) ++padding;
@@ -516,6 +605,23 @@ private:
                          "]; expected at most one parent per node (§3.5.3)");
                 parents[child] = static_cast<int>(i);
             }
+        }
+        // With one parent per node, a cycle is a loop of parent links; it has no root, so no
+        // traversal reaches it and it must be looked for here. Walks stop at nodes known to
+        // lead to a root, so every node is visited a bounded number of times.
+        enum : uint8_t { kUnknown, kOnWalk, kReachesRoot };
+        std::vector<uint8_t> state(parents.size(), kUnknown);
+        for (size_t start = 0; start < parents.size(); ++start) {
+            int node = static_cast<int>(start);
+            while (node >= 0 && state[node] == kUnknown) {
+                state[node] = kOnWalk;
+                node = parents[node];
+            }
+            if (node >= 0 && state[node] == kOnWalk)
+                fail(concat("nodes[", node, "]"), "is its own ancestor (through nodes[", parents[node],
+                     "]); expected a tree (§3.5.3)");
+            for (node = static_cast<int>(start); node >= 0 && state[node] == kOnWalk; node = parents[node])
+                state[node] = kReachesRoot;
         }
         return parents;
     }
@@ -791,7 +897,15 @@ private:
         if (accessor.bufferView < 0) {
             if (!accessor.sparse.isSparse && accessor.byteOffset != 0)
                 fail(path, "byteOffset ", accessor.byteOffset, " without a bufferView; expected no byteOffset", usedAs);
-            return layout; // §3.6.2.1: elements without a bufferView are zeros
+            // §3.6.2.1: elements without a bufferView are zeros. They cost memory that no byte
+            // of the file backs, so a few bytes of JSON could ask for tens of GiB: the zeros
+            // of one import are bounded.
+            uint64_t total = 0;
+            if (!checkedAdd(mZeroFilledElements, layout.count, total) || total > kMaxZeroFilledElements)
+                fail(path, "count ", layout.count, " with no bufferView (zero-filled) brings this file's zero-filled elements to ",
+                     total, "; expected at most ", kMaxZeroFilledElements, usedAs);
+            mZeroFilledElements = total;
+            return layout;
         }
         const std::string viewPath = concat("bufferViews[", accessor.bufferView, "]");
         const uint8_t* viewData = bufferViewData(accessor.bufferView, path + ".bufferView", usedAs);
@@ -1036,17 +1150,29 @@ private:
     }
 
     std::string mPath;
+    std::string mBaseDir;
+    const std::vector<uint8_t>* mBytes; ///< the input when it is not read from mPath
     tinygltf::Model mModel;
     SceneData mScene;
     UnmodelledFeatures mFeatures;
     std::map<int, std::vector<uint32_t>> mMeshesByGltfMesh;
     int mDefaultMaterialIndex = -1;
+    /// Elements of accessors without a bufferView read so far; mutable because the accessor
+    /// readers are otherwise pure queries of the model.
+    mutable uint64_t mZeroFilledElements = 0;
+    static constexpr uint64_t kMaxZeroFilledElements = uint64_t(1) << 24;
 };
 
 } // namespace
 
 SceneData importScene(const std::string& path) {
-    return GltfImporter(path).run();
+    return GltfImporter(path, std::filesystem::path(path).parent_path().string()).run();
 }
+
+SceneData importSceneFromMemory(const std::vector<uint8_t>& bytes, const std::string& virtualName,
+                                const std::string& baseDir) {
+    return GltfImporter(virtualName, baseDir, &bytes).run();
+}
+
 
 } // namespace viscache

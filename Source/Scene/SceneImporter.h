@@ -2,7 +2,9 @@
 // glTF 2.0 import: turns a .gltf (buffers embedded as data URIs or beside it) or a .glb into
 // the host-side SceneData, keeping only what the shaders model (see SceneData.h).
 #include "Scene/SceneData.h"
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace viscache {
 
@@ -16,5 +18,11 @@ namespace viscache {
 /// dropped, missing normals recomputed). Every glTF feature that is not modelled is reported
 /// once, through logWarning and in SceneData::warnings, and otherwise ignored.
 SceneData importScene(const std::string& path);
+
+/// The same import and validation over bytes already in memory (a .gltf or .glb image):
+/// `virtualName` stands for the file name in every message, and external buffer files
+/// (`buffers[i].uri` that is not a data URI) are read relative to `baseDir`.
+SceneData importSceneFromMemory(const std::vector<uint8_t>& bytes, const std::string& virtualName,
+                                const std::string& baseDir);
 
 } // namespace viscache

@@ -1,0 +1,41 @@
+# libFuzzer targets, built as their own small CMake project with clang so that nothing but
+# the code under test (and no Vulkan) has to compile with sanitizers:
+#   cmake -G Ninja -S Tests/Fuzz -B build/fuzz -DCMAKE_CXX_COMPILER=clang++
+# scripts/fuzz.sh does this and runs the targets for a bounded time.
+cmake_minimum_required(VERSION 3.25)
+project(VisCacheFuzz LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  # Optimised but with frames and line numbers, so sanitizer reports point at source lines.
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "libFuzzer needs clang; configure with -DCMAKE_CXX_COMPILER=clang++")
+endif()
+
+set(VISCACHE_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+
+# Every undefined-behaviour report aborts, so libFuzzer records it as a crash.
+set(VISCACHE_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+
+# SceneImporter with Log and its own copy of tinygltf: linking Debian's libtinygltf.so would
+# leave the JSON parser and buffer decoding, where most hostile bytes land, uninstrumented.
+add_executable(FuzzSceneImporter
+  FuzzSceneImporter.cpp
+  TinyGltfImplementation.cpp
+  ${VISCACHE_ROOT}/Source/Scene/SceneImporter.cpp
+  ${VISCACHE_ROOT}/Source/Core/Log.cpp)
+target_include_directories(FuzzSceneImporter PRIVATE ${VISCACHE_ROOT}/Source)
+target_compile_definitions(FuzzSceneImporter PRIVATE
+  GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_ENABLE_EXPERIMENTAL
+  # On every translation unit: tinygltf's inline constructor refers to the stb image functions
+  # unless these are defined wherever tiny_gltf.h is included.
+  TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE
+  VISCACHE_FUZZ_BASE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus/scene_importer")
+target_compile_options(FuzzSceneImporter PRIVATE ${VISCACHE_FUZZ_FLAGS})
+target_link_options(FuzzSceneImporter PRIVATE ${VISCACHE_FUZZ_FLAGS})
+target_link_libraries(FuzzSceneImporter PRIVATE glm::glm nlohmann_json::nlohmann_json)

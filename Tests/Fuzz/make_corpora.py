@@ -1,0 +1,372 @@
+#!/usr/bin/env python3
+"""Writes the committed glTF corpora, so that every byte of them can be reviewed and rebuilt:
+
+  Tests/Fuzz/corpus/scene_importer/  small valid .gltf/.glb files, the fuzzer's seeds
+  Tests/Data/gltf/hostile/           invalid or abusive files and expected.json, which says
+                                     what the importer must answer to each (HostileGltfTests)
+
+Run from anywhere: python3 Tests/Fuzz/make_corpora.py. The output is deterministic.
+"""
+import base64
+import json
+import math
+import os
+import struct
+
+ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+SEEDS = os.path.join(ROOT, "Tests", "Fuzz", "corpus", "scene_importer")
+HOSTILE = os.path.join(ROOT, "Tests", "Data", "gltf", "hostile")
+
+FLOAT, UBYTE, USHORT, UINT = 5126, 5121, 5123, 5125
+TRIANGLE = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)]
+QUAD = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (1.0, 1.0, 0.0), (0.0, 1.0, 0.0)]
+
+
+class Gltf:
+    """One glTF document with a single binary buffer (buffers[0])."""
+
+    def __init__(self):
+        self.doc = {"asset": {"version": "2.0"}}
+        self.bin = bytearray()
+
+    def view(self, data, stride=0):
+        while len(self.bin) % 4:
+            self.bin.append(0)
+        view = {"buffer": 0, "byteOffset": len(self.bin), "byteLength": len(data)}
+        if stride:
+            view["byteStride"] = stride
+        self.bin += data
+        self.doc.setdefault("bufferViews", []).append(view)
+        return len(self.doc["bufferViews"]) - 1
+
+    def accessor(self, view, component, count, kind, **extra):
+        accessor = {"componentType": component, "count": count, "type": kind, **extra}
+        if view is not None:
+            accessor["bufferView"] = view
+        self.doc.setdefault("accessors", []).append(accessor)
+        return len(self.doc["accessors"]) - 1
+
+    def vec3(self, values):
+        data = b"".join(struct.pack("<3f", *v) for v in values)
+        lo = [min(v[i] for v in values) for i in range(3)]
+        hi = [max(v[i] for v in values) for i in range(3)]
+        return self.accessor(self.view(data), FLOAT, len(values), "VEC3", min=lo, max=hi)
+
+    def indices(self, values, component=USHORT):
+        fmt = {UBYTE: "B", USHORT: "H", UINT: "I"}[component]
+        return self.accessor(self.view(struct.pack("<%d%s" % (len(values), fmt), *values)), component, len(values), "SCALAR")
+
+    def mesh(self, attributes, indices=None, **extra):
+        primitive = {"attributes": attributes, **extra}
+        if indices is not None:
+            primitive["indices"] = indices
+        self.doc.setdefault("meshes", []).append({"primitives": [primitive]})
+        return len(self.doc["meshes"]) - 1
+
+    def node(self, **fields):
+        self.doc.setdefault("nodes", []).append(fields)
+        return len(self.doc["nodes"]) - 1
+
+    def roots(self, nodes):
+        self.doc["scenes"] = [{"nodes": nodes}]
+        self.doc["scene"] = 0
+
+    def triangle_scene(self):
+        self.mesh({"POSITION": self.vec3(TRIANGLE)}, self.indices([0, 1, 2]))
+        self.roots([self.node(mesh=0)])
+        return self
+
+    def _buffer(self, uri=None, byte_length=None):
+        while len(self.bin) % 4:
+            self.bin.append(0)
+        buffer = {"byteLength": len(self.bin) if byte_length is None else byte_length}
+        if uri is not None:
+            buffer["uri"] = uri
+        return buffer
+
+    def gltf_text(self, byte_length=None):
+        doc = dict(self.doc)
+        if self.bin:
+            while len(self.bin) % 4:
+                self.bin.append(0)
+            uri = "data:application/octet-stream;base64," + base64.b64encode(bytes(self.bin)).decode()
+            doc["buffers"] = [self._buffer(uri, byte_length)]
+        return json.dumps(doc, separators=(",", ":")).encode()
+
+    def gltf_with_bin(self, bin_name):
+        doc = dict(self.doc)
+        doc["buffers"] = [self._buffer(bin_name)]
+        return json.dumps(doc, separators=(",", ":")).encode(), bytes(self.bin)
+
+    def glb(self, byte_length=None, bin_chunk=None):
+        doc = dict(self.doc)
+        doc["buffers"] = [self._buffer(None, byte_length)]
+        return glb_container(json.dumps(doc, separators=(",", ":")).encode(),
+                             bytes(self.bin) if bin_chunk is None else bin_chunk)
+
+
+def glb_container(json_bytes, bin_bytes, json_length=None, total_length=None):
+    """§4.4: 12-byte header, a JSON chunk padded with spaces, a BIN chunk padded with zeros."""
+    json_bytes += b" " * (-len(json_bytes) % 4)
+    chunks = struct.pack("<I4s", len(json_bytes) if json_length is None else json_length, b"JSON") + json_bytes
+    if bin_bytes is not None:
+        bin_bytes += b"\0" * (-len(bin_bytes) % 4)
+        chunks += struct.pack("<I4s", len(bin_bytes), b"BIN\0") + bin_bytes
+    length = 12 + len(chunks) if total_length is None else total_length
+    return struct.pack("<4sII", b"glTF", 2, length) + chunks
+
+
+def write(directory, name, data):
+    with open(os.path.join(directory, name), "wb") as f:
+        f.write(data)
+
+
+# ---- Seeds: valid files covering the importer's main paths -------------------------------------
+
+def seeds():
+    os.makedirs(SEEDS, exist_ok=True)
+
+    g = Gltf()  # non-indexed triangle
+    g.mesh({"POSITION": g.vec3(TRIANGLE)})
+    g.roots([g.node(mesh=0)])
+    write(SEEDS, "triangle_non_indexed.gltf", g.gltf_text())
+
+    g = Gltf()  # indexed quad with normals and a material
+    normals = g.vec3([(0.0, 0.0, 1.0)] * 4)
+    g.doc["materials"] = [{"pbrMetallicRoughness": {"baseColorFactor": [0.8, 0.2, 0.2, 1], "metallicFactor": 0,
+                                                    "roughnessFactor": 0.5}}]
+    g.mesh({"POSITION": g.vec3(QUAD), "NORMAL": normals}, g.indices([0, 1, 2, 0, 2, 3]), material=0)
+    g.roots([g.node(mesh=0)])
+    write(SEEDS, "quad_indexed_normals.gltf", g.gltf_text())
+
+    g = Gltf()  # lights, a camera, TRS and matrix nodes, a parent with children
+    g.mesh({"POSITION": g.vec3(QUAD)}, g.indices([0, 1, 2, 0, 2, 3], UBYTE))
+    g.doc["extensionsUsed"] = ["KHR_lights_punctual"]
+    g.doc["extensions"] = {"KHR_lights_punctual": {"lights": [
+        {"type": "point", "color": [1, 0.9, 0.8], "intensity": 20, "range": 10},
+        {"type": "spot", "intensity": 50, "spot": {"innerConeAngle": 0.2, "outerConeAngle": 0.6}},
+        {"type": "directional", "intensity": 3}]}}
+    g.doc["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.01, "zfar": 100,
+                                                               "aspectRatio": 1.5}}]
+    lights = [g.node(translation=[0, 2, 0], extensions={"KHR_lights_punctual": {"light": i}}) for i in range(3)]
+    camera = g.node(camera=0, translation=[0, 0.5, 3])
+    trs = g.node(mesh=0, translation=[1, 0, 0], rotation=[0, 0.7071068, 0, 0.7071068], scale=[2, 2, 2])
+    matrix = g.node(mesh=0, matrix=[1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, -1, 0, 0, 1])
+    g.roots([g.node(children=lights + [camera, trs, matrix])])
+    write(SEEDS, "lights_camera_trs_matrix.gltf", g.gltf_text())
+
+    g = Gltf()  # binary container with 32-bit indices
+    g.mesh({"POSITION": g.vec3(QUAD)}, g.indices([0, 1, 2, 2, 3, 0], UINT))
+    g.roots([g.node(mesh=0)])
+    write(SEEDS, "quad.glb", g.glb())
+
+    g = Gltf().triangle_scene()  # buffer in a file beside the .gltf (the fuzzer's baseDir)
+    text, data = g.gltf_with_bin("external_buffer.bin")
+    write(SEEDS, "external_buffer.gltf", text)
+    write(SEEDS, "external_buffer.bin", data)
+
+    g = Gltf()  # strip, fan, a sparse accessor, interleaved attributes, unmodelled features
+    strip = g.vec3([(0, 0, 0), (1, 0, 0), (0, 1, 0), (1, 1, 0), (0, 2, 0)])
+    interleaved = b"".join(struct.pack("<3f3f", *p, 0.0, 0.0, 1.0) for p in QUAD)
+    view = g.view(interleaved, stride=24)
+    positions = g.accessor(view, FLOAT, 4, "VEC3", min=[0, 0, 0], max=[1, 1, 0])
+    normals = g.accessor(view, FLOAT, 4, "VEC3", byteOffset=12)
+    sparse_indices = g.view(struct.pack("<2H", 1, 3))
+    sparse_values = g.view(struct.pack("<6f", 2, 0, 0, 0, 2, 0))
+    sparse = g.accessor(view, FLOAT, 4, "VEC3", sparse={
+        "count": 2, "indices": {"bufferView": sparse_indices, "componentType": USHORT},
+        "values": {"bufferView": sparse_values}})
+    zero_based = g.accessor(None, FLOAT, 4, "VEC3", sparse={
+        "count": 2, "indices": {"bufferView": sparse_indices, "componentType": USHORT},
+        "values": {"bufferView": sparse_values}})
+    g.doc["materials"] = [{"emissiveFactor": [1, 1, 1], "alphaMode": "BLEND",
+                           "pbrMetallicRoughness": {"baseColorTexture": {"index": 0}},
+                           "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": 4}}}]
+    g.doc["extensionsUsed"] = ["KHR_materials_emissive_strength", "EXT_example_unknown"]
+    g.doc["meshes"] = [{"name": "shapes", "primitives": [
+        {"attributes": {"POSITION": strip}, "mode": 5},
+        {"attributes": {"POSITION": strip}, "mode": 6, "material": 0},
+        {"attributes": {"POSITION": positions, "NORMAL": normals, "COLOR_0": normals}, "indices": g.indices([0, 1, 2])},
+        {"attributes": {"POSITION": sparse}, "indices": g.indices([0, 1, 2, 0, 2, 3])},
+        {"attributes": {"POSITION": zero_based}, "indices": g.indices([0, 1, 3])},
+        {"attributes": {"POSITION": strip}, "mode": 1}]}]
+    g.doc["cameras"] = [{"type": "orthographic", "orthographic": {"xmag": 1, "ymag": 1, "znear": 0.1, "zfar": 10}}]
+    g.roots([g.node(mesh=0, camera=0)])
+    write(SEEDS, "strip_fan_sparse_interleaved.gltf", g.gltf_text())
+
+
+# ---- Hostile files and what each must produce ---------------------------------------------------
+
+def hostile():
+    os.makedirs(HOSTILE, exist_ok=True)
+    expected = {}
+
+    def error(name, data, *substrings):
+        write(HOSTILE, name, data)
+        expected[name] = {"error": [name] + list(substrings)}
+
+    def loads_with_warning(name, data, *substrings):
+        write(HOSTILE, name, data)
+        expected[name] = {"warning": [name] + list(substrings)}
+
+    error("empty.gltf", b"", "the file is empty")
+    error("not_json.gltf", b"This is not JSON at all, just a sentence.\n", "tinygltf could not load the file")
+
+    glb = Gltf().triangle_scene().glb()
+    error("truncated.glb", glb[:len(glb) - 30], "tinygltf")
+    error("glb_header_only.glb", glb[:10], "tinygltf")
+    doc = json.dumps(Gltf().triangle_scene().doc).encode()
+    error("glb_json_chunk_too_long.glb", glb_container(doc, None, json_length=1 << 30), "tinygltf")
+    error("glb_total_length_too_long.glb", glb_container(doc, None, total_length=0xFFFFFFF0), "tinygltf")
+    error("glb_bin_shorter_than_buffer.glb", Gltf().triangle_scene().glb(byte_length=4096),
+          "buffers[0].byteLength", "expected byteLength <= the BIN chunk size")
+
+    g = Gltf().triangle_scene()
+    g.doc["accessors"][0]["count"] = 1 << 40
+    error("accessor_count_2pow40.gltf", g.gltf_text(), "accessors[0]", "count 1099511627776", "expected at most 4294967295")
+
+    g = Gltf().triangle_scene()
+    g.doc["accessors"][0]["count"] = 0xFFFFFFFF
+    g.doc["bufferViews"][0]["byteStride"] = 252
+    error("accessor_stride_times_count_overruns.gltf", g.gltf_text(), "accessors[0]",
+          "meshes[0].primitives[0].attributes.POSITION", "expected the accessor to fit in its bufferView")
+
+    g = Gltf().triangle_scene()
+    g.doc["accessors"][0]["byteOffset"] = -4
+    error("accessor_negative_byte_offset.gltf", g.gltf_text(), "accessors[0].byteOffset", "-4",
+          "expected an integer >= 0")
+
+    g = Gltf().triangle_scene()
+    g.doc["bufferViews"][0]["byteStride"] = 12.5
+    error("buffer_view_fractional_stride.gltf", g.gltf_text(), "bufferViews[0].byteStride", "12.5",
+          "expected an integer >= 0")
+
+    g = Gltf().triangle_scene()
+    g.doc["accessors"][0]["byteOffset"] = 18446744073709551600
+    error("accessor_byte_offset_near_2pow64.gltf", g.gltf_text(), "accessors[0]", "expected the accessor to fit")
+
+    g = Gltf().triangle_scene()
+    g.doc["bufferViews"][0]["byteOffset"] = 0xFFFFFFFFFFFFFFF0
+    error("buffer_view_offset_wraps.gltf", g.gltf_text(), "bufferViews[0]", "overruns buffers[0]",
+          "expected the bufferView to fit in its buffer")
+
+    g = Gltf().triangle_scene()
+    g.doc["bufferViews"][0]["byteStride"] = 8
+    error("byte_stride_smaller_than_element.gltf", g.gltf_text(), "bufferViews[0]", "byteStride 8",
+          "expected byteStride >= the element size")
+
+    g = Gltf()
+    g.mesh({"POSITION": g.vec3(TRIANGLE)}, g.indices([0, 1, 70000 % 65536 + 3]))
+    g.roots([g.node(mesh=0)])
+    error("index_out_of_range.gltf", g.gltf_text(), "meshes[0].primitives[0].indices",
+          "element 2 of accessors[1] is 4467", "expected an index < 3")
+
+    g = Gltf()
+    nan = struct.unpack("<f", b"\x00\x00\xc0\x7f")[0]
+    g.mesh({"POSITION": g.accessor(g.view(struct.pack("<9f", 0, 0, 0, nan, 0, 0, 0, 1, 0)), FLOAT, 3, "VEC3")})
+    g.roots([g.node(mesh=0)])
+    error("nan_position.glb", g.glb(), "meshes[0].primitives[0].attributes.POSITION", "element 1 of accessors[0]",
+          "expected finite positions")
+
+    g = Gltf()
+    g.mesh({"POSITION": g.vec3(TRIANGLE)}, g.indices([0, 1, 2]))
+    depth = 10000
+    for i in range(depth):
+        g.node(children=[i + 1]) if i + 1 < depth else g.node(mesh=0, translation=[0, 0, 0.001])
+    g.roots([0])
+    write(HOSTILE, "deep_node_chain.gltf", g.gltf_text())
+    expected["deep_node_chain.gltf"] = {"loads": {"meshes": 1, "instances": 1}}
+
+    nested = 100000
+    text = b'{"asset":{"version":"2.0","extras":' + b"[" * nested + b"]" * nested + b"}}"
+    error("deeply_nested_json.gltf", text, "JSON nesting deeper than 128 levels", "expected at most 128")
+
+    g = Gltf().triangle_scene()
+    g.node(children=[2])
+    g.node(children=[1])
+    error("node_cycle.gltf", g.gltf_text(), "nodes[1]", "is its own ancestor (through nodes[2])", "expected a tree")
+
+    g = Gltf().triangle_scene()
+    g.doc["nodes"][0]["children"] = [g.node(mesh=0)]
+    g.doc["scenes"][0]["nodes"] = [0, 1]
+    error("scene_lists_child_node.gltf", g.gltf_text(), "scenes[0].nodes[1]", "nodes[1] is a child of nodes[0]",
+          "expected a root node")
+
+    g = Gltf().triangle_scene()
+    g.doc["nodes"][0]["children"] = [0]
+    error("node_own_child.gltf", g.gltf_text(), "nodes[0].children[0]", "nodes[0] is its own child")
+
+    g = Gltf().triangle_scene()
+    text, _ = g.gltf_with_bin("does_not_exist.bin")
+    error("missing_buffer_file.gltf", text, "buffers[0].uri", "'does_not_exist.bin' not found",
+          "expected a file of byteLength 44 bytes")
+
+    g = Gltf().triangle_scene()
+    text, _ = g.gltf_with_bin(".")
+    error("buffer_uri_is_directory.gltf", text, "buffers[0].uri", "'.'", "expected a file of byteLength 44 bytes")
+
+    g = Gltf().triangle_scene()
+    doc = json.loads(g.gltf_text())
+    doc["buffers"][0]["uri"] = "data:application/octet-stream;base64,!!!!not*base64@@@@" + "A" * 40
+    error("data_uri_bad_base64.gltf", json.dumps(doc).encode(), "buffers[0].uri", "character 0 of the base64 data",
+          "is not base64")
+
+    g = Gltf()
+    positions = g.vec3(TRIANGLE)
+    sparse_indices = g.view(struct.pack("<2H", 1, 9))
+    sparse_values = g.view(struct.pack("<6f", 2, 0, 0, 0, 2, 0))
+    g.doc["accessors"][positions]["sparse"] = {
+        "count": 2, "indices": {"bufferView": sparse_indices, "componentType": USHORT},
+        "values": {"bufferView": sparse_values}}
+    g.mesh({"POSITION": positions})
+    g.roots([g.node(mesh=0)])
+    error("sparse_index_out_of_range.gltf", g.gltf_text(), "accessors[0].sparse.indices", "element 1 is 9",
+          "expected strictly increasing indices < 3")
+
+    g = Gltf()
+    positions = g.vec3(TRIANGLE)
+    g.mesh({"POSITION": positions}, g.accessor(g.view(struct.pack("<3f", 0, 1, 2)), FLOAT, 3, "SCALAR"))
+    g.roots([g.node(mesh=0)])
+    error("indices_float_component_type.gltf", g.gltf_text(), "accessors[1]", "componentType FLOAT (5126)",
+          "meshes[0].primitives[0].indices")
+
+    g = Gltf()
+    g.mesh({"POSITION": g.vec3(TRIANGLE)}, material=7)
+    g.roots([g.node(mesh=0)])
+    error("material_index_out_of_range.gltf", g.gltf_text(), "meshes[0].primitives[0].material", "7",
+          "expected a material index < 0")
+
+    g = Gltf().triangle_scene()
+    g.doc["cameras"] = [{"type": "perspective", "perspective": {"yfov": 0, "znear": 0.1}}]
+    g.doc["nodes"][0]["camera"] = 0
+    error("camera_zero_yfov.gltf", g.gltf_text(), "cameras[0].perspective.yfov", "expected radians in (0, π)")
+
+    g = Gltf().triangle_scene()
+    g.doc["extensionsUsed"] = ["KHR_draco_mesh_compression"]
+    g.doc["extensionsRequired"] = ["KHR_draco_mesh_compression"]
+    error("unknown_required_extension.gltf", g.gltf_text(), "extensionsRequired[0]", "'KHR_draco_mesh_compression'",
+          "is required to read this asset but is not supported")
+
+    g = Gltf().triangle_scene()
+    g.doc["extensionsUsed"] = ["EXT_example_unknown"]
+    loads_with_warning("unknown_used_extension.gltf", g.gltf_text(), "extension EXT_example_unknown is not modelled",
+                       "extensionsUsed[0]")
+
+    g = Gltf()  # four billion zero vertices from a 300-byte file
+    g.mesh({"POSITION": g.accessor(None, FLOAT, 0xFFFFFFFF, "VEC3")})
+    g.roots([g.node(mesh=0)])
+    error("zero_filled_accessor_bomb.gltf", g.gltf_text(), "accessors[0]", "no bufferView",
+          "zero-filled", "expected at most 16777216")
+
+    g = Gltf().triangle_scene()
+    g.doc["asset"]["version"] = "3.0"
+    error("asset_version_3.gltf", g.gltf_text(), "asset.version", "'3.0'; expected 2.x")
+
+    with open(os.path.join(HOSTILE, "expected.json"), "w") as f:
+        json.dump(expected, f, indent=2, sort_keys=True, ensure_ascii=False)
+        f.write("\n")
+
+
+if __name__ == "__main__":
+    seeds()
+    hostile()
