@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages VisCache builds and runs against, idempotently.
 # Mesa's lavapipe must come from bookworm-backports (25.x): bookworm's own 22.3 has no
 # ray queries. The backports source is derived from the machine's own Debian source entry,
-# so no package host is named here.
+# so no package host is named here. clang, its sanitizer and libFuzzer runtimes
+# (libclang-rt-14-dev) and llvm-symbolizer (llvm-14) build and run scripts/fuzz.sh.
 set -euo pipefail
 
 PACKAGES=(
@@ -13,6 +14,7 @@ PACKAGES=(
   libopenexr-dev libimath-dev
   pybind11-dev python3-dev python3-numpy python3-matplotlib
   libgtest-dev libembree-dev
+  clang libclang-rt-14-dev llvm-14
 )
 MESA_MIN_MAJOR=25
 

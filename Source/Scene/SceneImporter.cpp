@@ -334,9 +334,10 @@ private:
         std::vector<uint8_t> fileBytes;
         if (!mBytes) fileBytes = readFileBytes();
         const std::vector<uint8_t>& bytes = mBytes ? *mBytes : fileBytes;
-        if (bytes.empty()) throwError(mPath, ": the input is empty; expected glTF 2.0 JSON or a GLB container");
+        // The same words as readFileBytes(): `mPath` names the input either way.
+        if (bytes.empty()) throwError(mPath, ": the file is empty; expected glTF 2.0 JSON or a GLB container");
         if (uint64_t(bytes.size()) >= (uint64_t(1) << 32))
-            throwError(mPath, ": the input is ", bytes.size(), " bytes; expected less than 4 GiB");
+            throwError(mPath, ": the file is ", bytes.size(), " bytes; expected less than 4 GiB");
         const std::string& baseDir = mBaseDir;
         const bool binary = isGlb(bytes);
         const std::string json = jsonDocument(bytes, binary);
