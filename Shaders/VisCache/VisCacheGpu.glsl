@@ -16,36 +16,40 @@ layout(std430) readonly buffer VisCacheParamsBuffer { VisCacheParams gVisCachePa
 #include "VisCache/Table.glsl"
 
 /// Lanes of a subgroup that update the same entry (same bucket and fingerprint) add their
-/// counts and one lane — the lowest — does a single CAS for all of them. The sums run over
+/// counts and one lane - the lowest - does a single CAS for all of them. The sums run over
 /// every matching lane, so the combined visible count is exact. (lavapipe has no partitioned
-/// subgroups: lanes are matched with a ballot loop, one distinct entry per iteration.)
+/// subgroups.) Every lane compares itself with every active lane (a loop of shuffles over the
+/// subgroup, all lanes at once), so the leaders of distinct entries do their CASes in the SAME
+/// pass: a ballot loop serving one distinct entry per iteration would serialize them, and on
+/// lavapipe made inserts of distinct keys 2-3x slower with combining than without.
 uvec2 insertSamplesCombined(VisCacheSlot s, uint addVisible, uint addTotal, float uEvict, VisCacheParams p,
                             inout VisCacheLocalStats stats) {
-    bool pending = true;
-    uvec2 before = uvec2(0u, 0xffffffffu);
-    for (;;) {
-        uvec4 ballot = subgroupBallot(pending);
-        if (subgroupBallotBitCount(ballot) == 0u) break;
-        uint leader = subgroupBallotFindLSB(ballot);
-        uint leaderBucket = subgroupShuffle(s.bucket, leader);
-        uint leaderFingerprint = subgroupShuffle(s.fingerprint, leader);
-        bool match = pending && s.bucket == leaderBucket && s.fingerprint == leaderFingerprint;
-        uint sumVisible = subgroupAdd(match ? addVisible : 0u);
-        uint sumTotal = subgroupAdd(match ? addTotal : 0u);
-        uint lanes = subgroupBallotBitCount(subgroupBallot(match));
-        uvec2 result = uvec2(0u);
-        if (gl_SubgroupInvocationID == leader) {
-            result = insertSamples(s, sumVisible, sumTotal, uEvict, p, stats);
-            stats.counters[kStatCombinedLanes] += lanes - 1u;
-        }
-        // Every matching lane learns what the entry held before (for variance-gated refinement).
-        uvec2 leaderBefore = uvec2(subgroupShuffle(result.x, leader), subgroupShuffle(result.y, leader));
-        if (match) {
-            before = leaderBefore;
-            pending = false;
+    uvec4 activeLanes = subgroupBallot(true);
+    uint self = gl_SubgroupInvocationID;
+    uint leader = self;
+    uint sumVisible = 0u;
+    uint sumTotal = 0u;
+    uint lanes = 0u;
+    for (uint i = 0u; i < gl_SubgroupSize; ++i) {
+        if (!subgroupBallotBitExtract(activeLanes, i)) continue; // uniform: the same ballot in every lane
+        uint bucket = subgroupShuffle(s.bucket, i);
+        uint fingerprint = subgroupShuffle(s.fingerprint, i);
+        uint visible = subgroupShuffle(addVisible, i);
+        uint total = subgroupShuffle(addTotal, i);
+        if (bucket == s.bucket && fingerprint == s.fingerprint) {
+            leader = min(leader, i);
+            sumVisible += visible;
+            sumTotal += total;
+            lanes += 1u;
         }
     }
-    return before;
+    uvec2 result = uvec2(0u, 0xffffffffu);
+    if (leader == self) {
+        result = insertSamples(s, sumVisible, sumTotal, uEvict, p, stats);
+        stats.counters[kStatCombinedLanes] += lanes - 1u;
+    }
+    // Every lane learns what its entry held before (for variance-gated refinement).
+    return uvec2(subgroupShuffle(result.x, leader), subgroupShuffle(result.y, leader));
 }
 
 #include "VisCache/VisCache.glsl"

@@ -1,0 +1,121 @@
+// 16M concurrent inserts into 1, 8 and 4,096 keys on the device, with and without subgroup
+// combining: every entry update is one 64-bit CAS on the whole word, so no sample may be lost
+// unaccounted, no entry may tear or appear twice, and where no count saturates the counts
+// must come out exact (ARCHITECTURE.md, "The cache": Entry, Updates).
+#include "GPU/VisCacheKernels.h"
+#include "Support/GpuTest.h"
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace viscache::test {
+namespace {
+
+using namespace shader;
+
+struct ContentionCase {
+    uint32_t keys;
+    bool combine;
+};
+
+class VisCacheContentionTest : public GpuTest, public ::testing::WithParamInterface<ContentionCase> {};
+
+// 2^24 samples: with 4,096 keys that is 4,096 per key (1,024 visible), well below
+// maxHistory = 65535, so the counts are exact; 1 and 8 keys saturate and rescale many times.
+constexpr uint64_t kSamples = 1ull << 24;
+constexpr uint32_t kMaxHistory = 65535;
+// How far a saturated entry's µ may stray from the exact 1/4. One rescale moves µ by at most
+// 1/(2h) with h >= H/2 (Entry.glsl's addToCounts), i.e. 1/H; the samples added before the next
+// rescale halve an earlier error, so the rescales add up to at most 2/H. The samples since the
+// last rescale are a 1/4 share only up to the pattern's phase (< 1 sample) and the lanes in
+// flight on the two cores when it happened (< 2 samples), over at least H/2 samples: 6/H in all.
+// (1/H itself is below the counts' resolution: one sample at a total of H/2 is 2/H.)
+constexpr double kSaturatedMuTolerance = 6.0 / kMaxHistory;
+
+TEST_P(VisCacheContentionTest, ConcurrentInsertsLoseNoSampleAndTearNoEntry) {
+    const ContentionCase c = GetParam();
+    const uint32_t buckets = 8192; // 4,096 keys fill 1/16 of the table: no bucket overflows
+    auto table = VisCacheTable::create(device, uint64_t(buckets) * kBucketSize);
+    VisCacheParams params = syntheticTableParams(buckets, kFlagEviction | (c.combine ? kFlagSubgroupCombine : 0u), kMaxHistory);
+    table->setParams(params);
+    VisCacheKernels kernels(device);
+    SyntheticRun run;
+    run.threads = kSamples;
+    run.keyCount = c.keys;
+    run.salt = 7;
+
+    // A first small run JIT-compiles the shader (lavapipe compiles at the first dispatch), so
+    // the timed run measures inserts only; the table is cleared after it.
+    SyntheticRun warmUp = run;
+    warmUp.threads = 4096;
+    ctx->begin();
+    kernels.recordInserts(*ctx, *table, warmUp);
+    ctx->submit();
+    ctx->begin();
+    table->clear(*ctx);
+    ctx->submit();
+
+    ctx->begin();
+    auto start = std::chrono::steady_clock::now();
+    kernels.recordInserts(*ctx, *table, run);
+    ctx->submit();
+    double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    VisCacheCounters counters = table->readCounters();
+    std::vector<uint64_t> entries = table->readEntries();
+    VisCacheTableScan scan = scanTable(entries);
+
+    // Accounting: every sample either landed in a successful CAS or was counted as dropped.
+    EXPECT_EQ(counters[kStatSamplesLanded] + counters[kStatSamplesDropped], kSamples);
+    // Every insertSamples call ends in one landed or one dropped update; combined lanes ride
+    // on another lane's call.
+    EXPECT_EQ(counters[kStatInserts] + counters[kStatDroppedUpdates] + counters[kStatCombinedLanes], kSamples);
+    EXPECT_EQ(scan.torn, 0u);
+    EXPECT_EQ(scan.duplicates, 0u);
+    EXPECT_EQ(scan.occupied, uint64_t(c.keys));
+    EXPECT_EQ(counters[kStatClaims], uint64_t(c.keys));
+    if (!c.combine) EXPECT_EQ(counters[kStatCombinedLanes], 0u);
+
+    double worstMuError = 0.0;
+    uint64_t exactKeys = 0;
+    const uint64_t perKey = kSamples / c.keys;
+    for (uint32_t k = 0; k < c.keys; ++k) {
+        uint64_t e = findSyntheticEntry(entries, k, run.salt, params);
+        ASSERT_NE(e, 0u) << "key " << k << " is missing";
+        uint32_t visible = entryVisible(e), total = entryTotal(e);
+        double mu = double(visible) / double(total);
+        worstMuError = std::max(worstMuError, std::fabs(mu - 0.25));
+        if (perKey <= kMaxHistory) {
+            // No rescale ever happened: the counts are the exact sums.
+            EXPECT_EQ(total, perKey) << "key " << k;
+            EXPECT_EQ(visible, perKey / 4) << "key " << k;
+            exactKeys += total == perKey && visible == perKey / 4;
+        } else {
+            // Saturated: the total stays within (H/2, H]; µ is checked below.
+            EXPECT_GT(total, kMaxHistory / 2) << "key " << k;
+            EXPECT_LE(total, kMaxHistory) << "key " << k;
+        }
+    }
+    if (perKey <= kMaxHistory) {
+        EXPECT_EQ(counters[kStatSamplesDropped], 0u) << "an exact run must drop nothing";
+    } else {
+        EXPECT_LE(worstMuError, kSaturatedMuTolerance) << "µ strayed from 1/4";
+    }
+
+    std::printf("[ contention ] %4u keys, combining %-3s: %.2f M inserts/s (%.2f s), landed %llu + dropped %llu samples, "
+                "%llu CAS retries, %llu combined lanes, worst |mu - 1/4| = %.3g = %.2f/H%s\n",
+                c.keys, c.combine ? "on" : "off", double(kSamples) / seconds * 1e-6, seconds,
+                (unsigned long long)counters[kStatSamplesLanded], (unsigned long long)counters[kStatSamplesDropped],
+                (unsigned long long)counters[kStatCasRetries], (unsigned long long)counters[kStatCombinedLanes], worstMuError,
+                worstMuError * kMaxHistory, perKey <= kMaxHistory ? (exactKeys == c.keys ? ", all counts exact" : ", COUNTS NOT EXACT") : "");
+}
+
+INSTANTIATE_TEST_SUITE_P(VisCache, VisCacheContentionTest,
+                         ::testing::Values(ContentionCase{1, false}, ContentionCase{1, true}, ContentionCase{8, false},
+                                           ContentionCase{8, true}, ContentionCase{4096, false}, ContentionCase{4096, true}),
+                         [](const ::testing::TestParamInfo<ContentionCase>& info) {
+                             return std::to_string(info.param.keys) + "Keys" + (info.param.combine ? "Combined" : "Uncombined");
+                         });
+
+} // namespace
+} // namespace viscache::test
