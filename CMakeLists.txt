@@ -52,6 +52,9 @@ add_subdirectory(Source/RenderGraph)
 add_subdirectory(Source/VisCache)
 add_subdirectory(Source/RenderPasses)
 add_subdirectory(Source/Mogwai)
+if(EXISTS ${CMAKE_SOURCE_DIR}/Source/Tools/CMakeLists.txt)
+  add_subdirectory(Source/Tools) # imagecompare and other command-line tools
+endif()
 
 if(VISCACHE_BUILD_TESTS)
   enable_testing()
