@@ -1,18 +1,31 @@
 #!/usr/bin/python3
 """Writes the small committed glTF 2.0 scenes of this folder, each a named hard case.
 
-Standard library only. Every scene is self-contained: one .gltf whose single buffer is
-embedded as a base64 data URI. Run from anywhere:
+Standard library only. A scene's single buffer is embedded as a base64 data URI while it is
+small, and written beside the .gltf as <Scene>.bin once it is not (base64 costs a third more
+bytes and every loader must decode it). Run from anywhere:
 
-    /usr/bin/python3 Scenes/generate_scenes.py            # all scenes
-    /usr/bin/python3 Scenes/generate_scenes.py CornellBox # only the named ones
+    /usr/bin/python3 Scenes/generate_scenes.py              # all scenes
+    /usr/bin/python3 Scenes/generate_scenes.py CornellBox   # only the named ones
+    /usr/bin/python3 Scenes/generate_scenes.py --scale 0.01 --output-dir /tmp/small City
 
-Units are metres; point-light intensities are candela (KHR_lights_punctual).
+--scale writes a copy whose lengths are all multiplied by the factor (positions, translations,
+light ranges, camera clip planes, animated translations) and whose point and spot intensities
+are multiplied by its square, so every pixel keeps its radiance: a scale-invariant renderer
+gives the same image. Scaled copies are for tests and are not committed.
+
+Output is deterministic: fixed seeds, float32 binary data, numbers in the JSON written with a
+fixed number of significant digits, so regenerating gives byte-identical files.
+
+Units are metres; point and spot intensities are candela, directional ones lux
+(KHR_lights_punctual).
 """
+import argparse
 import base64
 import json
 import math
 import os
+import random
 import struct
 import sys
 
@@ -22,6 +35,9 @@ SCENE_DIR = os.path.dirname(os.path.abspath(__file__))
 FLOAT = 5126
 UNSIGNED_SHORT = 5123
 UNSIGNED_INT = 5125
+# §3.7.2.1: an index accessor must not contain its type's largest value (primitive restart),
+# so a 16-bit index buffer addresses at most 65535 vertices.
+MAX_UNSIGNED_SHORT_VERTICES = 65535
 ARRAY_BUFFER = 34962
 ELEMENT_ARRAY_BUFFER = 34963
 TRIANGLES = 4
@@ -65,11 +81,64 @@ def quaternion_about_y(angle):
     return [0.0, math.sin(0.5 * angle), 0.0, math.cos(0.5 * angle)]
 
 
+def quaternion_about_z(angle):
+    return [0.0, 0.0, math.sin(0.5 * angle), math.cos(0.5 * angle)]
+
+
+def quaternion_looking(direction, up=(0.0, 1.0, 0.0)):
+    """Rotation that turns the local -Z axis (where glTF cameras and lights point, §3.10.1 and
+    KHR_lights_punctual) toward `direction`; `up` picks the roll and is replaced by +Z when it
+    is parallel to the direction (a light pointing straight down)."""
+    back = normalize([-c for c in direction])
+    if abs(sum(u * b for u, b in zip(up, back))) > 0.999:
+        up = (0.0, 0.0, -1.0)
+    right = normalize(cross(up, back))
+    return quaternion_from_axes(right, cross(back, right), back)
+
+
+def float32(value):
+    """The value a float32 buffer stores for `value` (accessor bounds must match the data)."""
+    return struct.unpack("<f", struct.pack("<f", value))[0]
+
+
+def tidy(value):
+    """JSON numbers with 7 significant digits (float32 precision): short, stable text."""
+    if isinstance(value, float):
+        rounded = float("%.7g" % value)
+        return 0.0 if rounded == 0.0 else rounded  # no "-0.0"
+    if isinstance(value, list):
+        return [tidy(v) for v in value]
+    if isinstance(value, dict):
+        return {k: tidy(v) for k, v in value.items()}
+    return value
+
+
+def transform_part(part, translation=(0.0, 0.0, 0.0), yaw=0.0, scale=(1.0, 1.0, 1.0)):
+    """A (positions, normals, indices) part scaled, turned by `yaw` about +Y and moved: lets a
+    scene bake many distinct objects into one primitive (one BLAS) instead of many nodes.
+    Normals take the inverse-transpose, which for a rotation times a scale is R·S⁻¹."""
+    positions, normals, indices = part
+    c, s = math.cos(yaw), math.sin(yaw)
+
+    def rotate(v):
+        return [c * v[0] + s * v[2], v[1], -s * v[0] + c * v[2]]
+
+    moved = [[a + b for a, b in zip(rotate([p[i] * scale[i] for i in range(3)]), translation)] for p in positions]
+    turned = None
+    if normals is not None:
+        turned = [rotate(normalize([n[i] / scale[i] for i in range(3)])) for n in normals]
+    return moved, turned, indices
+
+
 class GltfBuilder:
     """Accumulates meshes, materials, nodes, lights and a camera, then writes one .gltf."""
 
-    def __init__(self, name):
+    # Buffers up to this size are embedded as base64; larger ones go to <name>.bin.
+    EMBED_LIMIT_BYTES = 256 * 1024
+
+    def __init__(self, name, scale=1.0):
         self.name = name
+        self.scale = scale
         self.data = bytearray()
         self.buffer_views = []
         self.accessors = []
@@ -79,32 +148,43 @@ class GltfBuilder:
         self.root_nodes = []
         self.lights = []
         self.cameras = []
+        self.animations = []
         self.extensions_used = set()
 
     # ---- raw data ----------------------------------------------------------------------------
 
-    def _add_buffer_view(self, payload, target, byte_stride=None):
+    def _add_buffer_view(self, payload, target=None, byte_stride=None):
         while len(self.data) % 4:  # §3.6.2.4: accessor data aligned to its component size
             self.data.append(0)
-        view = {"buffer": 0, "byteOffset": len(self.data), "byteLength": len(payload), "target": target}
+        view = {"buffer": 0, "byteOffset": len(self.data), "byteLength": len(payload)}
+        if target is not None:  # animation data is no GPU buffer: it has no target (§3.6.1)
+            view["target"] = target
         if byte_stride:
             view["byteStride"] = byte_stride
         self.data += payload
         self.buffer_views.append(view)
         return len(self.buffer_views) - 1
 
-    def _add_vec3_accessor(self, values):
-        payload = b"".join(struct.pack("<3f", *v) for v in values)
-        accessor = {"bufferView": self._add_buffer_view(payload, ARRAY_BUFFER), "componentType": FLOAT,
-                    "count": len(values), "type": "VEC3"}
-        # §3.7.2.1: POSITION accessors must carry min and max (harmless on NORMAL).
-        accessor["min"] = [min(v[i] for v in values) for i in range(3)]
-        accessor["max"] = [max(v[i] for v in values) for i in range(3)]
+    def _add_float_accessor(self, values, accessor_type, target=None):
+        """values: a list of numbers (SCALAR) or of equal-length lists (VECn). min and max are
+        taken from the float32 values actually stored, as the validator compares them exactly:
+        §3.7.2.1 requires them on POSITION, §3.11 on animation inputs."""
+        rows = [[v] if accessor_type == "SCALAR" else list(v) for v in values]
+        width = len(rows[0])
+        payload = struct.pack("<%df" % (width * len(rows)), *(c for row in rows for c in row))
+        stored = [[float32(c) for c in row] for row in rows]
+        accessor = {"bufferView": self._add_buffer_view(payload, target), "componentType": FLOAT,
+                    "count": len(rows), "type": accessor_type,
+                    "min": [min(row[i] for row in stored) for i in range(width)],
+                    "max": [max(row[i] for row in stored) for i in range(width)]}
         self.accessors.append(accessor)
         return len(self.accessors) - 1
 
+    def _add_vec3_accessor(self, values):
+        return self._add_float_accessor(values, "VEC3", ARRAY_BUFFER)
+
     def _add_index_accessor(self, indices):
-        component = UNSIGNED_SHORT if max(indices) < 65536 else UNSIGNED_INT
+        component = UNSIGNED_SHORT if max(indices) < MAX_UNSIGNED_SHORT_VERTICES else UNSIGNED_INT
         payload = struct.pack("<%d%s" % (len(indices), "H" if component == UNSIGNED_SHORT else "I"), *indices)
         self.accessors.append({"bufferView": self._add_buffer_view(payload, ELEMENT_ARRAY_BUFFER),
                                "componentType": component, "count": len(indices), "type": "SCALAR"})
@@ -126,12 +206,15 @@ class GltfBuilder:
         return len(self.materials) - 1
 
     def add_mesh(self, name, primitives):
-        """primitives: list of (positions, normals, indices, material)."""
+        """primitives: list of (positions, normals, indices, material). normals may be None:
+        §3.7.2.1 then has the client compute flat normals, which is exact for geometry whose
+        faces own their vertices and halves the vertex data of a large scene."""
         gltf_primitives = []
         for positions, normals, indices, material in primitives:
-            gltf_primitives.append({"attributes": {"POSITION": self._add_vec3_accessor(positions),
-                                                   "NORMAL": self._add_vec3_accessor(normals)},
-                                    "indices": self._add_index_accessor(indices),
+            attributes = {"POSITION": self._add_vec3_accessor([[c * self.scale for c in p] for p in positions])}
+            if normals is not None:
+                attributes["NORMAL"] = self._add_vec3_accessor(normals)
+            gltf_primitives.append({"attributes": attributes, "indices": self._add_index_accessor(indices),
                                     "material": material, "mode": TRIANGLES})
         self.meshes.append({"name": name, "primitives": gltf_primitives})
         return len(self.meshes) - 1
@@ -147,6 +230,22 @@ class GltfBuilder:
         return positions, [normal] * 4, [0, 1, 2, 0, 2, 3]
 
     @staticmethod
+    def grid(corner, edge_u, edge_v, count_u, count_v):
+        """The parallelogram of quad() split into count_u × count_v cells sharing their
+        vertices: a facade with floors and bays, (count_u + 1)(count_v + 1) vertices for
+        2·count_u·count_v triangles."""
+        normal = normalize(cross(edge_u, edge_v))
+        positions = [[corner[i] + edge_u[i] * a / count_u + edge_v[i] * b / count_v for i in range(3)]
+                     for b in range(count_v + 1) for a in range(count_u + 1)]
+        indices = []
+        row = count_u + 1
+        for b in range(count_v):
+            for a in range(count_u):
+                v0 = b * row + a
+                indices += [v0, v0 + 1, v0 + row + 1, v0, v0 + row + 1, v0 + row]
+        return positions, [normal] * len(positions), indices
+
+    @staticmethod
     def merge(parts):
         """One primitive's geometry from several (positions, normals, indices) parts."""
         positions, normals, indices = [], [], []
@@ -160,18 +259,23 @@ class GltfBuilder:
         return self.add_mesh(name, [self.quad(corner, edge_u, edge_v) + (material,)])
 
     @classmethod
-    def box(cls, size):
-        """Geometry of an axis-aligned box centred on the origin with outward faces."""
+    def box(cls, size, cells=(1, 1, 1), bottom=True):
+        """Geometry of an axis-aligned box centred on the origin with outward faces; each face
+        is a grid of `cells` along x, y, z. Without `bottom` the face that rests on the ground
+        (never seen, never hit) is left out."""
         hx, hy, hz = (0.5 * s for s in size)
         x, y, z = 2 * hx, 2 * hy, 2 * hz
-        return cls.merge([
-            cls.quad([-hx, -hy, hz], [x, 0, 0], [0, y, 0]),    # +Z
-            cls.quad([hx, -hy, -hz], [-x, 0, 0], [0, y, 0]),   # -Z
-            cls.quad([hx, -hy, hz], [0, 0, -z], [0, y, 0]),    # +X
-            cls.quad([-hx, -hy, -hz], [0, 0, z], [0, y, 0]),   # -X
-            cls.quad([-hx, hy, hz], [x, 0, 0], [0, 0, -z]),    # +Y
-            cls.quad([-hx, -hy, -hz], [x, 0, 0], [0, 0, z]),   # -Y
-        ])
+        nx, ny, nz = cells
+        faces = [
+            cls.grid([-hx, -hy, hz], [x, 0, 0], [0, y, 0], nx, ny),    # +Z
+            cls.grid([hx, -hy, -hz], [-x, 0, 0], [0, y, 0], nx, ny),   # -Z
+            cls.grid([hx, -hy, hz], [0, 0, -z], [0, y, 0], nz, ny),    # +X
+            cls.grid([-hx, -hy, -hz], [0, 0, z], [0, y, 0], nz, ny),   # -X
+            cls.grid([-hx, hy, hz], [x, 0, 0], [0, 0, -z], 1, 1),      # +Y
+        ]
+        if bottom:
+            faces.append(cls.grid([-hx, -hy, -hz], [x, 0, 0], [0, 0, z], 1, 1))  # -Y
+        return cls.merge(faces)
 
     def add_box(self, name, size, material):
         return self.add_mesh(name, [self.box(size) + (material,)])
@@ -179,6 +283,8 @@ class GltfBuilder:
     def add_node(self, name, mesh=None, translation=None, rotation=None, scale=None, camera=None,
                  light=None, children=None, parent=None):
         node = {"name": name}
+        if translation is not None:
+            translation = [c * self.scale for c in translation]
         for key, value in (("mesh", mesh), ("camera", camera), ("translation", translation),
                            ("rotation", rotation), ("scale", scale), ("children", children)):
             if value is not None:
@@ -193,13 +299,35 @@ class GltfBuilder:
             self.nodes[parent].setdefault("children", []).append(index)
         return index
 
-    def add_point_light(self, name, position, intensity, color=(1.0, 1.0, 1.0), light_range=None):
-        light = {"name": name, "type": "point", "color": list(color), "intensity": intensity}
-        if light_range is not None:
-            light["range"] = light_range
+    def _add_light(self, light, light_range):
+        if light["type"] != "directional":
+            # Candela over a scaled distance: I·s² keeps the irradiance I/d² of every surface.
+            light["intensity"] *= self.scale * self.scale
+            if light_range is not None:
+                light["range"] = light_range * self.scale
         self.lights.append(light)
         self.extensions_used.add("KHR_lights_punctual")
-        return self.add_node(name, translation=position, light=len(self.lights) - 1)
+        return len(self.lights) - 1
+
+    def add_point_light(self, name, position, intensity, color=(1.0, 1.0, 1.0), light_range=None, parent=None):
+        light = self._add_light({"name": name, "type": "point", "color": list(color), "intensity": intensity},
+                                light_range)
+        return self.add_node(name, translation=position, light=light, parent=parent)
+
+    def add_spot_light(self, name, position, target, intensity, inner_cone_angle, outer_cone_angle,
+                       color=(1.0, 1.0, 1.0), light_range=None):
+        """A spot light at `position` aimed at `target`; cone angles in radians from its axis."""
+        light = self._add_light({"name": name, "type": "spot", "color": list(color), "intensity": intensity,
+                                 "spot": {"innerConeAngle": inner_cone_angle, "outerConeAngle": outer_cone_angle}},
+                                light_range)
+        return self.add_node(name, translation=position, rotation=quaternion_looking(sub(target, position)),
+                             light=light)
+
+    def add_directional_light(self, name, direction, intensity, color=(1.0, 1.0, 1.0)):
+        """A light at infinite distance whose rays travel along `direction`; lux."""
+        light = self._add_light({"name": name, "type": "directional", "color": list(color), "intensity": intensity},
+                                None)
+        return self.add_node(name, rotation=quaternion_looking(direction), light=light)
 
     def add_camera(self, name, position, target, up=(0.0, 1.0, 0.0), yfov=0.69, znear=0.01, zfar=100.0):
         """A perspective camera node; glTF cameras look down their local -Z (§3.10.1)."""
@@ -207,48 +335,90 @@ class GltfBuilder:
         right = normalize(cross(up, back))
         true_up = cross(back, right)
         self.cameras.append({"name": name, "type": "perspective",
-                             "perspective": {"yfov": yfov, "znear": znear, "zfar": zfar}})
+                             "perspective": {"yfov": yfov, "znear": znear * self.scale, "zfar": zfar * self.scale}})
         return self.add_node(name, camera=len(self.cameras) - 1, translation=position,
                              rotation=quaternion_from_axes(right, true_up, back))
 
+    def add_animation(self, name, channels):
+        """One glTF animation (§3.11). channels: list of (node, path, times, values,
+        interpolation) with path "translation" or "rotation" ([x, y, z, w] unit quaternions),
+        interpolation "LINEAR" or "STEP"; times in seconds, strictly increasing. glTF has no
+        loop flag: a looping animation repeats its first key at its end so that a player
+        that wraps time (t mod duration) sees no jump."""
+        samplers, gltf_channels = [], []
+        for node, path, times, values, interpolation in channels:
+            if path == "translation":
+                values = [[c * self.scale for c in v] for v in values]
+            accessor_type = {"translation": "VEC3", "rotation": "VEC4"}[path]
+            samplers.append({"input": self._add_float_accessor(times, "SCALAR"),
+                             "output": self._add_float_accessor(values, accessor_type),
+                             "interpolation": interpolation})
+            gltf_channels.append({"sampler": len(samplers) - 1, "target": {"node": node, "path": path}})
+        self.animations.append({"name": name, "samplers": samplers, "channels": gltf_channels})
+        return len(self.animations) - 1
+
+    def triangle_count(self):
+        return sum(self.accessors[p["indices"]]["count"] // 3 for m in self.meshes for p in m["primitives"])
+
     def write(self, directory=SCENE_DIR):
-        gltf = {
+        """Writes <name>.gltf (and <name>.bin for a large buffer) into `directory`; returns the
+        paths written."""
+        os.makedirs(directory, exist_ok=True)
+        gltf_path = os.path.join(directory, self.name + ".gltf")
+        bin_path = os.path.join(directory, self.name + ".bin")
+        if len(self.data) <= self.EMBED_LIMIT_BYTES:
+            uri = "data:application/octet-stream;base64," + base64.b64encode(bytes(self.data)).decode()
+            if os.path.exists(bin_path):  # left over from a larger version of the scene
+                os.remove(bin_path)
+            written = [gltf_path]
+        else:
+            uri = self.name + ".bin"
+            with open(bin_path, "wb") as file:
+                file.write(bytes(self.data))
+            written = [gltf_path, bin_path]
+        # Accessor bounds stay exact (they must equal the stored float32 values); every other
+        # number is tidied.
+        gltf = tidy({
             "asset": {"version": "2.0", "generator": "VisCache Scenes/generate_scenes.py"},
             "scene": 0,
             "scenes": [{"name": self.name, "nodes": self.root_nodes}],
             "nodes": self.nodes,
             "meshes": self.meshes,
             "materials": self.materials,
-            "accessors": self.accessors,
-            "bufferViews": self.buffer_views,
-            "buffers": [{"byteLength": len(self.data),
-                         "uri": "data:application/octet-stream;base64," + base64.b64encode(bytes(self.data)).decode()}],
-        }
+        })
+        gltf["accessors"] = self.accessors
+        gltf["bufferViews"] = self.buffer_views
+        gltf["buffers"] = [{"byteLength": len(self.data), "uri": uri}]
+        if self.animations:
+            gltf["animations"] = self.animations
         if self.cameras:
-            gltf["cameras"] = self.cameras
+            gltf["cameras"] = tidy(self.cameras)
         if self.lights:
-            gltf["extensions"] = {"KHR_lights_punctual": {"lights": self.lights}}
+            gltf["extensions"] = {"KHR_lights_punctual": {"lights": tidy(self.lights)}}
         if self.extensions_used:
             gltf["extensionsUsed"] = sorted(self.extensions_used)
-        path = os.path.join(directory, self.name + ".gltf")
-        with open(path, "w") as file:
+        with open(gltf_path, "w") as file:
             json.dump(gltf, file, indent=1)
             file.write("\n")
-        return path
+        return written
 
 
-def add_cornell_room(builder):
-    """The room: x in [-1, 1], y in [0, 2], z in [-1, 1], open toward +Z where the camera is.
-    One mesh, three primitives (white floor/ceiling/back, red left wall, green right wall)."""
+def add_cornell_room(builder, closed=False):
+    """The room: x in [-1, 1], y in [0, 2], z in [-1, 1], open toward +Z where the camera is
+    unless `closed`. One mesh, three primitives (white floor/ceiling/back(/front), red left
+    wall, green right wall)."""
     white = builder.add_material("White", base_color=(0.73, 0.73, 0.73), roughness=0.9)
     red = builder.add_material("Red", base_color=(0.63, 0.065, 0.05), roughness=0.9)
     green = builder.add_material("Green", base_color=(0.14, 0.45, 0.091), roughness=0.9)
     quad = GltfBuilder.quad
-    white_walls = GltfBuilder.merge([
+    white_parts = [
         quad([-1, 0, 1], [2, 0, 0], [0, 0, -2]),   # floor, facing +Y
         quad([-1, 2, -1], [2, 0, 0], [0, 0, 2]),   # ceiling, facing -Y
         quad([-1, 0, -1], [2, 0, 0], [0, 2, 0]),   # back wall, facing +Z
-    ])
+    ]
+    if closed:
+        white_parts.append(quad([1, 0, 1], [-2, 0, 0], [0, 2, 0]))  # front wall, facing -Z
+    white_walls = GltfBuilder.merge(white_parts)
     red_wall = quad([-1, 0, 1], [0, 0, -2], [0, 2, 0])    # x = -1, facing +X
     green_wall = quad([1, 0, -1], [0, 0, 2], [0, 2, 0])   # x = +1, facing -X
     room = builder.add_mesh("Room", [white_walls + (white,), red_wall + (red,), green_wall + (green,)])
@@ -256,18 +426,21 @@ def add_cornell_room(builder):
     return white
 
 
-def cornell_box():
-    """CornellBox: the default scene. Two blocks cast contact shadows and penumbrae from four
-    point lights and one small emissive ceiling quad; everything is in view."""
-    builder = GltfBuilder("CornellBox")
-    white = add_cornell_room(builder)
-
-    # One unit block instanced twice: the same mesh under two node transforms (T·R·S).
-    block = builder.add_box("Block", (1.0, 1.0, 1.0), white)
+def add_cornell_blocks(builder, material):
+    """One unit block instanced twice: the same mesh under two node transforms (T·R·S)."""
+    block = builder.add_box("Block", (1.0, 1.0, 1.0), material)
     builder.add_node("TallBlock", mesh=block, translation=(-0.35, 0.6, -0.3),
                      rotation=quaternion_about_y(0.3), scale=(0.6, 1.2, 0.6))
     builder.add_node("ShortBlock", mesh=block, translation=(0.35, 0.3, 0.3),
                      rotation=quaternion_about_y(-0.3), scale=(0.6, 0.6, 0.6))
+
+
+def cornell_box(scale=1.0):
+    """CornellBox: the default scene. Two blocks cast contact shadows and penumbrae from four
+    point lights and one small emissive ceiling quad; everything is in view."""
+    builder = GltfBuilder("CornellBox", scale)
+    white = add_cornell_room(builder)
+    add_cornell_blocks(builder, white)
 
     # An emissive quad just below the ceiling, facing down.
     emitter = builder.add_material("CeilingLight", base_color=(0.0, 0.0, 0.0), roughness=1.0,
@@ -286,14 +459,315 @@ def cornell_box():
     return builder
 
 
-SCENES = {"CornellBox": cornell_box}
+def cornell_lights(scale=1.0):
+    """CornellLights: many lights. A closed room (the camera is inside) lit only by an 8 × 8
+    grid of small emissive ceiling tiles, one quad mesh instanced 64 times: 128 emissive
+    triangles whose overlapping penumbrae a visibility cache must tell apart."""
+    builder = GltfBuilder("CornellLights", scale)
+    white = add_cornell_room(builder, closed=True)
+    add_cornell_blocks(builder, white)
+
+    emitter = builder.add_material("CeilingTile", base_color=(0.0, 0.0, 0.0), roughness=1.0,
+                                   emissive=(1.0, 0.85, 0.7), emissive_strength=5.0)
+    tile = builder.add_quad("CeilingTile", [-0.04, 0.0, -0.04], [0.08, 0, 0], [0, 0, 0.08], emitter)  # faces -Y
+    for row in range(8):
+        for column in range(8):
+            builder.add_node("CeilingTile%d_%d" % (row, column), mesh=tile,
+                             translation=(-0.7 + 0.2 * column, 1.995, -0.7 + 0.2 * row))
+
+    # Inside the closed box, near the front wall, wide enough to see floor, blocks and ceiling.
+    builder.add_camera("Camera", position=(0.0, 1.0, 0.97), target=(0.0, 0.9, -1.0), yfov=1.25,
+                       znear=0.01, zfar=10.0)
+    return builder
 
 
-def main(names):
-    for name in names or SCENES:
-        if name not in SCENES:
-            sys.exit("unknown scene '%s'; expected one of: %s" % (name, ", ".join(SCENES)))
-        print(SCENES[name]().write())
+def pillars(scale=1.0):
+    """Pillars: many shadow boundaries. 8 × 8 square pillars on a ground plane among 256 point
+    lights and 64 small downward emissive quads at mixed heights (some above the pillar tops,
+    some at knee height): every shading point sees a different subset of lights."""
+    builder = GltfBuilder("Pillars", scale)
+    rng = random.Random(8)
+    ground_material = builder.add_material("Ground", base_color=(0.6, 0.6, 0.58), roughness=0.8)
+    pillar_material = builder.add_material("Pillar", base_color=(0.7, 0.68, 0.64), roughness=0.6)
+    ground = builder.add_quad("Ground", [-12, 0, 12], [24, 0, 0], [0, 0, -24], ground_material)
+    builder.add_node("Ground", mesh=ground)
+
+    spacing, half_width, height = 2.0, 0.2, 3.0
+    centres = [(-7.0 + spacing * i, -7.0 + spacing * j) for j in range(8) for i in range(8)]
+    pillar_parts = [transform_part(GltfBuilder.box((2 * half_width, height, 2 * half_width), bottom=False),
+                                   translation=(x, 0.5 * height, z)) for x, z in centres]
+    builder.add_node("Pillars", mesh=builder.add_mesh("Pillars", [GltfBuilder.merge(pillar_parts) + (pillar_material,)]))
+
+    def free_position(low, high):
+        """A point over the pillar field that is not inside (or on) a pillar."""
+        while True:
+            x, z = -8.0 + 16.0 * rng.random(), -8.0 + 16.0 * rng.random()
+            y = low + (high - low) * rng.random()
+            if y > height or all(max(abs(x - cx), abs(z - cz)) > half_width + 0.05 for cx, cz in centres):
+                return x, y, z
+
+    for i in range(256):
+        x, y, z = free_position(0.2, 4.0)
+        warmth = rng.random()
+        builder.add_point_light("Light%03d" % i, (x, y, z), intensity=0.08,
+                                color=(1.0, 0.75 + 0.25 * warmth, 0.55 + 0.45 * warmth))
+
+    emitter = builder.add_material("Lamp", base_color=(0.0, 0.0, 0.0), roughness=1.0,
+                                   emissive=(0.8, 0.9, 1.0), emissive_strength=20.0)
+    lamp_parts = []
+    for i in range(64):
+        x, y, z = free_position(0.5, 3.6)
+        lamp_parts.append(GltfBuilder.quad([x - 0.05, y, z - 0.05], [0.1, 0, 0], [0, 0, 0.1]))  # faces -Y
+    builder.add_node("Lamps", mesh=builder.add_mesh("Lamps", [GltfBuilder.merge(lamp_parts) + (emitter,)]))
+
+    builder.add_camera("Camera", position=(0.0, 8.0, 14.0), target=(0.0, 0.8, 0.0), yfov=0.8,
+                       znear=0.05, zfar=100.0)
+    return builder
+
+
+def blinds(scale=1.0):
+    """Blinds: thin geometry, high-frequency visibility. A closed room whose only opening is a
+    window covered by 40 slats 2 mm thick, tilted 35°, with 16 mm gaps; a bright emissive
+    panel and a point light outside shine through the gaps and stripe the floor and walls."""
+    builder = GltfBuilder("Blinds", scale)
+    wall = builder.add_material("Wall", base_color=(0.75, 0.74, 0.7), roughness=0.9)
+    floor_material = builder.add_material("Floor", base_color=(0.55, 0.45, 0.35), roughness=0.7)
+    slat_material = builder.add_material("Slat", base_color=(0.85, 0.85, 0.85), metallic=0.0, roughness=0.4)
+    quad = GltfBuilder.quad
+
+    # Room x in [-2, 2], y in [0, 2.6], z in [-2, 2]; the window is in the +X wall,
+    # y in [0.8, 2.0], z in [-0.8, 0.8]. Walls face inward.
+    window_bottom, window_top, window_half = 0.8, 2.0, 0.8
+    walls = GltfBuilder.merge([
+        quad([-2, 2.6, -2], [4, 0, 0], [0, 0, 4]),            # ceiling, facing -Y
+        quad([-2, 0, -2], [4, 0, 0], [0, 2.6, 0]),            # -Z wall, facing +Z
+        quad([2, 0, 2], [-4, 0, 0], [0, 2.6, 0]),             # +Z wall, facing -Z
+        quad([-2, 0, 2], [0, 0, -4], [0, 2.6, 0]),            # -X wall, facing +X
+        # +X wall around the window opening, facing -X
+        quad([2, 0, -2], [0, 0, 4], [0, window_bottom, 0]),
+        quad([2, window_top, -2], [0, 0, 4], [0, 2.6 - window_top, 0]),
+        quad([2, window_bottom, -2], [0, 0, 2 - window_half], [0, window_top - window_bottom, 0]),
+        quad([2, window_bottom, window_half], [0, 0, 2 - window_half], [0, window_top - window_bottom, 0]),
+    ])
+    floor = quad([-2, 0, 2], [4, 0, 0], [0, 0, -4])
+    builder.add_node("Room", mesh=builder.add_mesh("Room", [walls + (wall,), floor + (floor_material,)]))
+
+    table = builder.add_box("Table", (0.8, 0.7, 0.8), wall)
+    builder.add_node("Table", mesh=table, translation=(0.2, 0.35, 0.6), rotation=quaternion_about_y(0.4))
+
+    slat_count, slat_depth, slat_thickness = 40, 0.025, 0.002
+    pitch = (window_top - window_bottom) / slat_count
+    slat = builder.add_box("Slat", (slat_depth, slat_thickness, 2 * window_half), slat_material)
+    for i in range(slat_count):
+        builder.add_node("Slat%02d" % i, mesh=slat, translation=(1.97, window_bottom + (i + 0.5) * pitch, 0.0),
+                         rotation=quaternion_about_z(math.radians(35.0)))
+
+    sky = builder.add_material("Sky", base_color=(0.0, 0.0, 0.0), roughness=1.0,
+                               emissive=(0.75, 0.85, 1.0), emissive_strength=6.0)
+    panel = builder.add_quad("SkyPanel", [3.2, 1.2, -1.5], [0, 0, 3.0], [0, 2.4, 0], sky)  # faces -X
+    builder.add_node("SkyPanel", mesh=panel)
+    builder.add_point_light("Sun", (4.5, 3.6, 0.6), intensity=12.0, color=(1.0, 0.93, 0.8))
+
+    builder.add_camera("Camera", position=(-1.8, 1.5, 1.7), target=(1.2, 0.6, -0.5), yfov=1.1,
+                       znear=0.01, zfar=20.0)
+    return builder
+
+
+def city(scale=1.0):
+    """City: scale. A 10 × 10 grid of city blocks, four buildings each, with facades divided
+    into floors and bays (110k triangles in a few primitives, so large BLASes) and 1,724
+    emissive street-lamp quads (3,448 emissive triangles) along both sides of every street."""
+    builder = GltfBuilder("City", scale)
+    rng = random.Random(1000)
+    facade_materials = [builder.add_material("Facade%d" % i, base_color=color, roughness=0.8)
+                        for i, color in enumerate(((0.62, 0.6, 0.56), (0.5, 0.52, 0.56), (0.66, 0.55, 0.45),
+                                                   (0.42, 0.42, 0.42)))]
+    asphalt = builder.add_material("Asphalt", base_color=(0.25, 0.25, 0.26), roughness=0.9)
+
+    blocks, block_size, street = 10, 40.0, 12.0
+    pitch = block_size + street
+    extent = blocks * pitch + street  # streets on all sides
+    origin = -0.5 * extent
+    ground = builder.add_quad("Ground", [origin, 0, -origin], [extent, 0, 0], [0, 0, -extent], asphalt)
+    builder.add_node("Ground", mesh=ground)
+
+    # Buildings: 2 × 2 lots per block, taller toward the centre (a downtown). Facades own
+    # their vertices (flat normals, computed by the loader) and share them between floors
+    # and bays. Primitives are filled up to the 16-bit index limit, one list per material.
+    floor_height, bay_width = 3.5, 3.0
+    primitives = [[] for _ in facade_materials]
+    vertex_counts = [0] * len(facade_materials)
+    for bi in range(blocks):
+        for bj in range(blocks):
+            for li in range(2):
+                for lj in range(2):
+                    lot_x = origin + street + bi * pitch + li * 0.5 * block_size
+                    lot_z = origin + street + bj * pitch + lj * 0.5 * block_size
+                    width = 10.0 + 7.0 * rng.random()
+                    depth = 10.0 + 7.0 * rng.random()
+                    centre_distance = math.hypot(lot_x + 0.25 * block_size, lot_z + 0.25 * block_size) / (0.5 * extent)
+                    tallness = max(0.0, 1.0 - centre_distance)
+                    height = 7.0 + (10.0 + 60.0 * tallness * tallness) * (0.5 + rng.random())
+                    floors = max(2, round(height / floor_height))
+                    cells = (max(2, round(width / bay_width)), floors, max(2, round(depth / bay_width)))
+                    part = GltfBuilder.box((width, floors * floor_height, depth), cells, bottom=False)
+                    part = transform_part(part, translation=(lot_x + 0.25 * block_size, 0.5 * floors * floor_height,
+                                                             lot_z + 0.25 * block_size))
+                    m = min(int(rng.random() * len(facade_materials)), len(facade_materials) - 1)
+                    if vertex_counts[m] + len(part[0]) > MAX_UNSIGNED_SHORT_VERTICES:
+                        primitives[m].append([])
+                        vertex_counts[m] = 0
+                    if not primitives[m]:
+                        primitives[m].append([])
+                    primitives[m][-1].append(part)
+                    vertex_counts[m] += len(part[0])
+    buildings = []
+    for m, chunks in enumerate(primitives):
+        for chunk in chunks:
+            positions, _, indices = GltfBuilder.merge(chunk)
+            buildings.append((positions, None, indices, facade_materials[m]))
+    builder.add_node("Buildings", mesh=builder.add_mesh("Buildings", buildings))
+
+    # Street lamps: a downward 0.6 m square 6 m up, every 13 m along both sides of every street,
+    # bright enough (E ≈ 150 · 0.36 m² / 36 m² ≈ 1.5 below a lamp) to expose at exposure 0.
+    lamp = builder.add_material("StreetLamp", base_color=(0.0, 0.0, 0.0), roughness=1.0,
+                                emissive=(1.0, 0.75, 0.45), emissive_strength=150.0)
+    lamp_parts = []
+    spacing = 13.0
+    along_count = int((extent - 4.0) // spacing)
+    placed = []
+    for s in range(blocks + 1):
+        street_centre = origin + 0.5 * street + s * pitch
+        for side in (-1.0, 1.0):
+            offset = street_centre + side * (0.5 * street - 1.0)
+            for k in range(along_count):
+                a = origin + 2.0 + (k + 0.5) * (extent - 4.0) / along_count
+                for x, z in ((offset, a), (a, offset)):  # streets along z, then along x
+                    # At a crossing two rows may meet: overlapping coplanar emitters would
+                    # flicker in primary visibility and shadow each other, so keep the first.
+                    if any(abs(x - px) < 1.0 and abs(z - pz) < 1.0 for px, pz in placed if abs(x - px) < 1.0):
+                        continue
+                    placed.append((x, z))
+                    lamp_parts.append(GltfBuilder.quad([x - 0.3, 6.0, z - 0.3], [0.6, 0, 0], [0, 0, 0.6]))
+    builder.add_node("StreetLamps", mesh=builder.add_mesh("StreetLamps", [GltfBuilder.merge(lamp_parts) + (lamp,)]))
+
+    builder.add_camera("Camera", position=(40.0, 70.0, 260.0), target=(0.0, 0.0, 60.0), yfov=0.9,
+                       znear=0.5, zfar=2000.0)
+    return builder
+
+
+def orbit(scale=1.0):
+    """Orbit: staleness. A plate circles (LINEAR rotation keys of its pivot, 4 s per turn)
+    between a ring of point lights and the ground, a block jumps between four spots (STEP
+    translation keys, once a second) and the camera travels around the scene (LINEAR
+    translation and rotation keys, 8 s per turn): cached visibility goes stale every frame.
+    Every animation ends on its first key, so it loops seamlessly."""
+    builder = GltfBuilder("Orbit", scale)
+    ground_material = builder.add_material("Ground", base_color=(0.65, 0.65, 0.65), roughness=0.8)
+    plate_material = builder.add_material("Plate", base_color=(0.3, 0.35, 0.6), roughness=0.5)
+    block_material = builder.add_material("Block", base_color=(0.7, 0.3, 0.2), roughness=0.6)
+    ground = builder.add_quad("Ground", [-8, 0, 8], [16, 0, 0], [0, 0, -16], ground_material)
+    builder.add_node("Ground", mesh=ground)
+    post = builder.add_box("Post", (0.3, 1.6, 0.3), ground_material)
+    for i, (x, z) in enumerate(((-2.5, -2.5), (2.5, 2.5))):
+        builder.add_node("Post%d" % i, mesh=post, translation=(x, 0.8, z))
+
+    for i in range(12):
+        angle = 2.0 * math.pi * i / 12
+        builder.add_point_light("RingLight%02d" % i, (2.5 * math.cos(angle), 3.2, 2.5 * math.sin(angle)),
+                                intensity=1.2, color=(1.0, 0.95, 0.85))
+
+    pivot = builder.add_node("PlatePivot", translation=(0.0, 1.6, 0.0))
+    plate = builder.add_box("Plate", (1.4, 0.08, 1.0), plate_material)
+    builder.add_node("Plate", mesh=plate, translation=(2.5, 0.0, 0.0), parent=pivot)
+    turn_times = [float(k) for k in range(5)]
+    # Quarter turns: LINEAR rotation keys are slerped along the shorter arc (§3.11), so keys
+    # must be less than half a turn apart.
+    turn_values = [quaternion_about_y(0.5 * math.pi * k) for k in range(5)]
+
+    block = builder.add_box("Hopper", (0.6, 0.6, 0.6), block_material)
+    hopper = builder.add_node("Hopper", mesh=block, translation=(1.2, 0.3, 0.0))
+    hop_times = [0.0, 1.0, 2.0, 3.0, 4.0]
+    hop_values = [(1.2, 0.3, 0.0), (0.0, 0.3, 1.2), (-1.2, 0.3, 0.0), (0.0, 0.3, -1.2), (1.2, 0.3, 0.0)]
+
+    camera = builder.add_camera("Camera", position=(0.0, 5.0, 9.0), target=(0.0, 0.8, 0.0), yfov=0.8,
+                                znear=0.05, zfar=100.0)
+    camera_times, camera_positions, camera_rotations = [], [], []
+    previous = None
+    for k in range(17):
+        angle = 2.0 * math.pi * k / 16
+        position = (9.0 * math.sin(angle), 5.0 + 0.8 * math.sin(2.0 * angle), 9.0 * math.cos(angle))
+        rotation = quaternion_looking(sub((0.0, 0.8, 0.0), position))
+        if previous is not None and sum(a * b for a, b in zip(rotation, previous)) < 0.0:
+            rotation = [-c for c in rotation]  # same rotation, the hemisphere nearer the last key
+        camera_times.append(0.5 * k)
+        camera_positions.append(position)
+        camera_rotations.append(rotation)
+        previous = rotation
+
+    builder.add_animation("PlateOrbit", [(pivot, "rotation", turn_times, turn_values, "LINEAR")])
+    builder.add_animation("HopperJumps", [(hopper, "translation", hop_times, hop_values, "STEP")])
+    builder.add_animation("CameraFlight", [(camera, "translation", camera_times, camera_positions, "LINEAR"),
+                                           (camera, "rotation", camera_times, camera_rotations, "LINEAR")])
+    return builder
+
+
+def sun(scale=1.0):
+    """Sun: infinite distance. One directional light (a sun low in the sky: long shadows whose
+    rays never end at the light) and one spot light over a yard of 240 randomly sized, turned
+    boxes; the spot's cone edge crosses the clutter."""
+    builder = GltfBuilder("Sun", scale)
+    rng = random.Random(240)
+    ground_material = builder.add_material("Ground", base_color=(0.55, 0.5, 0.42), roughness=0.9)
+    clutter_materials = [builder.add_material("Clutter%d" % i, base_color=color, roughness=0.3 + 0.2 * i)
+                         for i, color in enumerate(((0.7, 0.7, 0.7), (0.6, 0.3, 0.2), (0.25, 0.4, 0.6)))]
+    ground = builder.add_quad("Ground", [-15, 0, 15], [30, 0, 0], [0, 0, -30], ground_material)
+    builder.add_node("Ground", mesh=ground)
+
+    parts = [[] for _ in clutter_materials]
+    for i in range(240):
+        size = (0.2 + 1.2 * rng.random(), 0.2 + 1.5 * rng.random() ** 2, 0.2 + 1.2 * rng.random())
+        x, z = -9.0 + 18.0 * rng.random(), -9.0 + 18.0 * rng.random()
+        yaw = math.pi * rng.random()
+        m = min(int(rng.random() * len(clutter_materials)), len(clutter_materials) - 1)
+        parts[m].append(transform_part(GltfBuilder.box(size, bottom=False), translation=(x, 0.5 * size[1], z), yaw=yaw))
+    clutter = builder.add_mesh("Clutter", [GltfBuilder.merge(p) + (clutter_materials[m],) for m, p in enumerate(parts)])
+    builder.add_node("Clutter", mesh=clutter)
+
+    # From the camera's left: the long shadows run across the view, not away from it.
+    builder.add_directional_light("Sun", direction=(0.7, -0.45, -0.55), intensity=2.2, color=(1.0, 0.92, 0.8))
+    builder.add_spot_light("Spot", position=(2.0, 6.0, 1.0), target=(2.5, 0.0, 1.5), intensity=40.0,
+                           inner_cone_angle=0.3, outer_cone_angle=0.45, color=(0.8, 0.9, 1.0))
+
+    builder.add_camera("Camera", position=(13.0, 8.0, 13.0), target=(0.0, 0.0, 0.0), yfov=0.8,
+                       znear=0.05, zfar=200.0)
+    return builder
+
+
+SCENES = {"CornellBox": cornell_box, "CornellLights": cornell_lights, "Pillars": pillars, "Blinds": blinds,
+          "City": city, "Orbit": orbit, "Sun": sun}
+
+
+def main(arguments):
+    parser = argparse.ArgumentParser(description="Writes the committed glTF scenes (or scaled copies).")
+    parser.add_argument("scenes", nargs="*", metavar="SCENE", help="scenes to write (default: all): " + ", ".join(SCENES))
+    parser.add_argument("--scale", type=float, default=1.0,
+                        help="multiply every length by this factor (intensities by its square)")
+    parser.add_argument("--output-dir", default=None,
+                        help="where to write (default: this folder; required with --scale)")
+    args = parser.parse_args(arguments)
+    unknown = [name for name in args.scenes if name not in SCENES]
+    if unknown:
+        parser.error("unknown scene '%s'; expected one of: %s" % (unknown[0], ", ".join(SCENES)))
+    if not (args.scale > 0.0 and math.isfinite(args.scale)):
+        parser.error("--scale %r: expected a finite factor > 0" % args.scale)
+    if args.scale != 1.0 and args.output_dir is None:
+        parser.error("--scale needs --output-dir: scaled copies are not written over the committed scenes")
+    directory = args.output_dir or SCENE_DIR
+    for name in args.scenes or SCENES:
+        builder = SCENES[name](args.scale)
+        for path in builder.write(directory):
+            print(path)
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@
 #include "Mogwai/Mogwai.h"
 #include "Mogwai/PythonJson.h"
 #include "RenderGraph/RenderGraph.h"
+#include "Scene/Scene.h"
 #include <pybind11/stl.h>
 #include <algorithm>
 
@@ -215,6 +216,18 @@ void bindRunner(py::module_& module) {
     mogwai.def_property_readonly("stats", &statisticsToPython, "Statistics of the last rendered frame.");
     mogwai.def_property_readonly("frames_rendered", &Mogwai::framesRendered);
     mogwai.def_property_readonly("device", &Mogwai::device);
+    // Scene statistics for benchmarks and tests; None until a scene is loaded.
+    const auto sceneStat = [](auto read) {
+        return [read](const Mogwai& m) -> py::object { return m.scene() ? py::cast(read(*m.scene())) : py::none(); };
+    };
+    mogwai.def_property_readonly("scene_load_ms", sceneStat([](const Scene& s) { return s.loadMs(); }),
+                                 "Host time of the last loadScene (import, presort, upload, BVH builds), ms.");
+    mogwai.def_property_readonly("scene_blas_build_ms", sceneStat([](const Scene& s) { return s.blasBuildMs(); }),
+                                 "The part of scene_load_ms spent building the bottom-level acceleration structures, ms.");
+    mogwai.def_property_readonly("scene_triangle_count", sceneStat([](const Scene& s) { return s.triangleCount(); }),
+                                 "Triangles of the scene's meshes (each mesh once, however often it is instanced).");
+    mogwai.def_property_readonly("scene_light_count", sceneStat([](const Scene& s) { return s.lightCount(); }),
+                                 "Punctual lights plus emissive triangles (every instance's).");
 }
 
 void bindUtilities(py::module_& module) {

@@ -1,0 +1,235 @@
+"""The committed scene suite (Scenes/): valid glTF by the Khronos validator, regenerated
+byte-for-byte by its generator, each scene the hard case its README line promises, and
+scaled copies that keep every radiance."""
+import glob
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+from mogwai_test_support import SOURCE_DIR
+
+SCENES_DIR = os.path.join(SOURCE_DIR, "Scenes")
+GENERATOR = os.path.join(SCENES_DIR, "generate_scenes.py")
+VALIDATE_GLTF = os.path.join(SOURCE_DIR, "Tests", "Scenes", "validate_gltf.js")
+SUITE = ["CornellBox", "CornellLights", "Pillars", "Blinds", "City", "Orbit", "Sun"]
+MAX_SCENE_BYTES = 3 * 1024 * 1024
+
+
+def generate(*args):
+    """Runs the generator (with the interpreter running the tests; it needs only the
+    standard library)."""
+    return subprocess.run([sys.executable, GENERATOR, *args], capture_output=True, text=True, timeout=300)
+
+
+def load(name, directory=SCENES_DIR):
+    with open(os.path.join(directory, name + ".gltf")) as file:
+        return json.load(file)
+
+
+def triangle_count(gltf):
+    return sum(gltf["accessors"][p["indices"]]["count"] // 3 for m in gltf["meshes"] for p in m["primitives"])
+
+
+def emissive_triangle_count(gltf):
+    """Emissive triangles as the renderer sees them: every instance of every emissive primitive."""
+    count = 0
+    for node in gltf["nodes"]:
+        for primitive in gltf["meshes"][node["mesh"]]["primitives"] if "mesh" in node else []:
+            if any(c > 0 for c in gltf["materials"][primitive["material"]].get("emissiveFactor", [0, 0, 0])):
+                count += gltf["accessors"][primitive["indices"]]["count"] // 3
+    return count
+
+
+def punctual_lights(gltf):
+    return gltf.get("extensions", {}).get("KHR_lights_punctual", {}).get("lights", [])
+
+
+def validate(paths):
+    """Khronos glTF-Validator reports (one dict per file) from Tests/Scenes/validate_gltf.js."""
+    node = shutil.which("node")
+    if node is None:
+        raise AssertionError("node is not on PATH: the glTF validator needs Node.js (Debian: nodejs npm), "
+                             "then scripts/install-node-tools.sh")
+    result = subprocess.run([node, VALIDATE_GLTF, *paths], capture_output=True, text=True, timeout=600)
+    if result.returncode != 0:
+        raise AssertionError(f"validate_gltf.js failed (exit code {result.returncode}):\n{result.stderr}"
+                             f"{result.stdout}")
+    return [json.loads(line) for line in result.stdout.splitlines()]
+
+
+class KhronosValidator(unittest.TestCase):
+    def test_every_committed_scene_has_no_validator_errors(self):
+        paths = sorted(glob.glob(os.path.join(SCENES_DIR, "*.gltf")))
+        self.assertEqual(sorted(os.path.basename(p)[:-5] for p in paths), sorted(SUITE),
+                         "every committed scene is in the suite (and this test)")
+        reports = validate(paths)
+        self.assertEqual(len(reports), len(paths))
+        for report in reports:
+            name = os.path.basename(report["file"])
+            print(f"{name}: {report['errors']} errors, {report['warnings']} warnings, {report['infos']} infos, "
+                  f"{report['hints']} hints (glTF-Validator {report['validatorVersion']})")
+            self.assertEqual(report["errors"], 0, f"{name}:\n" + "\n".join(report["messages"]))
+
+    def test_the_validator_finds_errors(self):
+        # A broken file must be reported: otherwise the test above passes for any input.
+        gltf = load("Orbit")
+        gltf["accessors"][0]["min"] = [123.0, 123.0, 123.0]
+        gltf["nodes"][0]["mesh"] = 999
+        with tempfile.TemporaryDirectory() as directory:
+            path = os.path.join(directory, "Broken.gltf")
+            with open(path, "w") as file:
+                json.dump(gltf, file)
+            report, = validate([path])
+        self.assertGreaterEqual(report["errors"], 2, report["messages"])
+        self.assertTrue(any("ACCESSOR_MIN_MISMATCH" in m for m in report["messages"]), report["messages"])
+
+    def test_scaled_copies_have_no_validator_errors(self):
+        with tempfile.TemporaryDirectory() as directory:
+            result = generate("--scale", "0.01", "--output-dir", directory, "Orbit", "Sun", "Blinds")
+            self.assertEqual(result.returncode, 0, result.stderr)
+            for report in validate(sorted(glob.glob(os.path.join(directory, "*.gltf")))):
+                self.assertEqual(report["errors"], 0, "\n".join(report["messages"]))
+
+
+class Generator(unittest.TestCase):
+    def test_regenerating_gives_the_committed_files_byte_for_byte(self):
+        with tempfile.TemporaryDirectory() as directory:
+            result = generate("--output-dir", directory)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            written = sorted(os.listdir(directory))
+            committed = sorted(f for f in os.listdir(SCENES_DIR) if f.endswith((".gltf", ".bin")))
+            self.assertEqual(written, committed)
+            for name in written:
+                with open(os.path.join(directory, name), "rb") as new, open(os.path.join(SCENES_DIR, name), "rb") as old:
+                    self.assertTrue(new.read() == old.read(),
+                                    f"Scenes/{name} differs from what generate_scenes.py writes: regenerate and commit")
+
+    def test_scale_without_an_output_dir_is_refused(self):
+        result = generate("--scale", "0.5", "CornellBox")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("--output-dir", result.stderr)
+
+    def test_unknown_scene_is_refused_naming_the_known_ones(self):
+        result = generate("--output-dir", tempfile.gettempdir(), "NoSuchScene")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("NoSuchScene", result.stderr)
+        self.assertIn("CornellLights", result.stderr)
+
+    def test_scaled_copy_scales_lengths_and_keeps_radiance(self):
+        scale = 0.01
+        with tempfile.TemporaryDirectory() as directory:
+            result = generate("--scale", repr(scale), "--output-dir", directory, "Orbit", "Sun")
+            self.assertEqual(result.returncode, 0, result.stderr)
+            for name in ("Orbit", "Sun"):
+                original, scaled = load(name), load(name, directory)
+                self.assertEqual(triangle_count(scaled), triangle_count(original))
+                position = original["meshes"][0]["primitives"][0]["attributes"]["POSITION"]
+                for bound in ("min", "max"):
+                    for a, b in zip(original["accessors"][position][bound], scaled["accessors"][position][bound]):
+                        self.assertAlmostEqual(b, a * scale, delta=1e-6 * max(1.0, abs(a)))
+                for a, b in zip(original["nodes"], scaled["nodes"]):
+                    for c, d in zip(a.get("translation", []), b.get("translation", [])):
+                        self.assertAlmostEqual(d, c * scale, delta=1e-6 * max(1.0, abs(c)))
+                    self.assertEqual(a.get("rotation"), b.get("rotation"), "orientations do not scale")
+                for a, b in zip(punctual_lights(original), punctual_lights(scaled)):
+                    # Candela × s² keeps I/d² when every distance d becomes s·d; lux stays.
+                    factor = 1.0 if a["type"] == "directional" else scale * scale
+                    self.assertAlmostEqual(b["intensity"], a["intensity"] * factor, delta=1e-6 * a["intensity"])
+                for a, b in zip(original["cameras"], scaled["cameras"]):
+                    self.assertAlmostEqual(b["perspective"]["znear"], a["perspective"]["znear"] * scale)
+                    self.assertEqual(b["perspective"]["yfov"], a["perspective"]["yfov"])
+            # Animated translations scale too: the STEP keys of the jumping block.
+            original, scaled = load("Orbit"), load("Orbit", directory)
+            for a, b in zip(original["accessors"], scaled["accessors"]):
+                if a["type"] == "VEC3" and "bufferView" in a and "target" not in original["bufferViews"][a["bufferView"]]:
+                    for c, d in zip(a["max"], b["max"]):
+                        self.assertAlmostEqual(d, c * scale, delta=1e-6 * max(1.0, abs(c)))
+
+
+class HardCases(unittest.TestCase):
+    """What Scenes/README.md promises of each scene."""
+
+    def test_every_scene_is_small_and_has_a_perspective_camera(self):
+        for name in SUITE:
+            gltf = load(name)
+            size = sum(os.path.getsize(os.path.join(SCENES_DIR, f)) for f in os.listdir(SCENES_DIR)
+                       if os.path.splitext(f)[0] == name and f.endswith((".gltf", ".bin")))
+            self.assertLess(size, MAX_SCENE_BYTES, name)
+            self.assertTrue(any(c["type"] == "perspective" for c in gltf["cameras"]), name)
+            self.assertTrue(any("camera" in n for n in gltf["nodes"]), name)
+            for buffer in gltf["buffers"]:
+                uri = buffer["uri"]
+                if not uri.startswith("data:"):
+                    self.assertEqual(os.path.getsize(os.path.join(SCENES_DIR, uri)), buffer["byteLength"], name)
+
+    def test_cornell_lights_is_closed_and_lit_by_64_ceiling_tiles(self):
+        gltf = load("CornellLights")
+        tiles = [n for n in gltf["nodes"] if n["name"].startswith("CeilingTile")]
+        self.assertEqual(len(tiles), 64)
+        self.assertEqual(emissive_triangle_count(gltf), 128)
+        self.assertEqual(punctual_lights(gltf), [])
+        self.assertIn("KHR_materials_emissive_strength", gltf["extensionsUsed"])
+        room = next(m for m in gltf["meshes"] if m["name"] == "Room")
+        self.assertEqual(sum(gltf["accessors"][p["indices"]]["count"] // 6 for p in room["primitives"]), 6,
+                         "six walls: the box is closed")
+
+    def test_pillars_has_64_pillars_and_at_least_256_lights_at_mixed_heights(self):
+        gltf = load("Pillars")
+        pillars = next(m for m in gltf["meshes"] if m["name"] == "Pillars")
+        self.assertEqual(triangle_count({"accessors": gltf["accessors"], "meshes": [pillars]}), 64 * 10)
+        lights = punctual_lights(gltf)
+        self.assertGreaterEqual(len(lights) + emissive_triangle_count(gltf) // 2, 256)
+        heights = [n["translation"][1] for n in gltf["nodes"] if "extensions" in n]
+        self.assertLess(min(heights), 1.0)
+        self.assertGreater(max(heights), 3.0, "some lights are above the 3 m pillar tops")
+
+    def test_blinds_has_thin_slats_between_the_lights_and_the_room(self):
+        gltf = load("Blinds")
+        slats = [n for n in gltf["nodes"] if n["name"].startswith("Slat")]
+        self.assertGreaterEqual(len(slats), 20)
+        slat = next(m for m in gltf["meshes"] if m["name"] == "Slat")
+        position = gltf["accessors"][slat["primitives"][0]["attributes"]["POSITION"]]
+        thickness = position["max"][1] - position["min"][1]
+        self.assertLess(thickness, 0.005, "slats are millimetres thin")
+        self.assertGreater(emissive_triangle_count(gltf), 0)
+        for node in gltf["nodes"]:
+            if "extensions" in node:
+                self.assertGreater(node["translation"][0], 2.0, "the light is outside the window")
+
+    def test_city_has_100k_triangles_and_1000_street_lamps(self):
+        gltf = load("City")
+        self.assertGreaterEqual(triangle_count(gltf), 100_000)
+        self.assertGreaterEqual(emissive_triangle_count(gltf), 2 * 1000)
+        self.assertFalse(gltf["buffers"][0]["uri"].startswith("data:"), "City's buffer is an external .bin")
+        for mesh in gltf["meshes"]:
+            for primitive in mesh["primitives"]:
+                self.assertEqual(gltf["accessors"][primitive["indices"]]["componentType"], 5123,
+                                 "16-bit indices: primitives are split below 65535 vertices")
+
+    def test_orbit_animates_an_occluder_and_the_camera_and_loops(self):
+        gltf = load("Orbit")
+        camera_node = next(i for i, n in enumerate(gltf["nodes"]) if "camera" in n)
+        channels = {}
+        for animation in gltf["animations"]:
+            for channel in animation["channels"]:
+                sampler = animation["samplers"][channel["sampler"]]
+                channels[(gltf["nodes"][channel["target"]["node"]]["name"], channel["target"]["path"])] = sampler
+        self.assertEqual(channels[("PlatePivot", "rotation")]["interpolation"], "LINEAR")
+        self.assertEqual(channels[("Hopper", "translation")]["interpolation"], "STEP")
+        camera_name = gltf["nodes"][camera_node]["name"]
+        self.assertEqual(channels[(camera_name, "translation")]["interpolation"], "LINEAR")
+        self.assertEqual(channels[(camera_name, "rotation")]["interpolation"], "LINEAR")
+        self.assertGreater(len(punctual_lights(gltf)), 0)
+
+    def test_sun_has_one_directional_and_one_spot_light(self):
+        gltf = load("Sun")
+        self.assertEqual(sorted(light["type"] for light in punctual_lights(gltf)), ["directional", "spot"])
+        self.assertGreater(triangle_count(gltf), 2000, "clutter")
+
+
+if __name__ == "__main__":
+    unittest.main()
