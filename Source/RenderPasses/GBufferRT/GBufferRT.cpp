@@ -14,8 +14,13 @@ const ChannelList kOutputChannels = {
     {"linearZ", "gLinearZ", "Depth along the camera's forward axis (0 for background)", false, ResourceFormat::R32Float},
     {"mtlParams", "gMtlParams", "Metallic (x), roughness (y), material index (z)", true},
     {"emissive", "gEmissive", "Emitted radiance of the surface", true},
+    {"mvec", "gMotionVector", "Screen-space motion in pixels to the previous frame (previous position - current)", true,
+     ResourceFormat::RG32Float},
 };
 const char* kShaderFile = "RenderPasses/GBufferRT/GBufferRT.comp";
+const char* kSaveHistoryFile = "RenderPasses/GBufferRT/SaveHistory.comp";
+// GBufferHistory (GBufferHistory.glsl): CameraData (80 bytes) + 4 uints, then one mat4 per instance.
+constexpr uint32_t kHistoryHeaderBytes = 96;
 } // namespace
 
 std::shared_ptr<GBufferRT> GBufferRT::create(std::shared_ptr<Device> device, const Properties& props) {
@@ -47,6 +52,18 @@ RenderPassReflection GBufferRT::reflect(const CompileData&) {
 void GBufferRT::setScene(RenderContext&, const std::shared_ptr<Scene>& scene) {
     mScene = scene;
     mPass = scene ? ComputePass::create(mDevice, kShaderFile, scene->getDefines()) : nullptr;
+    mSaveHistoryPass = scene ? ComputePass::create(mDevice, kSaveHistoryFile, scene->getDefines()) : nullptr;
+    mHistoryInstanceCapacity = scene ? std::max<uint32_t>(1, uint32_t(scene->data().instances.size())) : 0;
+    mHistory = scene ? Buffer::create(mDevice, kHistoryHeaderBytes + 64ull * mHistoryInstanceCapacity) : nullptr;
+    mHistoryValid = false;
+}
+
+void GBufferRT::saveHistory(RenderContext& ctx) {
+    auto& vars = mSaveHistoryPass->vars();
+    mScene->bindShaderData(vars);
+    vars.setBuffer("GBufferHistory", mHistory);
+    vars.set("gInstanceCapacity", mHistoryInstanceCapacity);
+    mSaveHistoryPass->execute(ctx, mHistoryInstanceCapacity);
 }
 
 void GBufferRT::execute(RenderContext& ctx, const RenderData& renderData) {
@@ -56,15 +73,20 @@ void GBufferRT::execute(RenderContext& ctx, const RenderData& renderData) {
         return;
     }
     uvec2 dims = renderData.getDefaultTextureDims();
+    // The first frame has no previous one: it is its own history, so its motion is zero.
+    if (!mHistoryValid) saveHistory(ctx);
     auto& vars = mPass->vars();
     mScene->bindShaderData(vars);
-    // The shader writes every channel; unconnected optional outputs go to one scratch image.
+    vars.setBuffer("GBufferHistory", mHistory);
+    // The shader writes every channel; unconnected optional outputs go to a scratch image of
+    // their format (a storage image's declared format must match the bound view's).
     for (const auto& c : kOutputChannels) {
         auto tex = renderData[c.name];
         if (!tex) {
-            if (!mScratch || mScratch->width() != dims.x || mScratch->height() != dims.y)
-                mScratch = Texture::create(mDevice, dims.x, dims.y, ResourceFormat::RGBA32Float);
-            tex = mScratch;
+            auto& scratch = mScratch[c.format];
+            if (!scratch || scratch->width() != dims.x || scratch->height() != dims.y)
+                scratch = Texture::create(mDevice, dims.x, dims.y, c.format);
+            tex = scratch;
         }
         vars.setTexture(c.shaderVariable, tex);
     }
@@ -73,6 +95,8 @@ void GBufferRT::execute(RenderContext& ctx, const RenderData& renderData) {
     vars.set("gSeed", mSeed);
     vars.set("gJitter", uint32_t(mSamplePattern == SamplePattern::Uniform ? 1 : 0));
     mPass->execute(ctx, dims.x, dims.y);
+    saveHistory(ctx);
+    mHistoryValid = true;
 }
 
 } // namespace viscache
