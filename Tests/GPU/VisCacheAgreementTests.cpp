@@ -5,6 +5,7 @@
 #include "VisCache/VisCacheShared.h"
 #include "VisCache/VisCacheTable.h"
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <random>
