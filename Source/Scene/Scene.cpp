@@ -14,22 +14,12 @@ namespace {
 struct MeshGpu { uint32_t firstIndex, firstVertex, triangleCount, materialIndex; };
 struct InstanceGpu { mat4 objectToWorld; mat4 normalToWorld; uint32_t meshIndex, materialIndex, pad0, pad1; };
 struct MaterialGpu { vec4 baseColor; vec4 emissive; float metallic, roughness, pad0, pad1; };
-struct LightGpu { vec4 p0, p1, p2, radiance; };
 struct CameraGpu { vec4 positionW, forwardW, rightW, upW, nearFar; };
 struct SceneConstantsGpu { CameraGpu camera; uint32_t lightCount, instanceCount, emissiveTriangleCount, punctualLightCount; };
 static_assert(sizeof(MeshGpu) == 16);
 static_assert(sizeof(InstanceGpu) == 144);
 static_assert(sizeof(MaterialGpu) == 48);
-static_assert(sizeof(LightGpu) == 64);
 static_assert(sizeof(SceneConstantsGpu) == 96);
-
-constexpr uint32_t kLightPoint = 0, kLightSpot = 1, kLightDirectional = 2, kLightTriangle = 3;
-
-float typeBits(uint32_t type) {
-    float f;
-    std::memcpy(&f, &type, 4);
-    return f;
-}
 
 double msSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -139,36 +129,13 @@ void Scene::upload() {
         materials.push_back({m.baseColor, vec4(m.emissive, 0.0f), m.metallic, m.roughness, 0.0f, 0.0f});
     mMaterialBuffer = Buffer::createFrom(mDevice, materials);
 
-    // One light array: punctual lights first, then every emissive triangle in world space.
-    std::vector<LightGpu> lights;
-    for (const PunctualLight& l : mData.lights) {
-        LightGpu g{};
-        uint32_t type = l.type == LightType::Point ? kLightPoint : l.type == LightType::Spot ? kLightSpot : kLightDirectional;
-        g.p0 = vec4(l.position, typeBits(type));
-        g.p1 = vec4(glm::normalize(l.direction), l.range);
-        g.p2 = vec4(0.0f, 0.0f, 0.0f, std::cos(l.outerConeAngle));
-        g.radiance = vec4(l.color * l.intensity, std::cos(l.innerConeAngle));
-        lights.push_back(g);
-    }
-    uint32_t punctualCount = uint32_t(lights.size());
-    for (size_t i = 0; i < mData.instances.size(); ++i) {
-        const MeshInstance& inst = mData.instances[i];
-        const Mesh& mesh = mData.meshes[inst.meshIndex];
-        const vec3 emission = mData.materials[mesh.materialIndex].emissive;
-        if (emission.x <= 0.0f && emission.y <= 0.0f && emission.z <= 0.0f) continue;
-        for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-            LightGpu g{};
-            g.p0 = vec4(vec3(inst.transform * vec4(mesh.positions[mesh.indices[t]], 1.0f)), typeBits(kLightTriangle));
-            g.p1 = vec4(vec3(inst.transform * vec4(mesh.positions[mesh.indices[t + 1]], 1.0f)), 0.0f);
-            g.p2 = vec4(vec3(inst.transform * vec4(mesh.positions[mesh.indices[t + 2]], 1.0f)), 0.0f);
-            g.radiance = vec4(emission, 0.0f);
-            lights.push_back(g);
-        }
-    }
-    mLightCount = uint32_t(lights.size());
-    mEmissiveTriangleCount = mLightCount - punctualCount;
-    if (lights.empty()) lights.push_back({});
-    mLightBuffer = Buffer::createFrom(mDevice, lights);
+    // One light array (punctual lights, then every emissive triangle in world space) with its
+    // powers and sampling tables: the LightCollection owns both and their GPU buffers.
+    mLights = LightCollection::create(mData);
+    mLights->upload(mDevice);
+    mLightCount = mLights->lightCount();
+    mEmissiveTriangleCount = mLights->emissiveTriangleCount();
+    const uint32_t punctualCount = mLights->punctualLightCount();
 
     mConstantsBuffer = Buffer::create(mDevice, sizeof(SceneConstantsGpu), MemoryUsage::Upload);
     updateCamera();
@@ -206,10 +173,11 @@ void Scene::bindShaderData(ComputeVars& vars) const {
     const std::pair<const char*, std::shared_ptr<Buffer>> buffers[] = {
         {"SceneConstants", mConstantsBuffer}, {"SceneVertexPositions", mVertexBuffer}, {"SceneVertexNormals", mNormalBuffer},
         {"SceneIndices", mIndexBuffer},       {"SceneMeshes", mMeshBuffer},            {"SceneInstances", mInstanceBuffer},
-        {"SceneMaterials", mMaterialBuffer},  {"SceneLights", mLightBuffer},
+        {"SceneMaterials", mMaterialBuffer},
     };
     for (const auto& [name, buffer] : buffers)
         if (vars.hasVariable(name)) vars.setBuffer(name, buffer);
+    mLights->bindShaderData(vars); // SceneLights, SceneLightSampling
     if (vars.hasVariable("gScene")) vars.setAccelerationStructure("gScene", mTlas);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 #include "Core/AccelerationStructure.h"
 #include "Core/ComputeProgram.h"
+#include "Scene/LightCollection.h"
 #include "Scene/SceneData.h"
 #include <memory>
 #include <string>
@@ -44,6 +45,8 @@ public:
     double blasBuildMs() const { return mBlasBuildMs; }
     /// Radius of the bounding sphere of all instances (world units).
     float sceneRadius() const { return mSceneRadius; }
+    /// Every light with its power and sampling tables (SceneLights, SceneLightSampling).
+    std::shared_ptr<LightCollection> lights() const { return mLights; }
     uint32_t lightCount() const { return mLightCount; }
     uint32_t emissiveTriangleCount() const { return mEmissiveTriangleCount; }
     /// Writes the camera into the constants buffer (after camera() was changed).
@@ -64,7 +67,7 @@ private:
     std::shared_ptr<Buffer> mMeshBuffer;     ///< per mesh: offsets
     std::shared_ptr<Buffer> mInstanceBuffer; ///< per instance: transforms, mesh, material
     std::shared_ptr<Buffer> mMaterialBuffer;
-    std::shared_ptr<Buffer> mLightBuffer;
+    std::shared_ptr<LightCollection> mLights;
     std::shared_ptr<Buffer> mConstantsBuffer; ///< host visible: camera and counts
     uint32_t mLightCount = 0;
     uint32_t mEmissiveTriangleCount = 0;

@@ -3,9 +3,11 @@
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_EXT_shader_atomic_int64 : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
-// Next-event estimation: for each of N light samples, pick a light uniformly, sample a point
-// on it, and trace one shadow ray. L = Le + (1/N) Σ f·cos·Li·V / p(light).
+// Next-event estimation: for each of N light samples, pick a light (uniformly or by power,
+// LIGHT_SAMPLER_POWER), sample a point on it, and trace one shadow ray.
+// L = Le + (1/N) Σ f·cos·Li·V / p(light).
 #include "Scene/Lights.glsl"
+#include "Scene/LightSampling.glsl"
 #include "Common/BRDF.glsl"
 #include "Common/Random.glsl"
 
@@ -75,7 +77,9 @@ void main() {
             vec3 origin = offsetRayOrigin(posW.xyz, Ng);
             vec3 sum = vec3(0.0);
             for (uint s = 0u; s < gSamplesPerPixel; ++s) {
-                uint index = min(uint(sampleNext1D(sg) * float(lightCount)), lightCount - 1u);
+                float selectionPdf;
+                uint index = sampleLightIndex(sampleNext2D(sg), selectionPdf);
+                if (selectionPdf <= 0.0) continue;
                 LightSample ls = sampleLight(gLights[index], posW.xyz, sampleNext2D(sg));
                 if (!ls.valid || dot(ls.dir, Ng) <= 0.0) continue;
                 vec3 f = evalBrdfCosine(mtl, N, V, ls.dir);
@@ -83,9 +87,9 @@ void main() {
                 // Stop just short of the sampled point so an area light does not shadow itself.
                 float tMax = ls.distance == FLT_MAX ? FLT_MAX : ls.distance * (1.0 - 1e-4);
                 ++rays;
-                if (traceVisibility(origin, ls.dir, tMax)) sum += f * ls.Li;
+                if (traceVisibility(origin, ls.dir, tMax)) sum += f * ls.Li / selectionPdf;
             }
-            L += sum * float(lightCount) / float(gSamplesPerPixel);
+            L += sum / float(gSamplesPerPixel);
         }
     }
     if (inside) {

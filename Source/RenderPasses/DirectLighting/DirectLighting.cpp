@@ -30,6 +30,12 @@ DirectLighting::DirectLighting(std::shared_ptr<Device> device, const Properties&
     if (spp < 1 || spp > 65536) throwError(kType, ": property 'samplesPerPixel' must be in [1, 65536], got ", spp);
     mSamplesPerPixel = uint32_t(spp);
     mSeed = props.get<uint32_t>("seed", 0);
+    std::string sampler = props.get<std::string>("lightSampler", toString(LightSamplerType::Power));
+    try {
+        mLightSampler = parseLightSamplerType(sampler);
+    } catch (const Exception& e) {
+        throwError(kType, ": property 'lightSampler': ", e.what());
+    }
     props.warnUnknownKeys(kType);
     mCounters = Buffer::create(mDevice, 16, MemoryUsage::Readback);
 }
@@ -38,6 +44,7 @@ Properties DirectLighting::getProperties() const {
     Properties p;
     p.set("samplesPerPixel", mSamplesPerPixel);
     p.set("seed", mSeed);
+    p.set("lightSampler", std::string(toString(mLightSampler)));
     return p;
 }
 
@@ -62,6 +69,7 @@ void DirectLighting::execute(RenderContext& ctx, const RenderData& renderData) {
     uvec2 dims = renderData.getDefaultTextureDims();
     // Specialize to the scene's light types and to which optional channels are connected.
     DefineList defines = mScene->getDefines();
+    defines["LIGHT_SAMPLER_POWER"] = mLightSampler == LightSamplerType::Power ? "1" : "0";
     for (auto& [k, v] : getValidResourceDefines(kInputChannels, renderData)) defines[k] = v;
     for (auto& [k, v] : getValidResourceDefines(kOutputChannels, renderData)) defines[k] = v;
     if (!mPass || defines != mPassDefines) {

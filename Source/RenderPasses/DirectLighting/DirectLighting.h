@@ -1,16 +1,20 @@
 #pragma once
 #include "RenderGraph/RenderPassHelpers.h"
+#include "Scene/LightCollection.h"
 #include <memory>
 
 namespace viscache {
 
 /// Next-event estimation of direct lighting from a G-buffer: N light samples per pixel, one
-/// shadow ray each, lights chosen uniformly. With AccumulatePass behind it, this converges to
-/// the reference every other estimator is measured against.
+/// shadow ray each, each light chosen by the scene's LightCollection (uniformly or in
+/// proportion to its power) and weighted by 1/pdf. With AccumulatePass behind it, this
+/// converges to the reference every other estimator is measured against.
 ///
 /// Properties:
 ///   samplesPerPixel  integer >= 1, default 1: light samples (and shadow rays) per pixel per frame.
 ///   seed             integer, default 0: separates independent runs.
+///   lightSampler     "Uniform" | "Power", default "Power": how a light is chosen (both unbiased;
+///                    Power puts samples where the flux is).
 /// Statistics: "shadowRays" (rays traced in the last frame).
 class DirectLighting : public RenderPass {
 public:
@@ -30,6 +34,7 @@ private:
     DirectLighting(std::shared_ptr<Device> device, const Properties& props);
     uint32_t mSamplesPerPixel = 1;
     uint32_t mSeed = 0;
+    LightSamplerType mLightSampler = LightSamplerType::Power;
     std::shared_ptr<Scene> mScene;
     std::shared_ptr<ComputePass> mPass;
     DefineList mPassDefines;
