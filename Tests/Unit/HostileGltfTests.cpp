@@ -36,9 +36,12 @@ struct HostileCase {
     json expectation;
 };
 
+void PrintTo(const HostileCase& hostileCase, std::ostream* os) { *os << hostileCase.file; }
+
 std::vector<HostileCase> hostileCases() {
     std::vector<HostileCase> cases;
-    for (const auto& [file, expectation] : readManifest().items()) cases.push_back({file, expectation});
+    const json manifest = readManifest(); // named: items() of a temporary would dangle in the loop
+    for (const auto& [file, expectation] : manifest.items()) cases.push_back({file, expectation});
     return cases;
 }
 
@@ -129,8 +132,9 @@ TEST(HostileGltfManifest, ListsEveryFileOfTheDirectoryAndNoOther) {
         listed.insert(file);
         EXPECT_TRUE(expectation.contains("error") || expectation.contains("warning") || expectation.contains("loads"))
             << file << ": expected an \"error\", \"warning\" or \"loads\" entry";
-        if (expectation.contains("error"))
+        if (expectation.contains("error")) {
             EXPECT_EQ(expectation["error"].at(0), file) << file << ": an error must name the file first";
+        }
     }
     EXPECT_EQ(files, listed);
 }
