@@ -1,0 +1,262 @@
+#ifndef VISCACHE_RESTIRDI_COMMON_GLSL
+#define VISCACHE_RESTIRDI_COMMON_GLSL
+// Shared by the ReSTIR DI stages: parameters, the shading point from the G-buffer, light
+// samples, the RIS target function p̂, BRDF sampling, shadow rays and ray counting.
+//
+// Measure. A light sample y is (light index, point on the light). Every pdf and every W is
+// expressed in AREA measure on emissive triangles and in the counting measure for punctual
+// lights (a point/spot/directional light is a single point of the domain). Area measure does
+// not depend on the shading point, so a W computed at one pixel stays valid when another pixel
+// or another frame reuses the sample (Bitterli et al. 2020, §4: reuse needs no Jacobian in
+// this measure). Accordingly the integrand is f(y) = BRDF·cos·Le·G·V with G = cos θ_light / d²
+// (for punctual lights: BRDF·cos·I·falloff/d²), and p̂(y) = luminance of f without V.
+#extension GL_KHR_shader_subgroup_arithmetic : require
+#extension GL_EXT_shader_atomic_int64 : require
+#extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
+#include "Scene/Lights.glsl"
+#include "Scene/LightSampling.glsl"
+#include "Common/BRDF.glsl"
+#include "Common/Random.glsl"
+#include "RenderPasses/ReSTIRDI/Reservoir.glsl"
+
+#ifndef is_valid_gMtlParams
+#define is_valid_gMtlParams 0
+#endif
+#ifndef is_valid_gEmissive
+#define is_valid_gEmissive 0
+#endif
+#ifndef is_valid_gMotionVector
+#define is_valid_gMotionVector 0
+#endif
+#ifndef is_valid_gShadowRays
+#define is_valid_gShadowRays 0
+#endif
+
+// Values of gBiasCorrection (ReSTIRDI.h, BiasCorrection).
+const uint kBiasCorrectionOff = 0u;
+const uint kBiasCorrectionBasic = 1u;
+const uint kBiasCorrectionRayTraced = 2u;
+
+// Slots of ReSTIRDICounters (ReSTIRDI.cpp, CounterSlot).
+const uint kCounterCandidates = 0u;
+const uint kCounterTemporal = 1u;
+const uint kCounterSpatial = 2u;
+const uint kCounterFinal = 3u;
+const uint kCounterBrdfRays = 4u;
+
+// Random streams: each stage draws its own numbers.
+const uint kStreamInitial = 0x52490001u;
+const uint kStreamTemporal = 0x52490002u;
+const uint kStreamSpatial = 0x52490003u;
+
+layout(local_size_x = 8, local_size_y = 8) in;
+
+layout(std140) uniform ReSTIRDIParams {
+    uvec2 gFrameDim;
+    uint gFrameIndex;
+    uint gSeed;
+    uint gInitialLightSamples;
+    uint gInitialBrdfSamples;
+    uint gCandidateVisibility;
+    uint gBiasCorrection;
+    float gMaxHistoryLength;
+    uint gSpatialSamples;
+    float gSpatialRadius;
+    float gDepthThreshold;
+    float gNormalThreshold;
+    uint gHistoryValid;
+};
+
+layout(std430) buffer ReSTIRDICounters { uint64_t gRayCounts[8]; };
+
+#if is_valid_gShadowRays
+layout(r32ui) uniform uimage2D gShadowRays;
+#endif
+
+/// Adds this lane's rays to the stage's counter with one atomic per subgroup (lavapipe's
+/// contended atomics are slow, LAVAPIPE.md) and to the pixel's shadowRays texel. Call from
+/// uniform control flow. `firstStage`: the pixel's count starts here this frame.
+void countRays(uint slot, uint rays, ivec2 pixel, bool inside, bool firstStage) {
+#if is_valid_gShadowRays
+    if (inside) {
+        uint previous = firstStage ? 0u : imageLoad(gShadowRays, pixel).x;
+        imageStore(gShadowRays, pixel, uvec4(previous + (slot == kCounterBrdfRays ? 0u : rays)));
+    }
+#endif
+    uint subgroupRays = subgroupAdd(rays);
+    if (subgroupElect() && subgroupRays > 0u) atomicAdd(gRayCounts[slot], uint64_t(subgroupRays));
+}
+
+// ---- The shading point ------------------------------------------------------------------------
+
+struct Surface {
+    vec3 posW;
+    vec3 N;        // shading normal, facing the viewer
+    vec3 Ng;       // geometric normal, facing the viewer
+    vec3 V;        // toward the viewer
+    SurfaceMaterial mtl;
+    float linearZ; // depth along the camera's forward axis
+    bool valid;    // a surface was hit
+};
+
+float linearDepth(vec3 posW) {
+    return dot(posW - gSceneConstants.camera.positionW.xyz, gSceneConstants.camera.forwardW.xyz);
+}
+
+/// Depth within gDepthThreshold (relative) and normals within gNormalThreshold (cosine): the
+/// similarity test of Falcor's RTXDIPass / the RTXDI SDK for reusing a neighbour's reservoir.
+bool similarSurfaces(Surface a, Surface b) {
+    return a.valid && b.valid && abs(a.linearZ - b.linearZ) <= gDepthThreshold * max(a.linearZ, 1e-20) &&
+           dot(a.N, b.N) >= gNormalThreshold;
+}
+
+// ---- Light samples ----------------------------------------------------------------------------
+
+/// A light sample seen from a shading point.
+struct LightPoint {
+    vec3 dir;          // unit, toward the light
+    float distance;    // FLT_MAX for directional lights
+    vec3 radianceG;    // Le·G for triangles, I·falloff/d² (or E) for punctual lights
+    float pointPdf;    // pdf of the point within its light: 1/A (area), 1 (punctual)
+    float cosLight;    // |cos θ| at the light (1 for punctual lights)
+    bool isArea;
+    bool valid;
+};
+
+LightPoint evalLightPoint(uint lightIndex, vec2 uv, vec3 posW) {
+    LightPoint lp;
+    lp.valid = false;
+    lp.isArea = false;
+    lp.dir = vec3(0.0, 0.0, 1.0);
+    lp.distance = 0.0;
+    lp.radianceG = vec3(0.0);
+    lp.pointPdf = 0.0;
+    lp.cosLight = 0.0;
+    if (lightIndex >= gSceneConstants.lightCount) return lp;
+    LightData light = gLights[lightIndex];
+    // sampleLight() maps uv to the same point every time: it is the sample's parameterization.
+    LightSample ls = sampleLight(light, posW, uv);
+    if (!ls.valid) return lp;
+    lp.dir = ls.dir;
+    lp.distance = ls.distance;
+    lp.valid = true;
+    if (lightType(light) == kLightTriangle) {
+        vec3 c = cross(light.p1.xyz - light.p0.xyz, light.p2.xyz - light.p0.xyz);
+        float area = 0.5 * length(c);
+        if (!(area > 0.0)) {
+            lp.valid = false;
+            return lp;
+        }
+        lp.isArea = true;
+        // ls.Li = Le·cos θ_light·A/d² (solid-angle estimate of a uniform area sample): / A gives Le·G.
+        lp.radianceG = ls.Li / area;
+        lp.pointPdf = 1.0 / area;
+        lp.cosLight = abs(dot(c / (2.0 * area), ls.dir));
+    } else {
+        lp.radianceG = ls.Li;
+        lp.pointPdf = 1.0;
+        lp.cosLight = 1.0;
+    }
+    return lp;
+}
+
+/// BRDF·cos·Le·G without visibility; zero below the geometric surface (as DirectLighting).
+vec3 unshadowedContribution(Surface s, LightPoint lp) {
+    if (!s.valid || !lp.valid || dot(lp.dir, s.Ng) <= 0.0) return vec3(0.0);
+    vec3 c = evalBrdfCosine(s.mtl, s.N, s.V, lp.dir) * lp.radianceG;
+    return isFiniteVec(c) ? max(c, vec3(0.0)) : vec3(0.0);
+}
+
+// ---- VisCache hook 1: the visibility factor of the RIS target -----------------------------------
+/// The factor p̂ carries for visibility. ReSTIR's target is unshadowed (1); a visibility cache
+/// plugs in here as max(µ, µmin) (ARCHITECTURE.md, "ReSTIR DI"), which keeps p̂ > 0 wherever
+/// f > 0 so every estimator stays unbiased.
+float targetVisibilityFactor(Surface s, LightPoint lp) {
+    return 1.0;
+}
+
+/// The RIS target p̂(y) at shading point s (Bitterli et al. 2020, §3: p̂ ∝ unshadowed f).
+float targetFunction(Surface s, LightPoint lp) {
+    float t = luminance(unshadowedContribution(s, lp)) * targetVisibilityFactor(s, lp);
+    return t > 0.0 && !isinf(t) ? t : 0.0;
+}
+
+// ---- Shadow rays ------------------------------------------------------------------------------
+
+/// One shadow ray from s toward the light point (stopping just short of an area light so it
+/// does not shadow itself, as DirectLighting). True if unoccluded.
+bool traceShadowRay(Surface s, LightPoint lp) {
+    float tMax = lp.distance == FLT_MAX ? FLT_MAX : lp.distance * (1.0 - 1e-4);
+    return traceVisibility(offsetRayOrigin(s.posW, s.Ng), lp.dir, tMax);
+}
+
+// ---- BRDF sampling (the BRDF candidate of the initial RIS) --------------------------------------
+
+float ggxAlpha2(SurfaceMaterial m) {
+    float roughness = clamp(m.roughness, 0.02, 1.0); // as evalBrdfCosine()
+    return roughness * roughness * roughness * roughness;
+}
+
+/// Probability of sampling the GGX lobe rather than the cosine lobe: the lobes' rough albedo
+/// ratio (Fresnel at normal incidence vs. diffuse colour), kept in [0.1, 0.9] so both lobes
+/// always have a chance.
+float specularLobeProbability(SurfaceMaterial m) {
+    float specular = luminance(mix(vec3(0.04), m.baseColor, m.metallic));
+    float diffuse = luminance(m.baseColor) * (1.0 - m.metallic);
+    float total = specular + diffuse;
+    return total > 0.0 ? clamp(specular / total, 0.1, 0.9) : 0.5;
+}
+
+/// Solid-angle pdf of sampleBrdfDirection(): one-sample MIS mixture of a cosine lobe and GGX
+/// normal-distribution sampling, pdf_h = D·cos θ_h, pdf_ω = pdf_h / (4 V·H) (Walter et al. 2007, Eq. 14, 38).
+float brdfDirectionPdf(Surface s, vec3 L) {
+    float NdotL = dot(s.N, L);
+    if (NdotL <= 0.0) return 0.0;
+    float pSpecular = specularLobeProbability(s.mtl);
+    vec3 H = normalize(s.V + L);
+    float NdotH = max(dot(s.N, H), 0.0), VdotH = dot(s.V, H);
+    float pdfSpecular = VdotH > 0.0 ? ggxD(NdotH, ggxAlpha2(s.mtl)) * NdotH / (4.0 * VdotH) : 0.0;
+    float pdf = (1.0 - pSpecular) * NdotL * M_1_PI + pSpecular * pdfSpecular;
+    return pdf > 0.0 && !isinf(pdf) ? pdf : 0.0;
+}
+
+vec3 sampleBrdfDirection(Surface s, vec3 u) {
+    vec3 T, B;
+    branchlessONB(s.N, T, B);
+    float phi = 2.0 * M_PI * u.y;
+    if (u.z < specularLobeProbability(s.mtl)) {
+        // GGX half vector: cos²θ_h = (1 - u) / (1 + (α² - 1) u) (Walter et al. 2007, Eq. 35).
+        float a2 = ggxAlpha2(s.mtl);
+        float cosTheta = sqrt(max((1.0 - u.x) / (1.0 + (a2 - 1.0) * u.x), 0.0));
+        float sinTheta = sqrt(max(1.0 - cosTheta * cosTheta, 0.0));
+        vec3 H = normalize(sinTheta * cos(phi) * T + sinTheta * sin(phi) * B + cosTheta * s.N);
+        return reflect(-s.V, H);
+    }
+    float r = sqrt(u.x);
+    return normalize(r * cos(phi) * T + r * sin(phi) * B + sqrt(max(1.0 - u.x, 0.0)) * s.N);
+}
+
+/// The BRDF technique's pdf of generating light point lp, converted to area measure
+/// (pdf_A = pdf_ω·|cos θ_light|/d²); 0 for punctual lights, which a direction cannot hit.
+float brdfPointPdf(Surface s, LightPoint lp) {
+    if (!lp.isArea || !lp.valid) return 0.0;
+    float pdf = brdfDirectionPdf(s, lp.dir) * lp.cosLight / (lp.distance * lp.distance);
+    return pdf > 0.0 && !isinf(pdf) ? pdf : 0.0;
+}
+
+// ---- MIS bias correction (temporal and spatial reuse) -------------------------------------------
+
+/// p̂ of sample (lightIndex, uv) at another domain's shading point `d`, as its MIS weights need it
+/// (Bitterli et al. 2020, §4.3 / Alg. 6 with MIS weights): Basic trusts p̂ unshadowed;
+/// RayTraced multiplies by the visibility at `d`, one shadow ray, counted in `rays`.
+float domainTarget(Surface d, uint lightIndex, vec2 uv, inout uint rays) {
+    LightPoint lp = evalLightPoint(lightIndex, uv, d.posW);
+    float t = targetFunction(d, lp);
+    if (t > 0.0 && gBiasCorrection == kBiasCorrectionRayTraced) {
+        ++rays;
+        if (!traceShadowRay(d, lp)) t = 0.0;
+    }
+    return t;
+}
+
+#endif

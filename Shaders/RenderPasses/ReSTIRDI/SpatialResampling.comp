@@ -1,0 +1,87 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Stage 4 of ReSTIR DI: spatial reuse (Bitterli et al. 2020, §4, Alg. 4-6). The pixel's
+// reservoir is combined with those of gSpatialSamples random neighbours within gSpatialRadius
+// pixels whose surfaces are similar (relative depth ≤ gDepthThreshold, normal cosine ≥
+// gNormalThreshold: Falcor's RTXDIPass defaults 0.1 / 0.5). The combination and its bias
+// correction are those of TemporalResampling.comp with k = 0 the pixel, k ≥ 1 the neighbours;
+// under RayTraced each neighbour that holds confidence costs one shadow ray from its surface.
+#include "RenderPasses/ReSTIRDI/SurfaceData.glsl"
+
+const uint kMaxSpatialSamples = 32u; // ReSTIRDI.cpp clamps spatialSamples to this
+
+layout(std430) readonly buffer ReservoirsIn { Reservoir gReservoirsIn[]; };
+layout(std430) writeonly buffer ReservoirsOut { Reservoir gReservoirsOut[]; };
+
+/// A neighbour at offset `offset` from `pixel`, each coordinate mirrored (to -offset) where it
+/// leaves the frame, so a pixel near a border or corner still finds a neighbour; false if a
+/// coordinate is outside either way (a radius above half the frame).
+bool neighbourPixel(ivec2 pixel, ivec2 offset, out ivec2 neighbour) {
+    ivec2 dim = ivec2(gFrameDim);
+    neighbour = pixel + offset;
+    if (neighbour.x < 0 || neighbour.x >= dim.x) neighbour.x = pixel.x - offset.x;
+    if (neighbour.y < 0 || neighbour.y >= dim.y) neighbour.y = pixel.y - offset.y;
+    return all(greaterThanEqual(neighbour, ivec2(0))) && all(lessThan(neighbour, dim));
+}
+
+void main() {
+    uvec2 pixel = gl_GlobalInvocationID.xy;
+    bool inside = all(lessThan(pixel, gFrameDim));
+    ivec2 ip = ivec2(pixel);
+    uint rays = 0u;
+    Surface s;
+    s.valid = false;
+    if (inside) s = loadSurface(ip);
+    Reservoir result = emptyReservoir(0.0);
+    if (inside && s.valid) {
+        Reservoir current = gReservoirsIn[pixel.y * gFrameDim.x + pixel.x];
+        SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamSpatial);
+        ResamplingState state = beginResampling();
+        if (hasSample(current)) {
+            float t = targetFunction(s, evalLightPoint(current.lightIndex, current.uv, s.posW));
+            streamCandidate(state, current.lightIndex, current.uv, t * current.W * current.M, t, 0u, sampleNext1D(sg));
+        }
+        float M = current.M;
+        ivec2 neighbours[kMaxSpatialSamples];
+        float neighbourM[kMaxSpatialSamples];
+        uint count = 0u;
+        uint samples = min(gSpatialSamples, kMaxSpatialSamples);
+        for (uint k = 0u; k < samples; ++k) {
+            // Uniform in the disk of radius gSpatialRadius; never the pixel itself.
+            vec2 u = sampleNext2D(sg);
+            float r = gSpatialRadius * sqrt(u.x), phi = 2.0 * M_PI * u.y;
+            ivec2 offset = ivec2(round(r * vec2(cos(phi), sin(phi))));
+            if (offset == ivec2(0)) offset = ivec2(1, 0);
+            float uSelect = sampleNext1D(sg);
+            ivec2 q;
+            if (!neighbourPixel(ip, offset, q)) continue;
+            Surface n = loadSurface(q);
+            if (!similarSurfaces(s, n)) continue;
+            Reservoir neighbour = gReservoirsIn[q.y * gFrameDim.x + q.x];
+            if (!(neighbour.M > 0.0)) continue;
+            neighbours[count] = q;
+            neighbourM[count] = neighbour.M;
+            ++count;
+            M += neighbour.M;
+            if (hasSample(neighbour)) {
+                float t = targetFunction(s, evalLightPoint(neighbour.lightIndex, neighbour.uv, s.posW));
+                streamCandidate(state, neighbour.lightIndex, neighbour.uv, t * neighbour.W * neighbour.M, t, count, uSelect);
+            }
+        }
+        float normalization = M > 0.0 ? 1.0 / M : 0.0;
+        if (gBiasCorrection != kBiasCorrectionOff && state.r.lightIndex != kNoLight) {
+            float targetCurrent = state.selectedTarget;
+            float selected = state.selectedDomain == 0u ? targetCurrent : 0.0;
+            float denominator = current.M * targetCurrent;
+            for (uint k = 0u; k < count; ++k) {
+                float t = domainTarget(loadSurface(neighbours[k]), state.r.lightIndex, state.r.uv, rays);
+                if (state.selectedDomain == k + 1u) selected = t;
+                denominator += neighbourM[k] * t;
+            }
+            normalization = denominator > 0.0 ? selected / denominator : 0.0;
+        }
+        result = finishResampling(state, M, normalization);
+    }
+    if (inside) gReservoirsOut[pixel.y * gFrameDim.x + pixel.x] = result;
+    countRays(kCounterSpatial, rays, ip, inside, false);
+}

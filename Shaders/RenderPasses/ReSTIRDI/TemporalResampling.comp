@@ -1,0 +1,83 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// Stage 3 of ReSTIR DI: temporal reuse (Bitterli et al. 2020, §4, Alg. 4-6). The pixel's new
+// reservoir is combined with last frame's final reservoir at the reprojected pixel (motion
+// vector), if that pixel saw a similar surface (depth, normal). The history's M is capped at
+// gMaxHistoryLength × the current M so old samples cannot dominate forever (Bitterli §6).
+//
+// Combination: input k (k = 0 current, 1 history) with sample y_k, W_k, M_k enters with
+// w_k = p̂_c(y_k)·W_k·M_k; y is selected ∝ w_k. Then
+//   Off:              W = Σ w_k / (p̂_c(y) · Σ M_k)                       (1/M; biased)
+//   Basic/RayTraced:  W = Σ w_k · p̂_s(y) / (p̂_c(y) · Σ_k M_k p̂_k(y))       (MIS weights)
+// where s is the input y came from and p̂_k(y) the target at input k's own shading point
+// (last frame's surface for the history; Bitterli §4.3, Alg. 6 with the MIS form of 1/Z).
+// Basic evaluates p̂_k unshadowed; RayTraced multiplies it by the visibility at that point
+// (one shadow ray for the history when it holds confidence) — the unbiased variant.
+#define RESTIRDI_SURFACE_HISTORY
+#include "RenderPasses/ReSTIRDI/SurfaceData.glsl"
+
+layout(std430) readonly buffer ReservoirsIn { Reservoir gReservoirsIn[]; };
+layout(std430) readonly buffer HistoryReservoirs { Reservoir gHistoryReservoirs[]; };
+layout(std430) writeonly buffer ReservoirsOut { Reservoir gReservoirsOut[]; };
+#if is_valid_gMotionVector
+layout(rg32f) uniform readonly image2D gMotionVector;
+#endif
+
+void main() {
+    uvec2 pixel = gl_GlobalInvocationID.xy;
+    bool inside = all(lessThan(pixel, gFrameDim));
+    ivec2 ip = ivec2(pixel);
+    uint rays = 0u;
+    Surface s;
+    s.valid = false;
+    if (inside) s = loadSurface(ip);
+    Reservoir result = emptyReservoir(0.0);
+    if (inside && s.valid) {
+        uint index = pixel.y * gFrameDim.x + pixel.x;
+        Reservoir current = gReservoirsIn[index];
+        result = current;
+        // Where was this surface last frame?
+        vec2 motion = vec2(0.0);
+#if is_valid_gMotionVector
+        motion = imageLoad(gMotionVector, ip).xy;
+#endif
+        ivec2 prevPixel = ivec2(floor(vec2(pixel) + 0.5 + motion));
+        bool prevInside = gHistoryValid != 0u && all(greaterThanEqual(prevPixel, ivec2(0))) &&
+                          all(lessThan(prevPixel, ivec2(gFrameDim)));
+        Surface prevSurface;
+        prevSurface.valid = false;
+        if (prevInside) prevSurface = loadPrevSurface(prevPixel);
+        // Depth in last frame's camera against depth in this frame's: a relative test that
+        // tolerates the few-percent change a moving camera makes between two frames.
+        if (prevInside && similarSurfaces(s, prevSurface)) {
+            Reservoir history = gHistoryReservoirs[prevPixel.y * gFrameDim.x + prevPixel.x];
+            history.M = min(history.M, gMaxHistoryLength * max(current.M, 1.0));
+            if (history.M > 0.0) {
+                SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamTemporal);
+                ResamplingState state = beginResampling();
+                if (hasSample(current)) {
+                    float t = targetFunction(s, evalLightPoint(current.lightIndex, current.uv, s.posW));
+                    streamCandidate(state, current.lightIndex, current.uv, t * current.W * current.M, t, 0u, sampleNext1D(sg));
+                }
+                if (hasSample(history)) {
+                    float t = targetFunction(s, evalLightPoint(history.lightIndex, history.uv, s.posW));
+                    streamCandidate(state, history.lightIndex, history.uv, t * history.W * history.M, t, 1u, sampleNext1D(sg));
+                }
+                float M = current.M + history.M;
+                float normalization = 1.0 / M;
+                if (gBiasCorrection != kBiasCorrectionOff && state.r.lightIndex != kNoLight) {
+                    // p̂_c(y) is the selection's own target; visibility at the current pixel is not
+                    // needed: where y is occluded here, f(y) = 0 and W is never used by this pixel.
+                    float targetCurrent = state.selectedTarget;
+                    float targetHistory = domainTarget(prevSurface, state.r.lightIndex, state.r.uv, rays);
+                    float selected = state.selectedDomain == 0u ? targetCurrent : targetHistory;
+                    float denominator = current.M * targetCurrent + history.M * targetHistory;
+                    normalization = denominator > 0.0 ? selected / denominator : 0.0;
+                }
+                result = finishResampling(state, M, normalization);
+            }
+        }
+    }
+    if (inside) gReservoirsOut[pixel.y * gFrameDim.x + pixel.x] = result;
+    countRays(kCounterTemporal, rays, ip, inside, false);
+}

@@ -1,0 +1,1 @@
+add_render_pass(ReSTIRDI ReSTIRDI.cpp)

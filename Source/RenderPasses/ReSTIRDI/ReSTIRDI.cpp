@@ -1,0 +1,280 @@
+#include "RenderPasses/ReSTIRDI/ReSTIRDI.h"
+#include "Core/Log.h"
+#include "RenderGraph/PluginRegistry.h"
+#include "Scene/Scene.h"
+#include <cmath>
+
+namespace viscache {
+
+namespace {
+const ChannelList kInputChannels = {
+    {"posW", "gPosW", "World-space position (w = 1 on surfaces)"},
+    {"normW", "gNormW", "World-space shading normal"},
+    {"faceNormalW", "gFaceNormalW", "World-space geometric normal"},
+    {"albedo", "gAlbedo", "Base color"},
+    {"viewW", "gViewW", "Direction toward the camera"},
+    {"mtlParams", "gMtlParams", "Metallic, roughness (default: dielectric, roughness 1)", true},
+    {"emissive", "gEmissive", "Emitted radiance, added to the result", true},
+    {"mvec", "gMotionVector", "Screen-space motion to the previous frame in pixels (default: none)", true,
+     ResourceFormat::RG32Float},
+};
+const ChannelList kOutputChannels = {
+    {"color", "gColor", "Direct illumination (emission + reflected light)"},
+    {"shadowRays", "gShadowRays", "Shadow rays this pixel traced this frame, all stages", true, ResourceFormat::R32Uint},
+};
+
+// Reservoir in Shaders/RenderPasses/ReSTIRDI/Reservoir.glsl (std430).
+constexpr VkDeviceSize kReservoirBytes = 32;
+// Slots of ReSTIRDICounters (kCounter* in ReSTIRDICommon.glsl).
+enum CounterSlot : uint32_t { kCandidates = 0, kTemporal, kSpatial, kFinal, kBrdfRays, kCounterCount };
+constexpr uint32_t kNoLight = 0xffffffffu;
+constexpr uint32_t kMaxSpatialSamples = 32; // = kMaxSpatialSamples in SpatialResampling.comp
+
+enum StageIndex : size_t { kStageCandidates = 0, kStageTemporal, kStageSpatial, kStageFinal };
+
+const char* toString(ReSTIRDI::Mode mode) {
+    switch (mode) {
+    case ReSTIRDI::Mode::NoResampling: return "NoResampling";
+    case ReSTIRDI::Mode::Temporal: return "Temporal";
+    case ReSTIRDI::Mode::Spatial: return "Spatial";
+    default: return "Spatiotemporal";
+    }
+}
+
+const char* toString(ReSTIRDI::BiasCorrection b) {
+    return b == ReSTIRDI::BiasCorrection::Off ? "Off" : b == ReSTIRDI::BiasCorrection::Basic ? "Basic" : "RayTraced";
+}
+
+template <typename T> T parseChoice(const Properties& props, const char* key, T defaultValue, std::initializer_list<T> choices) {
+    std::string value = props.get<std::string>(key, toString(defaultValue));
+    std::string names;
+    for (T c : choices) {
+        if (value == toString(c)) return c;
+        names += std::string(names.empty() ? "" : ", ") + "\"" + toString(c) + "\"";
+    }
+    throwError(ReSTIRDI::kType, ": property '", key, "' must be one of ", names, ", got \"", value, "\"");
+}
+
+template <typename T> T parseRange(const Properties& props, const char* key, T defaultValue, T lo, T hi) {
+    T value = props.get<T>(key, defaultValue);
+    if (!(value >= lo && value <= hi)) // also rejects NaN
+        throwError(ReSTIRDI::kType, ": property '", key, "' must be in [", lo, ", ", hi, "], got ", value);
+    return value;
+}
+
+template <typename T> void setIfUsed(ComputeVars& vars, const char* name, const T& value) {
+    if (vars.hasVariable(name)) vars.set(name, value);
+}
+} // namespace
+
+std::shared_ptr<ReSTIRDI> ReSTIRDI::create(std::shared_ptr<Device> device, const Properties& props) {
+    return std::shared_ptr<ReSTIRDI>(new ReSTIRDI(std::move(device), props));
+}
+
+ReSTIRDI::ReSTIRDI(std::shared_ptr<Device> device, const Properties& props) : RenderPass(std::move(device)) {
+    mMode = parseChoice(props, "mode", Mode::Spatiotemporal,
+                        {Mode::NoResampling, Mode::Temporal, Mode::Spatial, Mode::Spatiotemporal});
+    std::string sampler = props.get<std::string>("lightSampler", toString(LightSamplerType::Power));
+    try {
+        mLightSampler = parseLightSamplerType(sampler);
+    } catch (const Exception& e) {
+        throwError(kType, ": property 'lightSampler': ", e.what());
+    }
+    mInitialLightSamples = uint32_t(parseRange<int64_t>(props, "initialLightSamples", 8, 1, 64));
+    mInitialBrdfSamples = uint32_t(parseRange<int64_t>(props, "initialBrdfSamples", 1, 0, 1));
+    mCandidateVisibility = props.get<bool>("candidateVisibility", true);
+    mBiasCorrection = parseChoice(props, "biasCorrection", BiasCorrection::Basic,
+                                  {BiasCorrection::Off, BiasCorrection::Basic, BiasCorrection::RayTraced});
+    mMaxHistoryLength = parseRange<double>(props, "maxHistoryLength", 20.0, 0.0, 1.0e6);
+    mSpatialSamples = uint32_t(parseRange<int64_t>(props, "spatialSamples", 1, 1, kMaxSpatialSamples));
+    mSpatialRadius = parseRange<double>(props, "spatialRadius", 30.0, 1.0, 1024.0);
+    mDepthThreshold = parseRange<double>(props, "depthThreshold", 0.1, 0.0, 1.0e6);
+    mNormalThreshold = parseRange<double>(props, "normalThreshold", 0.5, -1.0, 1.0);
+    mSeed = props.get<uint32_t>("seed", 0);
+    props.warnUnknownKeys(kType);
+    mStages = {Stage{"candidates", "RenderPasses/ReSTIRDI/InitialCandidates.comp", nullptr},
+               Stage{"temporal", "RenderPasses/ReSTIRDI/TemporalResampling.comp", nullptr},
+               Stage{"spatial", "RenderPasses/ReSTIRDI/SpatialResampling.comp", nullptr},
+               Stage{"final", "RenderPasses/ReSTIRDI/FinalShading.comp", nullptr}};
+    mCounters = Buffer::create(mDevice, 8 * sizeof(uint64_t), MemoryUsage::Readback);
+}
+
+Properties ReSTIRDI::getProperties() const {
+    Properties p;
+    p.set("mode", std::string(toString(mMode)));
+    p.set("lightSampler", std::string(toString(mLightSampler)));
+    p.set("initialLightSamples", mInitialLightSamples);
+    p.set("initialBrdfSamples", mInitialBrdfSamples);
+    p.set("candidateVisibility", mCandidateVisibility);
+    p.set("biasCorrection", std::string(toString(mBiasCorrection)));
+    p.set("maxHistoryLength", mMaxHistoryLength);
+    p.set("spatialSamples", mSpatialSamples);
+    p.set("spatialRadius", mSpatialRadius);
+    p.set("depthThreshold", mDepthThreshold);
+    p.set("normalThreshold", mNormalThreshold);
+    p.set("seed", mSeed);
+    return p;
+}
+
+RenderPassReflection ReSTIRDI::reflect(const CompileData&) {
+    RenderPassReflection r;
+    addRenderPassInputs(r, kInputChannels);
+    addRenderPassOutputs(r, kOutputChannels);
+    return r;
+}
+
+void ReSTIRDI::setScene(RenderContext&, const std::shared_ptr<Scene>& scene) {
+    mScene = scene;
+    for (auto& stage : mStages) stage.pass = nullptr;
+    mStageDefines.clear();
+    mFrameCount = 0; // reservoirs of another scene mean nothing here
+    if (scene) buildEmissiveInstanceMap();
+}
+
+void ReSTIRDI::buildEmissiveInstanceMap() {
+    // A BRDF ray reports (instance, primitive); its light is the emissive range of that instance.
+    // LightCollection lists each emissive instance's triangles contiguously in primitive order,
+    // so one base index per instance is the whole map (checked here, not assumed).
+    const auto& lights = *mScene->lights();
+    const uint32_t instanceCount = uint32_t(mScene->data().instances.size());
+    std::vector<uint32_t> base(std::max<uint32_t>(1, instanceCount), kNoLight);
+    const uint32_t first = lights.punctualLightCount();
+    for (uint32_t k = 0; k < lights.emissiveTriangleCount(); ++k) {
+        uvec2 source = lights.emissiveTriangleSource(k); // (instance, triangle)
+        if (source.x >= instanceCount) throwError(kType, ": emissive triangle ", k, " names instance ", source.x);
+        if (base[source.x] == kNoLight) base[source.x] = first + k - source.y;
+        if (base[source.x] + source.y != first + k)
+            throwError(kType, ": the emissive triangles of instance ", source.x,
+                       " are not one contiguous range in primitive order; BRDF candidates cannot find their light");
+    }
+    mEmissiveInstanceBase = Buffer::createFrom(mDevice, base);
+}
+
+void ReSTIRDI::allocateFrameResources(uvec2 dims) {
+    if (dims == mDims && mInitialReservoirs) return;
+    mDims = dims;
+    const VkDeviceSize bytes = std::max<VkDeviceSize>(1, VkDeviceSize(dims.x) * dims.y) * kReservoirBytes;
+    mInitialReservoirs = Buffer::create(mDevice, bytes);
+    mTemporalReservoirs = Buffer::create(mDevice, bytes);
+    for (auto& b : mFinalReservoirs) b = Buffer::create(mDevice, bytes);
+    for (auto* t : {&mPrevPosW, &mPrevNormW, &mPrevFaceNormW, &mPrevViewW, &mPrevAlbedo})
+        *t = Texture::create(mDevice, dims.x, dims.y, ResourceFormat::RGBA32Float);
+    mFallbackInput = Texture::create(mDevice, dims.x, dims.y, ResourceFormat::RGBA32Float);
+    mFrameCount = 0; // new buffers hold no history
+}
+
+void ReSTIRDI::bindStage(Stage& stage, const RenderData& renderData, uvec2 dims) {
+    auto& vars = stage.pass->vars();
+    mScene->bindShaderData(vars);
+    bindChannels(vars, kInputChannels, renderData, mFallbackInput);
+    if (vars.hasVariable("gShadowRays")) vars.setTexture("gShadowRays", renderData["shadowRays"]);
+    if (vars.hasVariable("gColor")) vars.setTexture("gColor", renderData["color"]);
+    const std::pair<const char*, std::shared_ptr<Texture>> history[] = {
+        {"gPrevPosW", mPrevPosW}, {"gPrevNormW", mPrevNormW}, {"gPrevFaceNormW", mPrevFaceNormW},
+        {"gPrevViewW", mPrevViewW}, {"gPrevAlbedo", mPrevAlbedo}};
+    for (const auto& [name, tex] : history)
+        if (vars.hasVariable(name)) vars.setTexture(name, tex);
+    if (vars.hasVariable("ReSTIRDIEmissiveInstances")) vars.setBuffer("ReSTIRDIEmissiveInstances", mEmissiveInstanceBase);
+    vars.setBuffer("ReSTIRDICounters", mCounters);
+    setIfUsed(vars, "gFrameDim", dims);
+    setIfUsed(vars, "gFrameIndex", uint32_t(renderData.getFrameIndex()));
+    setIfUsed(vars, "gSeed", mSeed);
+    setIfUsed(vars, "gInitialLightSamples", mInitialLightSamples);
+    setIfUsed(vars, "gInitialBrdfSamples", mInitialBrdfSamples);
+    setIfUsed(vars, "gCandidateVisibility", uint32_t(mCandidateVisibility ? 1 : 0));
+    setIfUsed(vars, "gBiasCorrection", uint32_t(mBiasCorrection));
+    setIfUsed(vars, "gMaxHistoryLength", float(mMaxHistoryLength));
+    setIfUsed(vars, "gSpatialSamples", mSpatialSamples);
+    setIfUsed(vars, "gSpatialRadius", float(mSpatialRadius));
+    setIfUsed(vars, "gDepthThreshold", float(mDepthThreshold));
+    setIfUsed(vars, "gNormalThreshold", float(mNormalThreshold));
+    setIfUsed(vars, "gHistoryValid", uint32_t(mFrameCount > 0 ? 1 : 0));
+}
+
+void ReSTIRDI::runStage(RenderContext& ctx, Stage& stage, uvec2 dims) {
+    const std::string timer = std::string(kType) + "." + stage.name;
+    ctx.beginTimer(timer);
+    stage.pass->execute(ctx, dims.x, dims.y);
+    ctx.endTimer(timer);
+}
+
+void ReSTIRDI::execute(RenderContext& ctx, const RenderData& renderData) {
+    auto color = renderData["color"];
+    if (!mScene) {
+        ctx.clearTexture(*color, vec4(0.0f));
+        if (auto rays = renderData["shadowRays"]) ctx.clearTextureUint(*rays, uvec4(0));
+        return;
+    }
+    const uvec2 dims = renderData.getDefaultTextureDims();
+    allocateFrameResources(dims);
+
+    // Specialize to the scene's lights, the light sampler and the connected channels.
+    DefineList defines = mScene->getDefines();
+    defines["LIGHT_SAMPLER_POWER"] = mLightSampler == LightSamplerType::Power ? "1" : "0";
+    defines["RESTIRDI_BRDF_CANDIDATES"] = mInitialBrdfSamples > 0 && mScene->emissiveTriangleCount() > 0 ? "1" : "0";
+    for (auto& [k, v] : getValidResourceDefines(kInputChannels, renderData)) defines[k] = v;
+    for (auto& [k, v] : getValidResourceDefines(kOutputChannels, renderData)) defines[k] = v;
+    if (defines != mStageDefines) {
+        for (auto& stage : mStages) stage.pass = ComputePass::create(mDevice, stage.shaderFile, defines);
+        mStageDefines = defines;
+    }
+
+    const bool temporal = mMode == Mode::Temporal || mMode == Mode::Spatiotemporal;
+    const bool spatial = mMode == Mode::Spatial || mMode == Mode::Spatiotemporal;
+    const auto& finalReservoirs = mFinalReservoirs[mFrameCount % 2];
+    const auto& historyReservoirs = mFinalReservoirs[(mFrameCount + 1) % 2];
+
+    ctx.clearBuffer(*mCounters, 0);
+    // Each stage reads the previous stage's reservoirs and writes its own; the last one writes
+    // this frame's final reservoirs, which the next frame's temporal reuse reads as history.
+    Stage& candidates = mStages[kStageCandidates];
+    bindStage(candidates, renderData, dims);
+    candidates.pass->vars().setBuffer("ReservoirsOut", temporal || spatial ? mInitialReservoirs : finalReservoirs);
+    runStage(ctx, candidates, dims);
+    if (temporal) {
+        Stage& stage = mStages[kStageTemporal];
+        bindStage(stage, renderData, dims);
+        stage.pass->vars().setBuffer("ReservoirsIn", mInitialReservoirs);
+        stage.pass->vars().setBuffer("HistoryReservoirs", historyReservoirs);
+        stage.pass->vars().setBuffer("ReservoirsOut", spatial ? mTemporalReservoirs : finalReservoirs);
+        runStage(ctx, stage, dims);
+    }
+    if (spatial) {
+        Stage& stage = mStages[kStageSpatial];
+        bindStage(stage, renderData, dims);
+        stage.pass->vars().setBuffer("ReservoirsIn", temporal ? mTemporalReservoirs : mInitialReservoirs);
+        stage.pass->vars().setBuffer("ReservoirsOut", finalReservoirs);
+        runStage(ctx, stage, dims);
+    }
+    Stage& shading = mStages[kStageFinal];
+    bindStage(shading, renderData, dims);
+    shading.pass->vars().setBuffer("ReservoirsIn", finalReservoirs);
+    runStage(ctx, shading, dims);
+    ++mFrameCount;
+    mExecuted = true;
+}
+
+void ReSTIRDI::endFrame(RenderContext&) {
+    if (!mExecuted) return;
+    auto counts = mCounters->read<uint64_t>(kCounterCount);
+    for (uint32_t i = 0; i < kCounterCount; ++i) mLastCounts[i] = counts[i];
+    mExecuted = false;
+}
+
+PassStatistics ReSTIRDI::getStatistics() const {
+    const double candidates = double(mLastCounts[kCandidates]), temporal = double(mLastCounts[kTemporal]),
+                 spatial = double(mLastCounts[kSpatial]), final = double(mLastCounts[kFinal]);
+    return {{"shadowRays", candidates + temporal + spatial + final},
+            {"shadowRays.candidates", candidates},
+            {"shadowRays.temporal", temporal},
+            {"shadowRays.spatial", spatial},
+            {"shadowRays.final", final},
+            {"brdfRays", double(mLastCounts[kBrdfRays])}};
+}
+
+} // namespace viscache
+
+VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry& registry) {
+    registry.registerPass(viscache::ReSTIRDI::kType, viscache::ReSTIRDI::kDesc,
+                          [](std::shared_ptr<viscache::Device> d, const viscache::Properties& p) { return viscache::ReSTIRDI::create(d, p); });
+}

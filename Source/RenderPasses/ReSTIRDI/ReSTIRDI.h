@@ -1,0 +1,88 @@
+#pragma once
+#include "RenderGraph/RenderPassHelpers.h"
+#include "Scene/LightCollection.h"
+#include <array>
+#include <memory>
+
+namespace viscache {
+
+/// Direct lighting by spatiotemporal reservoir resampling (ReSTIR DI: Bitterli et al. 2020;
+/// stages and defaults after Falcor's RTXDIPass and the RTXDI SDK). One compute shader per
+/// stage in Shaders/RenderPasses/ReSTIRDI/:
+///   InitialCandidates   RIS over light + BRDF candidates, optional candidate visibility
+///   TemporalResampling  last frame's reservoir at the reprojected pixel (mvec)
+///   SpatialResampling   neighbours within a radius
+///   FinalShading        one visibility evaluation with the selected sample
+/// Reservoirs live in structured buffers, the final one double-buffered across frames; the
+/// previous frame's surfaces are kept in history images for reprojection and MIS weights.
+///
+/// Properties (units and ranges in docs/USAGE.md, "ReSTIRDI"):
+///   mode                 "NoResampling" | "Temporal" | "Spatial" | "Spatiotemporal" (default)
+///   lightSampler         "Uniform" | "Power" (default)
+///   initialLightSamples  1..64, default 8;  initialBrdfSamples 0..1, default 1
+///   candidateVisibility  bool, default true
+///   biasCorrection       "Off" | "Basic" (default) | "RayTraced"
+///   maxHistoryLength     default 20;  spatialSamples 1..32, default 1;  spatialRadius px, default 30
+///   depthThreshold       default 0.1;  normalThreshold default 0.5;  seed default 0
+/// Statistics: "shadowRays" (all stages), "shadowRays.candidates", "shadowRays.temporal",
+/// "shadowRays.spatial", "shadowRays.final", and "brdfRays" (closest-hit rays of the BRDF
+/// candidates, not shadow rays). GPU timers "ReSTIRDI.<stage>".
+class ReSTIRDI : public RenderPass {
+public:
+    static constexpr const char* kType = "ReSTIRDI";
+    static constexpr const char* kDesc = "Direct lighting by spatiotemporal reservoir resampling (ReSTIR DI)";
+
+    enum class Mode : uint32_t { NoResampling, Temporal, Spatial, Spatiotemporal };
+    enum class BiasCorrection : uint32_t { Off = 0, Basic = 1, RayTraced = 2 }; // = kBiasCorrection* in the shaders
+
+    static std::shared_ptr<ReSTIRDI> create(std::shared_ptr<Device> device, const Properties& props);
+
+    RenderPassReflection reflect(const CompileData& compileData) override;
+    void execute(RenderContext& ctx, const RenderData& renderData) override;
+    void setScene(RenderContext& ctx, const std::shared_ptr<Scene>& scene) override;
+    void endFrame(RenderContext& ctx) override;
+    Properties getProperties() const override;
+    PassStatistics getStatistics() const override;
+
+private:
+    ReSTIRDI(std::shared_ptr<Device> device, const Properties& props);
+    struct Stage {
+        const char* name;        ///< timer suffix, e.g. "candidates"
+        const char* shaderFile;
+        std::shared_ptr<ComputePass> pass;
+    };
+    void allocateFrameResources(uvec2 dims);
+    void buildEmissiveInstanceMap();
+    void bindStage(Stage& stage, const RenderData& renderData, uvec2 dims);
+    void runStage(RenderContext& ctx, Stage& stage, uvec2 dims);
+
+    Mode mMode = Mode::Spatiotemporal;
+    LightSamplerType mLightSampler = LightSamplerType::Power;
+    uint32_t mInitialLightSamples = 8;
+    uint32_t mInitialBrdfSamples = 1;
+    bool mCandidateVisibility = true;
+    BiasCorrection mBiasCorrection = BiasCorrection::Basic;
+    double mMaxHistoryLength = 20.0; ///< double: round-trips through the JSON properties exactly
+    uint32_t mSpatialSamples = 1;
+    double mSpatialRadius = 30.0; ///< double: round-trips through the JSON properties exactly
+    double mDepthThreshold = 0.1; ///< double: round-trips through the JSON properties exactly
+    double mNormalThreshold = 0.5; ///< double: round-trips through the JSON properties exactly
+    uint32_t mSeed = 0;
+
+    std::shared_ptr<Scene> mScene;
+    std::array<Stage, 4> mStages;
+    DefineList mStageDefines;
+    uvec2 mDims{0, 0};
+    std::shared_ptr<Buffer> mInitialReservoirs;   ///< candidates' output
+    std::shared_ptr<Buffer> mTemporalReservoirs;  ///< temporal output when spatial reuse follows
+    std::array<std::shared_ptr<Buffer>, 2> mFinalReservoirs; ///< this frame's / last frame's (by parity)
+    std::shared_ptr<Texture> mPrevPosW, mPrevNormW, mPrevFaceNormW, mPrevViewW, mPrevAlbedo;
+    std::shared_ptr<Texture> mFallbackInput;
+    std::shared_ptr<Buffer> mEmissiveInstanceBase;
+    std::shared_ptr<Buffer> mCounters; ///< uint64 per CounterSlot
+    uint32_t mFrameCount = 0;      ///< executions since the history was last invalidated
+    bool mExecuted = false;
+    std::array<uint64_t, 5> mLastCounts{};
+};
+
+} // namespace viscache
