@@ -22,7 +22,8 @@ struct VisCacheDecision {
 
 /// Decides for counts (visible, total) of the finest trusted level (total 0 = no entry).
 /// `contribution` is C, the unshadowed contribution (e.g. luminance of f·Li/pdf); `u` in [0,1).
-/// Non-finite or negative C, and non-finite u, force a trace: bad data never skips a ray.
+/// Non-finite or negative C, and non-finite u, force a trace with p = 1: bad data never skips
+/// a ray nor amplifies one.
 VC_FUNC VisCacheDecision visCacheDecide(uint visible, uint total, float contribution, float u, VisCacheParams p) {
     VisCacheDecision d;
     d.trusted = total >= max(p.trustThreshold, 1u);
@@ -37,13 +38,14 @@ VC_FUNC VisCacheDecision visCacheDecide(uint visible, uint total, float contribu
     VC_PRECISE float var = mu * notMu;
     float pMin = clamp(p.pMin, 1e-6f, 1.0f);
     VC_PRECISE float pFloor = pMin;
-    if (p.fireflyBudget > 0.0f) {
-        bool badContribution = !isFiniteFloat(contribution) || !(contribution >= 0.0f);
-        float c = badContribution ? 3.0e38f : contribution;
-        VC_PRECISE float bound = c * max(mu, notMu) / p.fireflyBudget;
-        pFloor = clamp(bound, pMin, 1.0f);
-    } else if (!isFiniteFloat(contribution) || !(contribution >= 0.0f)) {
+    bool badContribution = !isFiniteFloat(contribution) || !(contribution >= 0.0f);
+    if (badContribution || !isFiniteFloat(u)) {
+        // Bad data traces with p = 1 whatever the budget (standing in C = 3e38 let a budget
+        // near 3e38 give p < 1), and returns the ray's own V rather than a 1/p-weighted one.
         pFloor = 1.0f;
+    } else if (p.fireflyBudget > 0.0f) {
+        VC_PRECISE float bound = contribution * max(mu, notMu) / p.fireflyBudget;
+        pFloor = clamp(bound, pMin, 1.0f);
     }
     VC_PRECISE float ratio = p.varThreshold > 0.0f ? var / p.varThreshold : 1.0f;
     d.mu = mu;

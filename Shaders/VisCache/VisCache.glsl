@@ -43,7 +43,8 @@ VC_FUNC VisCacheLookupResult visCacheLookup(VC_TABLE_PARAM VisCacheQuery q, vec3
         stats.counters[kStatRejectedNonFinite] += 1u;
         return r;
     }
-    uint levels = min(min(p.levelCount, kMaxLevels), maxLevel + 1u);
+    uint levels = min(p.levelCount, kMaxLevels);
+    if (maxLevel < levels) levels = maxLevel + 1u; // (maxLevel + 1 would wrap for ~0u = "all levels")
     for (uint level = 0u; level < levels; ++level) {
         uint64_t e = findEntry(VC_TABLE_ARG slotOfKey(makeKey(q, level, p, jitter), p), stats);
         if (e == 0ul || entryTotal(e) < max(p.trustThreshold, 1u)) break;

@@ -1,0 +1,383 @@
+// The VisCache hash table (Shaders/VisCache/Table.glsl) on the CPU table: buckets of 8 entries
+// scanned whole, every change one 64-bit CAS, bounded retries, eviction of the weakest entry
+// under pressure, decay — and every outcome counted.
+#include "VisCache/VisCacheConfig.h"
+#include "VisCache/VisCacheTable.h"
+#include <gtest/gtest.h>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <random>
+#include <thread>
+#include <vector>
+
+namespace viscache::test {
+namespace {
+
+using namespace viscache::shader;
+
+VisCacheParams tableParams(uint bucketCount, uint flags = kDefaultFlags, uint maxHistory = 65535u, uint maxCasRetries = 16u) {
+    VisCacheConfig c;
+    c.flags = flags;
+    c.maxHistory = maxHistory;
+    c.maxCasRetries = maxCasRetries;
+    return makeShaderParams(c, VisCacheView{}, bucketCount, 1u, 0u);
+}
+
+/// Key number i: distinct for distinct i (a plain PosNormDirDist key of cell (i, 0, 0)).
+VisCacheKey keyNumber(uint i) { return {uvec4(kModePosNormDirDist, i, 7u, 9u), uvec4(0u)}; }
+
+VisCacheSlot slotNumber(uint i, const VisCacheParams& p) { return slotOfKey(keyNumber(i), p); }
+
+uint64_t counter(const VisCacheCpuTable& t, uint c) { return t.counters()[c]; }
+
+/// Inserts and flushes the thread-local statistics to the table's counters.
+uvec2 insert(VisCacheCpuTable& t, VisCacheSlot s, uint visible, uint total, float uEvict, const VisCacheParams& p) {
+    VisCacheLocalStats stats = makeLocalStats();
+    uvec2 before = insertSamples(t.view(), s, visible, total, uEvict, p, stats);
+    flushVisCacheStats(t.view(), stats);
+    return before;
+}
+
+uint64_t find(VisCacheCpuTable& t, VisCacheSlot s) {
+    VisCacheLocalStats stats = makeLocalStats();
+    return findEntry(t.view(), s, stats);
+}
+
+const uvec2 kDropped(0u, 0xffffffffu);
+
+TEST(VisCacheTable, InsertThenFindReturnsTheCounts) {
+    VisCacheCpuTable t(64);
+    VisCacheParams p = tableParams(64);
+    VisCacheSlot s = slotNumber(1, p);
+    EXPECT_EQ(find(t, s), 0u) << "an empty table misses";
+    EXPECT_EQ(insert(t, s, 3, 5, 0.5f, p), uvec2(0u, 0u)) << "a new entry had no counts before";
+    uint64_t e = find(t, s);
+    ASSERT_NE(e, 0u);
+    EXPECT_EQ(entryFingerprint(e), s.fingerprint);
+    EXPECT_EQ(entryVisible(e), 3u);
+    EXPECT_EQ(entryTotal(e), 5u);
+    EXPECT_EQ(find(t, slotNumber(2, p)), 0u) << "another key misses";
+    EXPECT_EQ(counter(t, kStatClaims), 1u);
+    EXPECT_EQ(counter(t, kStatInserts), 1u);
+}
+
+TEST(VisCacheTable, RepeatedInsertsAccumulateAndReturnThePreviousCounts) {
+    VisCacheCpuTable t(64);
+    VisCacheParams p = tableParams(64);
+    VisCacheSlot s = slotNumber(1, p);
+    insert(t, s, 1, 1, 0.5f, p);
+    EXPECT_EQ(insert(t, s, 0, 1, 0.5f, p), uvec2(1u, 1u));
+    EXPECT_EQ(insert(t, s, 2, 2, 0.5f, p), uvec2(1u, 2u));
+    uint64_t e = find(t, s);
+    EXPECT_EQ(entryVisible(e), 3u);
+    EXPECT_EQ(entryTotal(e), 4u);
+    EXPECT_EQ(counter(t, kStatClaims), 1u) << "one entry, claimed once";
+    EXPECT_EQ(scanTable(t.entries()).occupied, 1u);
+}
+
+TEST(VisCacheTable, KeysSharingABucketKeepSeparateEntries) {
+    VisCacheCpuTable t(1); // one bucket: every key shares it
+    VisCacheParams p = tableParams(1);
+    for (uint i = 0; i < kBucketSize; ++i) insert(t, slotNumber(i, p), i, i + 1, 0.5f, p);
+    for (uint i = 0; i < kBucketSize; ++i) {
+        uint64_t e = find(t, slotNumber(i, p));
+        ASSERT_NE(e, 0u);
+        EXPECT_EQ(entryVisible(e), i);
+        EXPECT_EQ(entryTotal(e), i + 1);
+    }
+    VisCacheTableScan scan = scanTable(t.entries());
+    EXPECT_EQ(scan.occupied, kBucketSize);
+    EXPECT_EQ(scan.duplicates, 0u);
+}
+
+/// N threads insert M samples each, round-robin over `keyCount` keys, starting together.
+struct HammerResult {
+    std::vector<uint64_t> expectedVisible, expectedTotal;
+};
+
+HammerResult hammer(VisCacheCpuTable& t, const VisCacheParams& p, uint threads, uint perThread, uint keyCount) {
+    HammerResult r{std::vector<uint64_t>(keyCount, 0), std::vector<uint64_t>(keyCount, 0)};
+    auto sample = [&](uint thread, uint i) {
+        uint n = thread * perThread + i;
+        return std::pair<uint, uint>(n % keyCount, (n * 2654435761u >> 7) % 3 == 0 ? 1u : 0u); // (key, visible)
+    };
+    for (uint th = 0; th < threads; ++th)
+        for (uint i = 0; i < perThread; ++i) {
+            auto [key, visible] = sample(th, i);
+            r.expectedVisible[key] += visible;
+            r.expectedTotal[key] += 1;
+        }
+    std::vector<VisCacheSlot> slots(keyCount);
+    for (uint k = 0; k < keyCount; ++k) slots[k] = slotNumber(k, p);
+    std::atomic<uint> ready{0};
+    std::vector<std::thread> pool;
+    for (uint th = 0; th < threads; ++th)
+        pool.emplace_back([&, th] {
+            VisCacheLocalStats stats = makeLocalStats();
+            ready.fetch_add(1);
+            while (ready.load() < threads) std::this_thread::yield(); // start together, so the CASes race
+            for (uint i = 0; i < perThread; ++i) {
+                auto [key, visible] = sample(th, i);
+                insertSamples(t.view(), slots[key], visible, 1u, 0.5f, p, stats);
+            }
+            flushVisCacheStats(t.view(), stats);
+        });
+    for (std::thread& th : pool) th.join();
+    return r;
+}
+
+TEST(VisCacheTable, ConcurrentInsertsLoseNoSampleAndTearNoEntry) {
+    // Racing threads update the same entries: every CAS that loses a race rescans and retries,
+    // so with enough retries every sample lands, each key's counts are exact (below maxHistory),
+    // and no entry is ever torn or duplicated. One key maximizes contention; 4096 keys exercise
+    // racing claims of new entries. Whether a race actually happens is up to the scheduler (on a
+    // loaded 2-core machine the threads may well run one after another), so rounds repeat, for
+    // up to 3 seconds, until CAS retries have been seen, and the count is reported; the
+    // invariants are asserted in every round.
+    const uint threads = std::max(2u, std::min(4u, std::thread::hardware_concurrency()));
+    const uint perThread = 64000 / threads;
+    for (uint keyCount : {1u, 8u, 4096u}) {
+        uint64_t retries = 0;
+        int rounds = 0;
+        auto start = std::chrono::steady_clock::now();
+        do {
+            VisCacheCpuTable t(16384);
+            VisCacheParams p = tableParams(16384, kDefaultFlags & ~kFlagEviction, 65535u, 1024u);
+            HammerResult r = hammer(t, p, threads, perThread, keyCount);
+            for (uint k = 0; k < keyCount; ++k) {
+                uint64_t e = find(t, slotNumber(k, p));
+                ASSERT_NE(e, 0u) << "key " << k;
+                ASSERT_EQ(entryTotal(e), r.expectedTotal[k]) << keyCount << " keys, key " << k;
+                ASSERT_EQ(entryVisible(e), r.expectedVisible[k]) << keyCount << " keys, key " << k;
+            }
+            const uint64_t samples = uint64_t(threads) * perThread;
+            EXPECT_EQ(counter(t, kStatSamplesLanded) + counter(t, kStatSamplesDropped), samples);
+            EXPECT_EQ(counter(t, kStatSamplesDropped), 0u);
+            EXPECT_EQ(counter(t, kStatInserts), samples);
+            EXPECT_EQ(counter(t, kStatClaims), keyCount) << "each key claimed exactly once";
+            VisCacheTableScan scan = scanTable(t.entries());
+            EXPECT_EQ(scan.occupied, keyCount);
+            EXPECT_EQ(scan.torn, 0u);
+            EXPECT_EQ(scan.duplicates, 0u);
+            EXPECT_EQ(scan.totalSamples, samples);
+            retries += counter(t, kStatCasRetries);
+            ++rounds;
+        } while (retries == 0 && std::chrono::steady_clock::now() - start < std::chrono::seconds(3));
+        std::printf("[ %u threads, %u keys ] %d round(s), CAS retries observed: %llu\n", threads, keyCount, rounds,
+                    (unsigned long long)retries);
+    }
+}
+
+TEST(VisCacheTable, ConcurrentInsertsWithOneRetryCountWhatTheyDrop) {
+    // With retries cut to 1, lost races give up: the samples are then counted as dropped, and
+    // landed + dropped still accounts for every sample (and the table holds exactly the landed).
+    const uint threads = 4, perThread = 16000;
+    VisCacheCpuTable t(16);
+    VisCacheParams p = tableParams(16, kDefaultFlags & ~kFlagEviction, 65535u, 1u);
+    hammer(t, p, threads, perThread, 1);
+    EXPECT_EQ(counter(t, kStatSamplesLanded) + counter(t, kStatSamplesDropped), uint64_t(threads) * perThread);
+    EXPECT_EQ(counter(t, kStatInserts) + counter(t, kStatDroppedUpdates), uint64_t(threads) * perThread);
+    VisCacheTableScan scan = scanTable(t.entries());
+    EXPECT_EQ(scan.totalSamples, counter(t, kStatSamplesLanded));
+    EXPECT_EQ(scan.torn + scan.duplicates, 0u);
+}
+
+TEST(VisCacheTable, AFullBucketWithEvictionOffDropsTheNewcomer) {
+    VisCacheCpuTable t(1);
+    VisCacheParams p = tableParams(1, kDefaultFlags & ~kFlagEviction);
+    for (uint i = 0; i < kBucketSize; ++i) insert(t, slotNumber(i, p), 0, 1, 0.0f, p);
+    std::vector<uint64_t> before = t.entries();
+    VisCacheLocalStats stats = makeLocalStats();
+    EXPECT_EQ(insertSamples(t.view(), slotNumber(100, p), 2, 3, 0.0f, p, stats), kDropped);
+    EXPECT_EQ(t.entries(), before) << "a rejected update changes nothing";
+    EXPECT_EQ(stats.counters[kStatDroppedUpdates], 1u);
+    EXPECT_EQ(stats.counters[kStatSamplesDropped], 3u);
+    EXPECT_EQ(stats.counters[kStatEvictions], 0u);
+    EXPECT_EQ(stats.counters[kStatProbeSlots], kBucketSize) << "all probes examined, all full";
+    EXPECT_EQ(find(t, slotNumber(100, p)), 0u);
+}
+
+TEST(VisCacheTable, AFullBucketEvictsTheWeakestEntryWithProbabilityOneOverItsTotal) {
+    VisCacheParams p = tableParams(1);
+    auto fill = [&](VisCacheCpuTable& t) {
+        for (uint i = 0; i < kBucketSize; ++i) insert(t, slotNumber(i, p), 1, 10 - i % 7, 0.0f, p); // key 6 is weakest (4)
+    };
+    // uEvict·total < 1 evicts: with weakest total 4, u = 0.24 evicts and u = 0.26 does not.
+    VisCacheCpuTable t(1);
+    fill(t);
+    EXPECT_EQ(insert(t, slotNumber(100, p), 1, 1, 0.26f, p), kDropped);
+    EXPECT_EQ(insert(t, slotNumber(100, p), 1, 1, 0.24f, p), uvec2(0u, 0u)) << "an evicting newcomer starts fresh";
+    EXPECT_EQ(find(t, slotNumber(6, p)), 0u) << "the weakest entry is gone";
+    for (uint i = 0; i < kBucketSize; ++i)
+        if (i != 6) {
+            EXPECT_NE(find(t, slotNumber(i, p)), 0u) << "entry " << i << " was not the weakest";
+        }
+    uint64_t e = find(t, slotNumber(100, p));
+    EXPECT_EQ(entryTotal(e), 1u);
+    EXPECT_EQ(counter(t, kStatEvictions), 1u);
+    EXPECT_EQ(counter(t, kStatDroppedUpdates), 1u);
+    EXPECT_EQ(counter(t, kStatClaims), kBucketSize) << "an eviction is not a claim";
+}
+
+TEST(VisCacheTable, AnUpdateOfAPresentKeyNeverEvicts) {
+    // Even when the key's own entry is the weakest of a full bucket, updating it is an update.
+    VisCacheCpuTable t(1);
+    VisCacheParams p = tableParams(1);
+    for (uint i = 0; i < kBucketSize; ++i) insert(t, slotNumber(i, p), 0, i == 5 ? 1 : 50, 0.0f, p);
+    std::vector<uint64_t> before = t.entries();
+    EXPECT_EQ(insert(t, slotNumber(5, p), 1, 1, 0.0f, p), uvec2(0u, 1u));
+    EXPECT_EQ(counter(t, kStatEvictions), 0u);
+    for (uint i = 0; i < kBucketSize; ++i) {
+        uint64_t e = find(t, slotNumber(i, p));
+        EXPECT_EQ(entryTotal(e), i == 5 ? 2u : 50u);
+    }
+    size_t changed = 0;
+    for (size_t i = 0; i < before.size(); ++i) changed += before[i] != t.entries()[i];
+    EXPECT_EQ(changed, 1u) << "one word changed: the key's own";
+}
+
+TEST(VisCacheTable, AKeyBehindAClearedSlotIsStillFound) {
+    // No tombstones: a slot cleared by decay in front of an entry must not hide it, and a
+    // re-insert of that entry's key must update it rather than claim the empty slot twice.
+    VisCacheCpuTable t(1);
+    VisCacheParams p = tableParams(1);
+    insert(t, slotNumber(0, p), 1, 1, 0.0f, p);
+    insert(t, slotNumber(1, p), 1, 4, 0.0f, p);
+    uint decayed = 0, cleared = 0;
+    decayEntry(t.view(), 0, p, decayed, cleared);
+    ASSERT_EQ(cleared, 1u);
+    ASSERT_EQ(t.entries()[0], 0u);
+    EXPECT_NE(find(t, slotNumber(1, p)), 0u);
+    EXPECT_EQ(insert(t, slotNumber(1, p), 1, 1, 0.0f, p), uvec2(1u, 4u)) << "the existing entry was updated";
+    EXPECT_EQ(scanTable(t.entries()).duplicates, 0u);
+    EXPECT_EQ(scanTable(t.entries()).occupied, 1u);
+}
+
+struct PressureResult {
+    double strongSurvival;
+    uint64_t attempts, maxProbeSlots;
+};
+
+/// Inserts `strong` keys with 32 samples each, then floods the table with 1-sample keys until
+/// distinct keys / entries reaches `loadFactor` (each flood key inserted twice, as a record and
+/// a later frame would).
+PressureResult pressure(double loadFactor, uint bucketCount) {
+    VisCacheCpuTable t(bucketCount);
+    VisCacheParams p = tableParams(bucketCount);
+    const uint entries = bucketCount * kBucketSize;
+    const uint strong = entries / 4;
+    const uint distinct = uint(loadFactor * entries);
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    PressureResult r{0.0, 0, 0};
+    uint64_t samples = 0;
+    auto op = [&](uint key, uint visible, uint total) {
+        VisCacheLocalStats stats = makeLocalStats();
+        insertSamples(t.view(), slotNumber(key, p), visible, total, u(rng), p, stats);
+        r.maxProbeSlots = std::max<uint64_t>(r.maxProbeSlots, stats.counters[kStatProbeSlots]);
+        flushVisCacheStats(t.view(), stats);
+        ++r.attempts;
+        samples += total;
+    };
+    for (uint k = 0; k < strong; ++k) op(k, 16, 32);
+    for (int pass = 0; pass < 2; ++pass)
+        for (uint k = strong; k < distinct; ++k) op(k, k & 1u, 1);
+    uint survivors = 0;
+    for (uint k = 0; k < strong; ++k) survivors += entryTotal(find(t, slotNumber(k, p))) >= 32u;
+    r.strongSurvival = double(survivors) / strong;
+
+    EXPECT_EQ(counter(t, kStatInserts) + counter(t, kStatDroppedUpdates), r.attempts) << "every attempt lands or is dropped";
+    EXPECT_EQ(counter(t, kStatSamplesLanded) + counter(t, kStatSamplesDropped), samples);
+    EXPECT_LE(counter(t, kStatProbeSlots), r.attempts * kBucketSize);
+    VisCacheTableScan scan = scanTable(t.entries());
+    EXPECT_EQ(scan.occupied, counter(t, kStatClaims)) << "evictions reuse slots, claims fill them";
+    EXPECT_EQ(scan.torn + scan.duplicates, 0u);
+    if (loadFactor > 1.0) {
+        EXPECT_GT(counter(t, kStatEvictions), 0u) << "an overfull table must evict";
+    }
+    std::printf("[ load %.1f ] strong survival %.4f, claims %llu, evictions %llu, dropped %llu, occupancy %.3f\n", loadFactor,
+                r.strongSurvival, (unsigned long long)counter(t, kStatClaims), (unsigned long long)counter(t, kStatEvictions),
+                (unsigned long long)counter(t, kStatDroppedUpdates), scan.occupancy);
+    return r;
+}
+
+TEST(VisCacheTable, StrongEntriesSurviveAFloodOfOneSampleKeys) {
+    // Eviction replaces the weakest entry with probability 1/total, so entries with many
+    // samples outlive a flood of new keys at any load factor (>= 95% of them, by requirement),
+    // and no operation examines more than one bucket (8 slots) — single-threaded, no retries.
+    for (double loadFactor : {0.5, 1.0, 1.5, 2.0}) {
+        PressureResult r = pressure(loadFactor, 4096);
+        EXPECT_GE(r.strongSurvival, 0.95) << "load factor " << loadFactor;
+        EXPECT_LE(r.maxProbeSlots, kBucketSize) << "load factor " << loadFactor;
+    }
+}
+
+TEST(VisCacheTable, AMissExaminesOneBucketAndAHitStopsAtItsSlot) {
+    VisCacheCpuTable t(1);
+    VisCacheParams p = tableParams(1);
+    for (uint i = 0; i < kBucketSize; ++i) insert(t, slotNumber(i, p), 0, 1, 0.0f, p);
+    VisCacheLocalStats stats = makeLocalStats();
+    findEntry(t.view(), slotNumber(3, p), stats);
+    EXPECT_EQ(stats.counters[kStatProbeSlots], 4u) << "the 4th slot holds key 3";
+    stats = makeLocalStats();
+    findEntry(t.view(), slotNumber(100, p), stats);
+    EXPECT_EQ(stats.counters[kStatProbeSlots], kBucketSize);
+}
+
+TEST(VisCacheTable, DecayHalvesCountsRoundingVisibleToNearest) {
+    VisCacheCpuTable t(1);
+    VisCacheParams p = tableParams(1);
+    const uvec2 cases[][2] = {{uvec2(7, 10), uvec2(4, 5)},   // 3.5 rounds up
+                              {uvec2(3, 10), uvec2(2, 5)},   // 1.5 rounds up
+                              {uvec2(0, 9), uvec2(0, 4)},
+                              {uvec2(9, 9), uvec2(4, 4)},    // never above the halved total
+                              {uvec2(65535, 65535), uvec2(32767, 32767)},
+                              {uvec2(1, 2), uvec2(1, 1)}};
+    for (const auto& c : cases) {
+        t.entries()[0] = packEntry(0xabcdu, c[0].x, c[0].y);
+        uint decayed = 0, cleared = 0;
+        decayEntry(t.view(), 0, p, decayed, cleared);
+        EXPECT_EQ(entryFingerprint(t.entries()[0]), 0xabcdu);
+        EXPECT_EQ(entryVisible(t.entries()[0]), c[1].x) << c[0].x << "/" << c[0].y;
+        EXPECT_EQ(entryTotal(t.entries()[0]), c[1].y) << c[0].x << "/" << c[0].y;
+        EXPECT_EQ(decayed, 1u);
+        EXPECT_EQ(cleared, 0u);
+    }
+}
+
+TEST(VisCacheTable, DecayClearsEntriesWithOneSampleAndTheyMissThen) {
+    VisCacheCpuTable t(4);
+    VisCacheParams p = tableParams(4);
+    VisCacheSlot s = slotNumber(1, p);
+    insert(t, s, 1, 1, 0.0f, p);
+    uint index = s.bucket * kBucketSize; // the first slot of its bucket
+    ASSERT_NE(t.entries()[index], 0u);
+    uint decayed = 0, cleared = 0;
+    decayEntry(t.view(), index, p, decayed, cleared);
+    EXPECT_EQ(t.entries()[index], 0u);
+    EXPECT_EQ(decayed, 1u);
+    EXPECT_EQ(cleared, 1u);
+    EXPECT_EQ(find(t, s), 0u) << "a cleared entry misses";
+    decayEntry(t.view(), index, p, decayed, cleared);
+    EXPECT_EQ(decayed, 1u) << "an empty slot is not aged again";
+    EXPECT_EQ(insert(t, s, 0, 1, 0.0f, p), uvec2(0u, 0u)) << "and its key starts over";
+}
+
+TEST(VisCacheTable, RepeatedDecayForgetsEveryEntry) {
+    VisCacheCpuTable t(64);
+    VisCacheParams p = tableParams(64);
+    std::mt19937 rng(32);
+    for (uint k = 0; k < 200; ++k) insert(t, slotNumber(k, p), 0, 1 + rng() % 1000, 0.0f, p);
+    uint64_t before = scanTable(t.entries()).occupied;
+    ASSERT_GT(before, 150u);
+    uint decayed = 0, cleared = 0;
+    for (int sweep = 0; sweep < 10; ++sweep)
+        for (uint i = 0; i < t.entries().size(); ++i) decayEntry(t.view(), i, p, decayed, cleared);
+    EXPECT_EQ(scanTable(t.entries()).occupied, 0u) << "ten halvings take any total below 1024 to zero";
+    EXPECT_EQ(cleared, before);
+}
+
+} // namespace
+} // namespace viscache::test
