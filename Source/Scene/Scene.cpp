@@ -4,6 +4,7 @@
 #include "Core/TrianglePresort.h"
 #include "Scene/SceneImporter.h"
 #include <chrono>
+#include <cmath>
 #include <cstring>
 
 namespace viscache {
@@ -25,11 +26,51 @@ double msSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
+InstanceGpu packInstance(const MeshInstance& inst, const Mesh& mesh) {
+    InstanceGpu g{};
+    g.objectToWorld = inst.transform;
+    // An animation may scale a node to zero (a common way to hide it): its instance then has
+    // no surface to hit, and a zero normal matrix keeps the buffer free of infinities.
+    const float determinant = glm::determinant(mat3(inst.transform));
+    g.normalToWorld = std::abs(determinant) > 0.0f && std::isfinite(determinant) ? glm::transpose(glm::inverse(inst.transform))
+                                                                                 : mat4(0.0f);
+    g.meshIndex = inst.meshIndex;
+    g.materialIndex = mesh.materialIndex;
+    return g;
+}
+
+bool isEmissive(const Material& material) {
+    return material.emissive.x > 0.0f || material.emissive.y > 0.0f || material.emissive.z > 0.0f;
+}
+
+/// §3.10.1: a camera looks down its node's -Z with +Y up. A transform that collapses those
+/// axes (an animated scale through zero) moves the camera but keeps its last orientation.
+void placeCamera(Camera& camera, const mat4& world) {
+    const vec3 forward = mat3(world) * vec3(0.0f, 0.0f, -1.0f);
+    const vec3 up = mat3(world) * vec3(0.0f, 1.0f, 0.0f);
+    const vec3 position = vec3(world[3]);
+    vec3 direction = glm::normalize(camera.target - camera.position);
+    if (glm::length(glm::cross(forward, up)) > 1e-12f * glm::length(forward) * glm::length(up) &&
+        glm::length(forward) > 0.0f) {
+        direction = glm::normalize(forward);
+        camera.up = glm::normalize(up);
+    }
+    camera.position = position;
+    camera.target = position + direction;
+}
+
+/// KHR_lights_punctual: a light sits at its node's origin and shines down the node's -Z.
+void placeLight(PunctualLight& light, const mat4& world) {
+    light.position = vec3(world[3]);
+    const vec3 direction = mat3(world) * vec3(0.0f, 0.0f, -1.0f);
+    if (glm::length(direction) > 0.0f && std::isfinite(glm::length(direction))) light.direction = glm::normalize(direction);
+}
+
 } // namespace
 
-std::shared_ptr<Scene> Scene::load(std::shared_ptr<Device> device, const std::string& path) {
+std::shared_ptr<Scene> Scene::load(std::shared_ptr<Device> device, const std::string& path, const ImportOptions& options) {
     auto start = std::chrono::steady_clock::now();
-    SceneData data = importScene(path);
+    SceneData data = importScene(path, options);
     auto scene = create(std::move(device), std::move(data));
     scene->mLoadMs = msSince(start);
     return scene;
@@ -41,7 +82,28 @@ std::shared_ptr<Scene> Scene::create(std::shared_ptr<Device> device, SceneData d
     scene->mData = std::move(data);
     if (scene->mData.materials.empty()) scene->mData.materials.push_back(Material{"default"});
     if (scene->mData.cameras.empty()) scene->mData.cameras.push_back(Camera{"default"});
-    scene->mCamera = scene->mData.cameras.front();
+    SceneData& d = scene->mData;
+    if (d.activeCamera >= d.cameras.size())
+        throwError(d.sourcePath, ": activeCamera ", d.activeCamera, "; expected a camera index < ", d.cameras.size());
+    scene->mActiveCamera = d.activeCamera;
+    scene->mCamera = d.cameras[d.activeCamera];
+    if (!d.nodes.empty()) {
+        const auto checkNode = [&](uint32_t node, const std::string& owner) {
+            if (node != kNoNode && node >= d.nodes.size())
+                throwError(d.sourcePath, ": ", owner, " belongs to node ", node, "; expected a node index < ", d.nodes.size());
+        };
+        for (size_t i = 0; i < d.instances.size(); ++i) checkNode(d.instances[i].nodeIndex, concat("instance ", i));
+        for (size_t i = 0; i < d.lights.size(); ++i) checkNode(d.lights[i].nodeIndex, concat("light '", d.lights[i].name, "'"));
+        for (size_t i = 0; i < d.cameras.size(); ++i) checkNode(d.cameras[i].nodeIndex, concat("camera '", d.cameras[i].name, "'"));
+    } else if (!d.animations.empty()) {
+        throwError(d.sourcePath, ": ", d.animations.size(), " animations but no nodes; expected the node hierarchy they animate");
+    }
+    scene->mAnimator = NodeAnimator(d.nodes, d.animations, d.sourcePath);
+    if (scene->mAnimator.evaluate(0.0)) {
+        // Start in the pose at t = 0, so the first frame needs no rebuild.
+        std::vector<bool> movedInstances;
+        scene->applyNodeTransforms(movedInstances);
+    }
     auto start = std::chrono::steady_clock::now();
     scene->upload();
     if (scene->mLoadMs == 0) scene->mLoadMs = msSince(start);
@@ -99,30 +161,23 @@ void Scene::upload() {
     mBlasBuildMs = msSince(blasStart);
 
     std::vector<InstanceGpu> instances;
-    std::vector<AccelInstance> accelInstances;
     vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
     for (size_t i = 0; i < mData.instances.size(); ++i) {
         const MeshInstance& inst = mData.instances[i];
         if (inst.meshIndex >= mData.meshes.size())
             throwError(mData.sourcePath, ": instance ", i, " references mesh ", inst.meshIndex, " of ", mData.meshes.size());
         const Mesh& mesh = mData.meshes[inst.meshIndex];
-        InstanceGpu g{};
-        g.objectToWorld = inst.transform;
-        g.normalToWorld = glm::transpose(glm::inverse(inst.transform));
-        g.meshIndex = inst.meshIndex;
-        g.materialIndex = mesh.materialIndex;
-        instances.push_back(g);
+        instances.push_back(packInstance(inst, mesh));
         for (const vec3& p : mesh.positions) {
             vec3 w = vec3(inst.transform * vec4(p, 1.0f));
             lo = glm::min(lo, w);
             hi = glm::max(hi, w);
         }
-        if (mBlas[inst.meshIndex]) accelInstances.push_back({mBlas[inst.meshIndex], inst.transform, uint32_t(i), 0xff});
     }
     mSceneRadius = instances.empty() ? 1.0f : std::max(0.5f * glm::length(hi - lo), 1e-6f);
     if (instances.empty()) instances.push_back({});
     mInstanceBuffer = Buffer::createFrom(mDevice, instances);
-    mTlas = TopLevelAS::build(mDevice, accelInstances);
+    mTlas = TopLevelAS::build(mDevice, accelInstances());
 
     std::vector<MaterialGpu> materials;
     for (const Material& m : mData.materials)
@@ -164,9 +219,102 @@ void Scene::updateCamera() {
     mConstantsBuffer->setData(&c, sizeof(c));
 }
 
+void Scene::setCamera(const std::string& name) {
+    mActiveCamera = findCamera(mData, name);
+    mCamera = mData.cameras[mActiveCamera];
+    updateCamera();
+    mCameraSwitched = true;
+}
+
 SceneUpdateFlags Scene::update(double timeSeconds) {
-    // Static content: nothing moves. (Node animation arrives with the animation importer.)
-    return {};
+    mLastUpdateFlags = advanceTo(timeSeconds);
+    return mLastUpdateFlags;
+}
+
+SceneUpdateFlags Scene::advanceTo(double timeSeconds) {
+    SceneUpdateFlags flags;
+    flags.cameraMoved = mCameraSwitched;
+    mCameraSwitched = false;
+    if (!mAnimator.isAnimated() || !mAnimator.evaluate(timeSeconds)) return flags;
+
+    std::vector<bool> movedInstances;
+    const SceneUpdateFlags moved = applyNodeTransforms(movedInstances);
+    if (moved.geometryMoved) {
+        updateInstances();
+        // Instances move, their meshes do not: the BLASes stay and only the TLAS is rebuilt.
+        mTlas->rebuild(accelInstances());
+        updateEmissiveTriangles(movedInstances);
+    }
+    bool punctualMoved = false;
+    for (const PunctualLight& light : mData.lights) punctualMoved |= mAnimator.moved(light.nodeIndex);
+    // When geometry moved, updateEmissiveTriangles() has refreshed the whole light list already.
+    if (punctualMoved && !moved.geometryMoved) updatePunctualLights();
+    if (moved.cameraMoved) updateCamera();
+    flags.geometryMoved = moved.geometryMoved;
+    flags.lightsChanged = moved.lightsChanged;
+    flags.cameraMoved |= moved.cameraMoved;
+    return flags;
+}
+
+SceneUpdateFlags Scene::applyNodeTransforms(std::vector<bool>& movedInstances) {
+    SceneUpdateFlags flags;
+    movedInstances.assign(mData.instances.size(), false);
+    for (size_t i = 0; i < mData.instances.size(); ++i) {
+        MeshInstance& inst = mData.instances[i];
+        if (!mAnimator.moved(inst.nodeIndex)) continue;
+        inst.transform = mAnimator.worldTransform(inst.nodeIndex);
+        movedInstances[i] = true;
+        flags.geometryMoved = true;
+        if (inst.meshIndex < mData.meshes.size() && mData.meshes[inst.meshIndex].materialIndex < mData.materials.size() &&
+            isEmissive(mData.materials[mData.meshes[inst.meshIndex].materialIndex]))
+            flags.lightsChanged = true;
+    }
+    for (PunctualLight& light : mData.lights) {
+        if (!mAnimator.moved(light.nodeIndex)) continue;
+        placeLight(light, mAnimator.worldTransform(light.nodeIndex));
+        flags.lightsChanged = true;
+    }
+    for (size_t c = 0; c < mData.cameras.size(); ++c) {
+        Camera& camera = mData.cameras[c];
+        if (!mAnimator.moved(camera.nodeIndex)) continue;
+        placeCamera(camera, mAnimator.worldTransform(camera.nodeIndex));
+        if (c != mActiveCamera) continue;
+        // The active camera follows its node; its lens (field of view, near, far) stays as set.
+        mCamera.position = camera.position;
+        mCamera.target = camera.target;
+        mCamera.up = camera.up;
+        flags.cameraMoved = true;
+    }
+    return flags;
+}
+
+std::vector<AccelInstance> Scene::accelInstances() const {
+    std::vector<AccelInstance> result;
+    for (size_t i = 0; i < mData.instances.size(); ++i) {
+        const MeshInstance& inst = mData.instances[i];
+        // customIndex = instance index: shaders look the instance up in SceneInstances by it.
+        if (mBlas[inst.meshIndex]) result.push_back({mBlas[inst.meshIndex], inst.transform, uint32_t(i), 0xff});
+    }
+    return result;
+}
+
+void Scene::updateInstances() {
+    std::vector<InstanceGpu> instances;
+    instances.reserve(mData.instances.size());
+    for (const MeshInstance& inst : mData.instances) instances.push_back(packInstance(inst, mData.meshes[inst.meshIndex]));
+    if (!instances.empty()) mInstanceBuffer->setData(instances.data(), instances.size() * sizeof(InstanceGpu));
+}
+
+void Scene::updatePunctualLights() {
+    // The LightCollection re-reads the lights' placement from mData and refreshes the light
+    // array, the powers, the sampling tables and their GPU buffers.
+    mLights->updateTransforms(mData);
+}
+
+void Scene::updateEmissiveTriangles(const std::vector<bool>&) {
+    // World-space triangles, their powers (an animated scale changes the area), the directional
+    // lights' share (the scene radius changes) and the alias table all follow the instances.
+    mLights->updateTransforms(mData);
 }
 
 void Scene::bindShaderData(ComputeVars& vars) const {

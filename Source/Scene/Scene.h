@@ -2,7 +2,9 @@
 #include "Core/AccelerationStructure.h"
 #include "Core/ComputeProgram.h"
 #include "Scene/LightCollection.h"
+#include "Scene/NodeAnimator.h"
 #include "Scene/SceneData.h"
+#include "Scene/SceneImporter.h"
 #include <memory>
 #include <string>
 
@@ -23,7 +25,10 @@ struct SceneUpdateFlags {
 /// specializes shaders to what the scene contains.
 class Scene {
 public:
-    static std::shared_ptr<Scene> load(std::shared_ptr<Device> device, const std::string& path);
+    /// Imports `path` (see importScene; `options.cameraName` picks the starting camera).
+    static std::shared_ptr<Scene> load(std::shared_ptr<Device> device, const std::string& path,
+                                       const ImportOptions& options = {});
+    /// Uploads `data`. With nodes and animations, the scene starts in its pose at t = 0.
     static std::shared_ptr<Scene> create(std::shared_ptr<Device> device, SceneData data);
 
     const SceneData& data() const { return mData; }
@@ -31,8 +36,24 @@ public:
     Camera& camera() { return mCamera; }
     const Camera& camera() const { return mCamera; }
 
-    /// Advances animation to `timeSeconds`; returns what changed.
+    /// Makes the camera named `name` (one of data().cameras) the active one; throws listing
+    /// the available names if there is none of that name. The next update() reports cameraMoved.
+    void setCamera(const std::string& name);
+    /// Index of the active camera in data().cameras.
+    uint32_t activeCameraIndex() const { return mActiveCamera; }
+
+    /// Moves the scene to its animation state at `timeSeconds` (looped, see NodeAnimator) and
+    /// returns what changed since the previous update: instance transforms and the TLAS
+    /// (geometryMoved), punctual lights and emissive triangles (lightsChanged), the active
+    /// camera (cameraMoved). A static scene, or an unchanged pose, returns no flags and does
+    /// no GPU work.
     SceneUpdateFlags update(double timeSeconds);
+    /// What the latest update() returned (passes executed after the runner's update read it).
+    const SceneUpdateFlags& lastUpdateFlags() const { return mLastUpdateFlags; }
+    bool isAnimated() const { return mAnimator.isAnimated(); }
+    /// The longest animation's duration in seconds (0 for a static scene); each animation
+    /// loops on its own duration (see NodeAnimator).
+    double animationDuration() const { return mAnimator.duration(); }
 
     /// Binds gScene (TLAS) and those scene buffers (SceneConstants, SceneVertexPositions, ...,
     /// see Shaders/Scene/Scene.glsl) that the program uses.
@@ -55,10 +76,26 @@ public:
 private:
     Scene() = default;
     void upload();
+    /// Copies the animator's world transforms into the instances, lights and cameras of the
+    /// nodes that moved (marking the moved instances); returns what that changed.
+    SceneUpdateFlags applyNodeTransforms(std::vector<bool>& movedInstances);
+    SceneUpdateFlags advanceTo(double timeSeconds);
+    std::vector<AccelInstance> accelInstances() const;
+    void updateInstances();
+    /// Rewrites the punctual light entries of the light buffer (positions and directions).
+    /// The light buffer's layout belongs to the light list built in upload(); this mirrors it.
+    void updatePunctualLights();
+    /// Rewrites the world-space vertices of the emissive triangles of the instances in
+    /// `movedInstances` (same layout caveat as updatePunctualLights).
+    void updateEmissiveTriangles(const std::vector<bool>& movedInstances);
 
     std::shared_ptr<Device> mDevice;
     SceneData mData;
     Camera mCamera;
+    uint32_t mActiveCamera = 0;
+    bool mCameraSwitched = false; ///< setCamera() since the last update()
+    SceneUpdateFlags mLastUpdateFlags;
+    NodeAnimator mAnimator;
     std::vector<std::shared_ptr<BottomLevelAS>> mBlas;
     std::shared_ptr<TopLevelAS> mTlas;
     std::shared_ptr<Buffer> mVertexBuffer;   ///< vec4 position

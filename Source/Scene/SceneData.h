@@ -2,10 +2,15 @@
 // The host-side content of a scene, as the glTF importer produces it and before anything is
 // uploaded. Only what the shaders model is kept (see docs/DESIGN.md, "What the shaders model").
 #include "Core/Math.h"
+#include <algorithm>
 #include <string>
 #include <vector>
 
 namespace viscache {
+
+/// The `nodeIndex` of something that belongs to no node (the default camera, scenes built in
+/// code without a node hierarchy): it never moves.
+constexpr uint32_t kNoNode = ~0u;
 
 /// glTF metallic-roughness factors (no textures: they are warned about and ignored).
 struct Material {
@@ -28,7 +33,7 @@ struct Mesh {
 /// A placement of a mesh in the world.
 struct MeshInstance {
     uint32_t meshIndex = 0;
-    uint32_t nodeIndex = 0;       ///< the glTF node it came from (animation targets nodes)
+    uint32_t nodeIndex = kNoNode; ///< the glTF node it came from (animation targets nodes)
     mat4 transform{1.0f};         ///< object to world
 };
 
@@ -46,7 +51,7 @@ struct PunctualLight {
     float outerConeAngle = 0.7853982f;
     vec3 position{0.0f};          ///< world space
     vec3 direction{0.0f, 0.0f, -1.0f}; ///< world space, unit, the light's -Z
-    uint32_t nodeIndex = 0;
+    uint32_t nodeIndex = kNoNode; ///< the node that places it (position and -Z follow its animation)
 };
 
 struct Camera {
@@ -57,7 +62,59 @@ struct Camera {
     float verticalFovRadians = 0.7853982f;
     float nearZ = 0.01f;
     float farZ = 1000.0f;
+    uint32_t nodeIndex = kNoNode; ///< the node that places it (§3.10.1: it looks down the node's -Z, +Y up)
+};
+
+/// One glTF node (§3.5.2), kept so that world transforms can be re-evaluated when animation
+/// changes local transforms. SceneData::nodes is indexed like the glTF `nodes` array.
+struct SceneNode {
+    std::string name;
+    uint32_t parent = kNoNode;    ///< §3.5.3: at most one parent
+    /// §3.5.2: a node has either a matrix or TRS; §3.11 forbids animating a matrix node.
+    bool hasMatrix = false;
+    mat4 matrix{1.0f};            ///< used when hasMatrix
+    vec3 translation{0.0f};
+    quat rotation{1.0f, 0.0f, 0.0f, 0.0f}; ///< glm order (w, x, y, z); unit length
+    vec3 scale{1.0f};
+
+    /// §3.5.2: the matrix, or T × R × S.
+    mat4 localTransform() const {
+        if (hasMatrix) return matrix;
+        return glm::translate(mat4(1.0f), translation) * glm::mat4_cast(rotation) * glm::scale(mat4(1.0f), scale);
+    }
+};
+
+/// The node property an animation channel drives (§3.11 `channel.target.path`; "weights"
+/// animates morph targets, which are not modelled).
+enum class AnimationPath : uint32_t { Translation = 0, Rotation = 1, Scale = 2 };
+
+/// §3.11 `sampler.interpolation`. CUBICSPLINE is imported as Linear over its value keys (the
+/// middle element of each in-tangent, value, out-tangent triplet), with a warning: the curve
+/// still passes through every keyframe, only the shape between keyframes differs.
+enum class AnimationInterpolation : uint32_t { Linear = 0, Step = 1 };
+
+/// One animated property of one node: a channel with its sampler's keyframes.
+struct AnimationChannel {
     uint32_t nodeIndex = 0;
+    AnimationPath path = AnimationPath::Translation;
+    AnimationInterpolation interpolation = AnimationInterpolation::Linear;
+    std::vector<float> times;     ///< seconds; finite, >= 0, strictly increasing, never empty
+    /// One per time: xyz for translation and scale; a unit quaternion (x, y, z, w), the glTF
+    /// order, for rotation.
+    std::vector<vec4> values;
+};
+
+/// §3.11: one glTF animation. Its channels target distinct (node, path) pairs.
+struct Animation {
+    std::string name;
+    std::vector<AnimationChannel> channels;
+    /// Seconds from 0 to the last keyframe of any channel.
+    float duration() const {
+        float end = 0.0f;
+        for (const AnimationChannel& channel : channels)
+            if (!channel.times.empty()) end = std::max(end, channel.times.back());
+        return end;
+    }
 };
 
 /// Everything the importer read, plus what it counted while cleaning the input.
@@ -68,6 +125,10 @@ struct SceneData {
     std::vector<MeshInstance> instances;
     std::vector<PunctualLight> lights;
     std::vector<Camera> cameras;      ///< never empty (a default camera framing the bounds is added)
+    uint32_t activeCamera = 0;        ///< the camera a Scene starts with (index into cameras)
+    /// The glTF node hierarchy (empty for scenes built in code: then nothing is animated).
+    std::vector<SceneNode> nodes;
+    std::vector<Animation> animations;
     uint32_t droppedDegenerateTriangles = 0;
     uint32_t recomputedNormals = 0;
     std::vector<std::string> warnings; ///< one per unsupported feature

@@ -19,6 +19,21 @@
 // https://registry.khronos.org/glTF/specs/2.0/glTF-2.0.html
 
 namespace viscache {
+
+uint32_t findCamera(const SceneData& scene, const std::string& name) {
+    for (size_t i = 0; i < scene.cameras.size(); ++i)
+        if (scene.cameras[i].name == name) return static_cast<uint32_t>(i);
+    std::string available;
+    for (const Camera& camera : scene.cameras) available += concat(available.empty() ? "" : ", ", "'", camera.name, "'");
+    throwError(scene.sourcePath, ": no camera named '", name, "'; expected one of ", available.empty() ? "(none)" : available);
+}
+
+SceneData importScene(const std::string& path, const ImportOptions& options) {
+    SceneData scene = importScene(path);
+    if (!options.cameraName.empty()) scene.activeCamera = findCamera(scene, options.cameraName);
+    return scene;
+}
+
 namespace {
 
 constexpr const char* kLightsPunctual = "KHR_lights_punctual";
@@ -208,6 +223,7 @@ public:
         noteUnmodelledModelFeatures();
         importMaterials();
         importSceneGraph();
+        importAnimations();
         addDefaultMaterialIfEmpty();
         finishCameras();
         reportWarnings();
@@ -359,7 +375,6 @@ private:
             return;
         }
 
-
         const std::vector<std::string> lines = splitMessageLines(error);
         std::string tinygltfText;
         for (const std::string& line : lines) tinygltfText += (tinygltfText.empty() ? "" : " | ") + line;
@@ -462,8 +477,6 @@ private:
     }
 
     void noteUnmodelledModelFeatures() {
-        if (!mModel.animations.empty())
-            mFeatures.note("animations", "animations are not imported; nodes keep their static transforms", "animations[0]");
         if (!mModel.skins.empty())
             mFeatures.note("skins", "skins are not modelled; skinned meshes keep their bind pose", "skins[0]");
     }
@@ -565,6 +578,13 @@ private:
 
     void importSceneGraph() {
         const std::vector<int> parents = findParents();
+        // Every node is kept (indexed like the glTF's), so animation can re-evaluate world
+        // transforms; nodes outside the imported scene keep identity transforms and move nothing.
+        mScene.nodes.resize(mModel.nodes.size());
+        for (size_t i = 0; i < mModel.nodes.size(); ++i) {
+            mScene.nodes[i].name = mModel.nodes[i].name.empty() ? concat("nodes[", i, "]") : mModel.nodes[i].name;
+            mScene.nodes[i].parent = parents[i] < 0 ? kNoNode : static_cast<uint32_t>(parents[i]);
+        }
         struct Pending {
             int node;
             glm::dmat4 parentWorld;
@@ -584,6 +604,7 @@ private:
 
             const tinygltf::Node& node = mModel.nodes[pending.node];
             const glm::dmat4 world = pending.parentWorld * nodeLocalTransform(node, path);
+            keepLocalTransform(node, mScene.nodes[pending.node]);
             importNodeContent(pending.node, world, path);
             for (auto child = node.children.rbegin(); child != node.children.rend(); ++child)
                 stack.push_back({*child, world});
@@ -681,6 +702,22 @@ private:
             transform = glm::scale(transform, glm::dvec3(node.scale[0], node.scale[1], node.scale[2]));
         }
         return transform;
+    }
+
+    /// The node's local transform as nodeLocalTransform() validated it, kept in SceneData.
+    static void keepLocalTransform(const tinygltf::Node& node, SceneNode& kept) {
+        if (!node.matrix.empty()) {
+            kept.hasMatrix = true;
+            kept.matrix = mat4(glm::make_mat4(node.matrix.data()));
+            return;
+        }
+        if (!node.translation.empty()) kept.translation = vec3(node.translation[0], node.translation[1], node.translation[2]);
+        if (!node.rotation.empty()) {
+            const std::vector<double>& r = node.rotation;
+            const glm::dquat q(r[3], r[0], r[1], r[2]);
+            kept.rotation = quat(q / glm::length(q));
+        }
+        if (!node.scale.empty()) kept.scale = vec3(node.scale[0], node.scale[1], node.scale[2]);
     }
 
     void importNodeContent(int nodeIndex, const glm::dmat4& world, const std::string& path) {
@@ -1011,6 +1048,191 @@ private:
         return values;
     }
 
+    // ---- Animations (§3.11) -------------------------------------------------------------------
+
+    void importAnimations() {
+        for (size_t a = 0; a < mModel.animations.size(); ++a) {
+            Animation animation = importAnimation(a);
+            if (!animation.channels.empty()) mScene.animations.push_back(std::move(animation));
+        }
+    }
+
+    Animation importAnimation(size_t animationIndex) {
+        const tinygltf::Animation& source = mModel.animations[animationIndex];
+        const std::string path = concat("animations[", animationIndex, "]");
+        Animation animation;
+        animation.name = source.name.empty() ? path : source.name;
+        // The animation schema requires at least one channel and one sampler.
+        if (source.channels.empty()) fail(path + ".channels", "empty; expected at least one channel (§3.11)");
+        if (source.samplers.empty()) fail(path + ".samplers", "empty; expected at least one sampler (§3.11)");
+        std::map<std::pair<int, std::string>, size_t> channelByTarget;
+        for (size_t c = 0; c < source.channels.size(); ++c) {
+            const tinygltf::AnimationChannel& channel = source.channels[c];
+            const std::string channelPath = concat(path, ".channels[", c, "]");
+            if (channel.sampler < 0 || static_cast<size_t>(channel.sampler) >= source.samplers.size())
+                fail(channelPath + ".sampler", channel.sampler, "; expected a sampler index < ", source.samplers.size(),
+                     " (", path, ".samplers)");
+            if (channel.target_node < 0) {
+                // §3.11: without target.node an extension names what is animated.
+                mFeatures.note("animationNoNode", "animation channels without target.node are not modelled; ignored",
+                               channelPath + ".target");
+                continue;
+            }
+            if (static_cast<size_t>(channel.target_node) >= mModel.nodes.size())
+                fail(channelPath + ".target.node", channel.target_node, "; expected a node index < ", mModel.nodes.size());
+            AnimationPath targetPath;
+            if (channel.target_path == "translation") targetPath = AnimationPath::Translation;
+            else if (channel.target_path == "rotation") targetPath = AnimationPath::Rotation;
+            else if (channel.target_path == "scale") targetPath = AnimationPath::Scale;
+            else if (channel.target_path == "weights") {
+                mFeatures.note("morphTargets", "morph targets are not modelled; the base geometry is used",
+                               channelPath + ".target.path");
+                continue;
+            } else {
+                mFeatures.note("animationPath:" + channel.target_path,
+                               concat("animation target path '", channel.target_path, "' is not modelled; ignored"),
+                               channelPath + ".target.path");
+                continue;
+            }
+            if (!mModel.nodes[channel.target_node].matrix.empty())
+                fail(channelPath + ".target.node", "nodes[", channel.target_node,
+                     "] has a matrix; expected an animated node to use translation/rotation/scale (§3.11)");
+            const auto [previous, isNew] = channelByTarget.emplace(std::make_pair(channel.target_node, channel.target_path), c);
+            if (!isNew)
+                fail(channelPath + ".target", "nodes[", channel.target_node, "].", channel.target_path, " is already animated by ",
+                     path, ".channels[", previous->second, "]; expected each node and path at most once per animation (§3.11)");
+            AnimationChannel imported = importSampler(animationIndex, channel.sampler, targetPath);
+            imported.nodeIndex = static_cast<uint32_t>(channel.target_node);
+            animation.channels.push_back(std::move(imported));
+        }
+        return animation;
+    }
+
+    /// Reads the keyframes of `animations[a].samplers[s]` as `path` needs them.
+    AnimationChannel importSampler(size_t animationIndex, int samplerIndex, AnimationPath path) {
+        const tinygltf::AnimationSampler& sampler = mModel.animations[animationIndex].samplers[samplerIndex];
+        const std::string samplerPath = concat("animations[", animationIndex, "].samplers[", samplerIndex, "]");
+        AnimationChannel channel;
+        channel.path = path;
+        bool cubicSpline = false;
+        if (sampler.interpolation == "LINEAR") channel.interpolation = AnimationInterpolation::Linear;
+        else if (sampler.interpolation == "STEP") channel.interpolation = AnimationInterpolation::Step;
+        else if (sampler.interpolation == "CUBICSPLINE") {
+            cubicSpline = true;
+            channel.interpolation = AnimationInterpolation::Linear;
+            mFeatures.note("cubicSpline",
+                           "CUBICSPLINE interpolation is not modelled; its keyframe values are interpolated linearly "
+                           "(the tangents are ignored)",
+                           samplerPath + ".interpolation");
+        } else {
+            fail(samplerPath + ".interpolation", "'", sampler.interpolation, "'; expected LINEAR, STEP or CUBICSPLINE");
+        }
+
+        // §3.11: input is a SCALAR float accessor of times in seconds, time[0] >= 0, strictly increasing.
+        const std::string inputPath = samplerPath + ".input";
+        const std::vector<float> times =
+            readFloatElements(sampler.input, inputPath, {TINYGLTF_TYPE_SCALAR, {TINYGLTF_COMPONENT_TYPE_FLOAT}});
+        for (size_t k = 0; k < times.size(); ++k) {
+            if (!std::isfinite(times[k]) || times[k] < 0.0f)
+                fail(inputPath, "element ", k, " of accessors[", sampler.input, "] is ", times[k],
+                     "; expected finite times >= 0 seconds (§3.11)");
+            if (k > 0 && !(times[k] > times[k - 1]))
+                fail(inputPath, "element ", k, " of accessors[", sampler.input, "] is ", times[k], ", not after element ",
+                     k - 1, " (", times[k - 1], "); expected strictly increasing times (§3.11)");
+        }
+
+        // §3.11, "Animation Samplers" table: translation and scale are VEC3 float; rotation is
+        // VEC4 float or a normalized signed/unsigned byte or short.
+        const std::string outputPath = samplerPath + ".output";
+        const bool rotation = path == AnimationPath::Rotation;
+        const AccessorExpectation expected =
+            rotation ? AccessorExpectation{TINYGLTF_TYPE_VEC4,
+                                           {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                                            TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+                                            TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}}
+                     : AccessorExpectation{TINYGLTF_TYPE_VEC3, {TINYGLTF_COMPONENT_TYPE_FLOAT}};
+        const std::vector<float> components = readFloatElements(sampler.output, outputPath, expected);
+        const size_t width = rotation ? 4 : 3;
+        const size_t count = components.size() / width;
+        // CUBICSPLINE stores in-tangent, value, out-tangent per keyframe (§3.11).
+        const size_t perKey = cubicSpline ? 3 : 1;
+        if (count != perKey * times.size())
+            fail(outputPath, "accessors[", sampler.output, "] has count ", count, "; expected ", perKey * times.size(), " (",
+                 cubicSpline ? "3 × " : "", "the count ", times.size(), " of the input accessors[", sampler.input,
+                 "], §3.11)");
+        channel.times = times;
+        channel.values.reserve(times.size());
+        for (size_t k = 0; k < times.size(); ++k) {
+            const size_t element = k * perKey + (cubicSpline ? 1 : 0);
+            const float* c = components.data() + element * width;
+            vec4 value(c[0], c[1], c[2], rotation ? c[3] : 0.0f);
+            if (!std::isfinite(value.x) || !std::isfinite(value.y) || !std::isfinite(value.z) || !std::isfinite(value.w))
+                fail(outputPath, "element ", element, " of accessors[", sampler.output, "] is not finite; expected finite ",
+                     rotation ? "quaternions" : "vectors");
+            if (rotation) {
+                const float length = glm::length(value);
+                if (!(length > 1e-6f))
+                    fail(outputPath, "element ", element, " of accessors[", sampler.output, "] has length ", length,
+                         "; expected a unit quaternion [x, y, z, w]");
+                value /= length; // quantized and hand-written quaternions are only nearly unit length
+            }
+            channel.values.push_back(value);
+        }
+        return channel;
+    }
+
+    /// §3.11: normalized integers map to [-1, 1] (signed, max(c / (2^(n-1) - 1), -1)) or
+    /// [0, 1] (unsigned, c / (2^n - 1)).
+    static float readFloatComponent(const uint8_t* bytes, int componentType) {
+        switch (componentType) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE: {
+            int8_t value;
+            std::memcpy(&value, bytes, 1);
+            return std::max(value / 127.0f, -1.0f);
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return bytes[0] / 255.0f;
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            int16_t value;
+            std::memcpy(&value, bytes, 2);
+            return std::max(value / 32767.0f, -1.0f);
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            uint16_t value;
+            std::memcpy(&value, bytes, 2);
+            return value / 65535.0f;
+        }
+        default: {
+            float value;
+            std::memcpy(&value, bytes, 4);
+            return value;
+        }
+        }
+    }
+
+    /// Every component of every element of an accessor as float (with its stride, sparse
+    /// substitution and, for integer types, normalization, which must be declared).
+    std::vector<float> readFloatElements(int accessorIndex, const std::string& refPath,
+                                         const AccessorExpectation& expected) const {
+        const AccessorLayout layout = locateAccessor(accessorIndex, refPath, expected);
+        const tinygltf::Accessor& accessor = mModel.accessors[accessorIndex];
+        const std::string usedAs = concat(" (accessors[", accessorIndex, "] is ", refPath, ")");
+        if (layout.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !accessor.normalized)
+            fail(concat("accessors[", accessorIndex, "].normalized"), "false with componentType ",
+                 componentTypeName(layout.componentType), "; expected normalized: true for integer animation output (§3.11)",
+                 usedAs);
+        const size_t width = static_cast<size_t>(tinygltf::GetNumComponentsInType(accessor.type));
+        const size_t componentSize = static_cast<size_t>(tinygltf::GetComponentSizeInBytes(layout.componentType));
+        std::vector<float> values(layout.count * width, 0.0f);
+        auto readElement = [&](uint64_t i, const uint8_t* bytes) {
+            for (size_t c = 0; c < width; ++c)
+                values[i * width + c] = readFloatComponent(bytes + c * componentSize, layout.componentType);
+        };
+        if (layout.data)
+            for (uint64_t i = 0; i < layout.count; ++i) readElement(i, layout.data + i * layout.stride);
+        applySparse(accessorIndex, layout, usedAs, readElement);
+        return values;
+    }
+
     // ---- Lights (KHR_lights_punctual) ---------------------------------------------------------
 
     void importLight(int nodeIndex, const glm::dmat4& world, const std::string& nodePath) {
@@ -1073,10 +1295,6 @@ private:
         const std::string path = concat("cameras[", cameraIndex, "]");
         if (source.type != "perspective") {
             mFeatures.note("orthographic", "only perspective cameras are modelled; others are ignored", path + ".type");
-            return;
-        }
-        if (!mScene.cameras.empty()) {
-            mFeatures.note("extraCameras", "only the first perspective camera is used", nodePath + ".camera");
             return;
         }
         const tinygltf::PerspectiveCamera& perspective = source.perspective;
@@ -1174,6 +1392,5 @@ SceneData importSceneFromMemory(const std::vector<uint8_t>& bytes, const std::st
                                 const std::string& baseDir) {
     return GltfImporter(virtualName, baseDir, &bytes).run();
 }
-
 
 } // namespace viscache

@@ -8,6 +8,22 @@
 
 namespace viscache {
 
+/// Choices an importer caller makes about a file's content.
+struct ImportOptions {
+    /// The camera to start with (SceneData::activeCamera): the name of a perspective camera
+    /// of the file (cameras[i].name, or "cameras[i]" for an unnamed one). Empty: the first
+    /// perspective camera met in the scene's node order.
+    std::string cameraName;
+};
+
+/// importScene(path) with `options` applied; an unknown camera name throws, listing the
+/// cameras the file has.
+SceneData importScene(const std::string& path, const ImportOptions& options);
+
+/// Index of the camera called `name` in scene.cameras (the first of that name); throws naming
+/// scene.sourcePath and listing the available camera names otherwise.
+uint32_t findCamera(const SceneData& scene, const std::string& name);
+
 /// Reads the glTF 2.0 file at `path` (.gltf or .glb; the format is detected from the file's
 /// magic bytes, not its extension) and returns its default scene (glTF 2.0 §3.5.1: `scene`,
 /// else scenes[0], else every root node).

@@ -2,6 +2,7 @@
 // are rejected (each message names the file, the JSON path and what was expected), and how
 // repairable input is repaired and counted.
 #include "Scene/SceneImporter.h"
+#include "Scene/NodeAnimator.h"
 #include "Core/Error.h"
 
 #include <gtest/gtest.h>
@@ -764,4 +765,301 @@ TEST(SceneImporter, WithoutScenesEveryRootNodeIsImported) {
     gltf.addNode({{"mesh", 0}});
     const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "noscenes.gltf"));
     EXPECT_EQ(scene.instances.size(), 3u);
+}
+
+// ---- Animations (§3.11) --------------------------------------------------------------------------
+
+namespace {
+
+constexpr int kByte = 5120, kShort = 5122;
+
+int addFloats(GltfWriter& gltf, const std::vector<float>& values, const std::string& type, size_t width) {
+    return gltf.addAccessor(gltf.addBufferView(values.data(), values.size() * sizeof(float)), kFloat, values.size() / width, type);
+}
+
+/// A triangle on nodes[0] and animations[0] with one sampler driving `path` of nodes[0];
+/// returns the animation for the test to adjust.
+json& addAnimatedTriangle(GltfWriter& gltf, const std::string& path, const std::vector<float>& times,
+                          const std::vector<float>& values, const std::string& interpolation = "LINEAR") {
+    gltf.addTriangleScene();
+    const size_t width = path == "rotation" ? 4 : 3;
+    const int input = addFloats(gltf, times, "SCALAR", 1);
+    const int output = addFloats(gltf, values, width == 4 ? "VEC4" : "VEC3", width);
+    gltf.doc["animations"].push_back(
+        {{"channels", json::array({{{"sampler", 0}, {"target", {{"node", 0}, {"path", path}}}}})},
+         {"samplers", json::array({{{"input", input}, {"output", output}, {"interpolation", interpolation}}})}});
+    return gltf.doc["animations"].back();
+}
+
+vec3 sampleXyz(const AnimationChannel& channel, double t) { return vec3(sampleAnimationChannel(channel, t)); }
+
+/// How far apart two rotations are, in radians (q and -q are the same rotation).
+float rotationAngleBetween(const vec4& a, const vec4& b) {
+    return 2.0f * std::acos(std::min(1.0f, std::abs(glm::dot(glm::normalize(a), glm::normalize(b)))));
+}
+
+vec4 axisAngle(vec3 axis, float angle) {
+    const vec3 xyz = glm::normalize(axis) * std::sin(0.5f * angle);
+    return vec4(xyz, std::cos(0.5f * angle));
+}
+
+} // namespace
+
+TEST(SceneImporter, LinearTranslationHitsKeyframesAndInterpolatesBetween) {
+    GltfWriter gltf;
+    addAnimatedTriangle(gltf, "translation", {0, 1, 3}, {0, 0, 0, 2, 0, 0, 2, 4, 0});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "linear.gltf"));
+    ASSERT_EQ(scene.animations.size(), 1u);
+    ASSERT_EQ(scene.animations[0].channels.size(), 1u);
+    const AnimationChannel& channel = scene.animations[0].channels[0];
+    EXPECT_EQ(channel.nodeIndex, 0u);
+    EXPECT_EQ(channel.path, AnimationPath::Translation);
+    EXPECT_EQ(scene.animations[0].duration(), 3.0f);
+    expectNear(sampleXyz(channel, 0.0), vec3(0, 0, 0));
+    expectNear(sampleXyz(channel, 1.0), vec3(2, 0, 0));
+    expectNear(sampleXyz(channel, 3.0), vec3(2, 4, 0));
+    expectNear(sampleXyz(channel, 0.25), vec3(0.5f, 0, 0));
+    expectNear(sampleXyz(channel, 2.5), vec3(2, 3, 0));
+    expectNear(sampleXyz(channel, -1.0), vec3(0, 0, 0)); // before the first keyframe the first value holds
+    expectNear(sampleXyz(channel, 7.0), vec3(2, 4, 0)); // after the last keyframe the last value holds
+    EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front();
+}
+
+TEST(SceneImporter, StepHoldsEachKeyframeUntilTheNext) {
+    GltfWriter gltf;
+    addAnimatedTriangle(gltf, "scale", {0.5f, 1.5f}, {1, 1, 1, 3, 3, 3}, "STEP");
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "step.gltf"));
+    const AnimationChannel& channel = scene.animations.at(0).channels.at(0);
+    EXPECT_EQ(channel.interpolation, AnimationInterpolation::Step);
+    expectNear(sampleXyz(channel, 0.5), vec3(1));
+    expectNear(sampleXyz(channel, 1.49), vec3(1));
+    expectNear(sampleXyz(channel, 1.5), vec3(3));
+    expectNear(sampleXyz(channel, 2.0), vec3(3));
+}
+
+TEST(SceneImporter, LinearRotationSlerpsAlongTheShortestPath) {
+    // The second key is -q for a +90° turn about Y: the same rotation written on the far side
+    // of the quaternion sphere. Halfway must be +45°, not the 135° the other way round.
+    const vec4 quarterTurn = axisAngle(vec3(0, 1, 0), glm::half_pi<float>());
+    GltfWriter gltf;
+    addAnimatedTriangle(gltf, "rotation", {0, 2}, {0, 0, 0, 1, -quarterTurn.x, -quarterTurn.y, -quarterTurn.z, -quarterTurn.w});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "slerp.gltf"));
+    const AnimationChannel& channel = scene.animations.at(0).channels.at(0);
+    const vec4 half = sampleAnimationChannel(channel, 1.0);
+    EXPECT_NEAR(glm::length(half), 1.0f, 1e-6f);
+    EXPECT_LT(rotationAngleBetween(half, axisAngle(vec3(0, 1, 0), glm::quarter_pi<float>())), 1e-3f);
+    // Slerp turns at a constant rate: a quarter of the time, a quarter of the angle.
+    EXPECT_LT(rotationAngleBetween(sampleAnimationChannel(channel, 0.5), axisAngle(vec3(0, 1, 0), glm::pi<float>() / 8)), 1e-3f);
+    EXPECT_LT(rotationAngleBetween(sampleAnimationChannel(channel, 2.0), quarterTurn), 1e-3f);
+}
+
+TEST(SceneImporter, NormalizedShortRotationIsDequantized) {
+    GltfWriter gltf;
+    addAnimatedTriangle(gltf, "rotation", {0, 1}, {0, 0, 0, 1, 0, 0, 0, 1});
+    const std::vector<int16_t> keys = {0, 0, 0, 32767, 0, 23170, 0, 23170}; // identity, 90° about Y
+    const int output = gltf.doc["animations"][0]["samplers"][0]["output"];
+    gltf.doc["accessors"][output] = {{"bufferView", gltf.addBufferView(keys.data(), keys.size() * 2)},
+                                {"componentType", kShort}, {"normalized", true}, {"count", 2}, {"type", "VEC4"}};
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "short.gltf"));
+    const AnimationChannel& channel = scene.animations.at(0).channels.at(0);
+    EXPECT_NEAR(glm::length(channel.values[1]), 1.0f, 1e-6f);
+    EXPECT_LT(rotationAngleBetween(channel.values[1], axisAngle(vec3(0, 1, 0), glm::half_pi<float>())), 1e-4f);
+}
+
+TEST(SceneImporter, IntegerRotationThatIsNotNormalizedIsRejected) {
+    GltfWriter gltf;
+    addAnimatedTriangle(gltf, "rotation", {0, 1}, {0, 0, 0, 1, 0, 0, 0, 1});
+    const std::vector<int8_t> keys = {0, 0, 0, 127, 0, 0, 0, 127};
+    const int output = gltf.doc["animations"][0]["samplers"][0]["output"];
+    gltf.doc["accessors"][output] = {{"bufferView", gltf.addBufferView(keys.data(), keys.size())},
+                                     {"componentType", kByte}, {"count", 2}, {"type", "VEC4"}};
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "bytes.gltf"));
+    expectContainsAll(message, {"bytes.gltf", concat("accessors[", output, "].normalized"), "animations[0].samplers[0].output", "normalized: true"});
+}
+
+TEST(SceneImporter, AnimationTimesThatDoNotIncreaseAreRejected) {
+    GltfWriter gltf;
+    addAnimatedTriangle(gltf, "translation", {0, 1, 1}, {0, 0, 0, 1, 0, 0, 2, 0, 0});
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "times.gltf"));
+    expectContainsAll(message, {"times.gltf", "animations[0].samplers[0].input", "element 2", "strictly increasing"});
+}
+
+TEST(SceneImporter, NegativeAndNaNAnimationTimesAreRejected) {
+    for (const float bad : {-0.5f, std::nanf("")}) {
+        GltfWriter gltf;
+        addAnimatedTriangle(gltf, "translation", {bad, 1}, {0, 0, 0, 1, 0, 0});
+        const std::string message = importError(gltf.writeGltf(testDirectory(), "badtime.gltf"));
+        expectContainsAll(message, {"badtime.gltf", "animations[0].samplers[0].input", "element 0", "expected finite times >= 0"});
+    }
+}
+
+TEST(SceneImporter, OutputCountDifferentFromInputCountNamesTheSampler) {
+    GltfWriter gltf;
+    json& animation = addAnimatedTriangle(gltf, "translation", {0, 1}, {0, 0, 0, 1, 0, 0});
+    // A second sampler for the scale, with three keys for two times.
+    const int scales = addFloats(gltf, {1, 1, 1, 2, 2, 2, 3, 3, 3}, "VEC3", 3);
+    animation["samplers"].push_back({{"input", animation["samplers"][0]["input"]}, {"output", scales}});
+    animation["channels"].push_back({{"sampler", 1}, {"target", {{"node", 0}, {"path", "scale"}}}});
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "count.gltf"));
+    expectContainsAll(message, {"count.gltf", "animations[0].samplers[1].output", "count 3", "expected 2"});
+}
+
+TEST(SceneImporter, TranslationOutputOfWrongTypeIsRejected) {
+    GltfWriter gltf;
+    addAnimatedTriangle(gltf, "translation", {0, 1}, {0, 0, 0, 1, 0, 0});
+    gltf.doc["animations"][0]["samplers"][0]["output"] = addFloats(gltf, {0, 0, 0, 1, 1, 0, 0, 1}, "VEC4", 4);
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "type.gltf"));
+    expectContainsAll(message, {"type.gltf", "animations[0].samplers[0].output", "type VEC4; expected VEC3"});
+}
+
+TEST(SceneImporter, AnimationSamplerIndexOutOfRangeIsRejected) {
+    GltfWriter gltf;
+    addAnimatedTriangle(gltf, "translation", {0, 1}, {0, 0, 0, 1, 0, 0})["channels"][0]["sampler"] = 4;
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "sampler.gltf"));
+    expectContainsAll(message, {"sampler.gltf", "animations[0].channels[0].sampler", "expected a sampler index < 1"});
+}
+
+TEST(SceneImporter, AnimationTargetNodeOutOfRangeIsRejected) {
+    GltfWriter gltf;
+    addAnimatedTriangle(gltf, "translation", {0, 1}, {0, 0, 0, 1, 0, 0})["channels"][0]["target"]["node"] = 9;
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "target.gltf"));
+    expectContainsAll(message, {"target.gltf", "animations[0].channels[0].target.node", "expected a node index < 1"});
+}
+
+TEST(SceneImporter, AnimatingANodeWithAMatrixIsRejected) {
+    GltfWriter gltf;
+    addAnimatedTriangle(gltf, "translation", {0, 1}, {0, 0, 0, 1, 0, 0});
+    gltf.doc["nodes"][0]["matrix"] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "matrix.gltf"));
+    expectContainsAll(message, {"matrix.gltf", "animations[0].channels[0].target.node", "has a matrix"});
+}
+
+TEST(SceneImporter, AnimatingOneTargetTwiceInOneAnimationIsRejected) {
+    GltfWriter gltf;
+    json& animation = addAnimatedTriangle(gltf, "translation", {0, 1}, {0, 0, 0, 1, 0, 0});
+    animation["channels"].push_back(animation["channels"][0]);
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "twice.gltf"));
+    expectContainsAll(message, {"twice.gltf", "animations[0].channels[1].target", "already animated by animations[0].channels[0]"});
+}
+
+TEST(SceneImporter, UnknownInterpolationIsRejected) {
+    GltfWriter gltf;
+    addAnimatedTriangle(gltf, "translation", {0, 1}, {0, 0, 0, 1, 0, 0}, "SMOOTH");
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "interp.gltf"));
+    expectContainsAll(message, {"interp.gltf", "animations[0].samplers[0].interpolation", "'SMOOTH'", "LINEAR, STEP or CUBICSPLINE"});
+}
+
+TEST(SceneImporter, CubicSplineWarnsOnceAndInterpolatesItsValueKeysLinearly) {
+    GltfWriter gltf;
+    // Per key: in-tangent, value, out-tangent (§3.11); the tangents are large so that using one
+    // of them as a value would show.
+    addAnimatedTriangle(gltf, "translation", {0, 1}, {9, 9, 9, 0, 0, 0, 9, 9, 9, 9, 9, 9, 4, 0, 0, 9, 9, 9}, "CUBICSPLINE");
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "cubic.gltf"));
+    const AnimationChannel& channel = scene.animations.at(0).channels.at(0);
+    EXPECT_EQ(channel.interpolation, AnimationInterpolation::Linear);
+    ASSERT_EQ(channel.values.size(), 2u);
+    expectNear(sampleXyz(channel, 0.0), vec3(0));
+    expectNear(sampleXyz(channel, 0.5), vec3(2, 0, 0));
+    expectNear(sampleXyz(channel, 1.0), vec3(4, 0, 0));
+    EXPECT_EQ(countWarningsContaining(scene, "CUBICSPLINE"), 1u);
+    EXPECT_EQ(countWarningsContaining(scene, "animations[0].samplers[0].interpolation"), 1u);
+}
+
+TEST(SceneImporter, CubicSplineOutputMustHoldThreeElementsPerKey) {
+    GltfWriter gltf;
+    addAnimatedTriangle(gltf, "translation", {0, 1}, {0, 0, 0, 1, 0, 0}, "CUBICSPLINE");
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "cubiccount.gltf"));
+    expectContainsAll(message, {"cubiccount.gltf", "animations[0].samplers[0].output", "count 2; expected 6", "3 × "});
+}
+
+TEST(SceneImporter, MorphWeightChannelsAreWarnedAboutAndSkipped) {
+    GltfWriter gltf;
+    addAnimatedTriangle(gltf, "weights", {0, 1}, {0, 0, 0, 1, 0, 0});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "weights.gltf"));
+    EXPECT_TRUE(scene.animations.empty());
+    EXPECT_EQ(countWarningsContaining(scene, "morph targets"), 1u);
+    EXPECT_EQ(countWarningsContaining(scene, "animations[0].channels[0].target.path"), 1u);
+}
+
+TEST(SceneImporter, NodeHierarchyAndLocalTransformsAreKept) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    const double s = std::sqrt(0.5);
+    gltf.doc["nodes"][0]["name"] = "Parent";
+    gltf.doc["nodes"][0]["translation"] = {1, 2, 3};
+    gltf.doc["nodes"][0]["rotation"] = {0, s, 0, s};
+    gltf.doc["nodes"][0]["scale"] = {2, 2, 2};
+    const int child = gltf.addNode({{"mesh", 0}, {"matrix", {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 5, 0, 0, 1}}});
+    gltf.doc["nodes"][0]["children"] = {child};
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "nodes.gltf"));
+    ASSERT_EQ(scene.nodes.size(), 2u);
+    EXPECT_EQ(scene.nodes[0].name, "Parent");
+    EXPECT_EQ(scene.nodes[0].parent, kNoNode);
+    EXPECT_EQ(scene.nodes[child].parent, 0u);
+    expectNear(scene.nodes[0].translation, vec3(1, 2, 3));
+    expectNear(scene.nodes[0].scale, vec3(2));
+    EXPECT_LT(rotationAngleBetween(vec4(scene.nodes[0].rotation.x, scene.nodes[0].rotation.y, scene.nodes[0].rotation.z,
+                                        scene.nodes[0].rotation.w),
+                                   axisAngle(vec3(0, 1, 0), glm::half_pi<float>())),
+              1e-6f);
+    EXPECT_TRUE(scene.nodes[child].hasMatrix);
+    // The kept transforms compose to the world transform the importer placed the child with.
+    const mat4 world = scene.nodes[0].localTransform() * scene.nodes[child].localTransform();
+    ASSERT_EQ(scene.instances.size(), 2u);
+    expectNear(vec3(world * vec4(1, 1, 1, 1)), vec3(scene.instances[1].transform * vec4(1, 1, 1, 1)), 1e-5f);
+}
+
+// ---- Cameras (§3.10) ----------------------------------------------------------------------------
+
+namespace {
+
+/// A triangle and perspective cameras named `names` ("" for an unnamed one), each on its own node.
+std::string writeCameraScene(const std::vector<std::string>& names, const std::string& fileName) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    std::vector<int> roots = {0};
+    for (size_t i = 0; i < names.size(); ++i) {
+        json camera = {{"type", "perspective"}, {"perspective", {{"yfov", 0.5 + 0.1 * i}, {"znear", 0.1}}}};
+        if (!names[i].empty()) camera["name"] = names[i];
+        gltf.doc["cameras"].push_back(camera);
+        roots.push_back(gltf.addNode({{"camera", int(i)}, {"translation", {0, 0, 5.0 + i}}}));
+    }
+    gltf.setRoots(roots);
+    return gltf.writeGltf(testDirectory(), fileName);
+}
+
+} // namespace
+
+TEST(SceneImporter, EveryPerspectiveCameraIsImportedAndTheFirstIsActive) {
+    const SceneData scene = importScene(writeCameraScene({"Front", "", "Side"}, "cameras.gltf"));
+    ASSERT_EQ(scene.cameras.size(), 3u);
+    EXPECT_EQ(scene.cameras[0].name, "Front");
+    EXPECT_EQ(scene.cameras[1].name, "cameras[1]");
+    EXPECT_EQ(scene.cameras[2].name, "Side");
+    EXPECT_EQ(scene.activeCamera, 0u);
+    EXPECT_EQ(scene.cameras[2].nodeIndex, 3u);
+    expectNear(scene.cameras[2].position, vec3(0, 0, 7));
+    EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front();
+}
+
+TEST(SceneImporter, CameraIsSelectedByName) {
+    ImportOptions options;
+    options.cameraName = "Side";
+    const SceneData scene = importScene(writeCameraScene({"Front", "", "Side"}, "byname.gltf"), options);
+    EXPECT_EQ(scene.activeCamera, 2u);
+    EXPECT_NEAR(scene.cameras[scene.activeCamera].verticalFovRadians, 0.7f, 1e-6f);
+}
+
+TEST(SceneImporter, UnknownCameraNameListsTheAvailableCameras) {
+    const std::string path = writeCameraScene({"Front", "", "Side"}, "unknown.gltf");
+    ImportOptions options;
+    options.cameraName = "Top";
+    std::string message;
+    try {
+        importScene(path, options);
+        ADD_FAILURE() << "an unknown camera name was accepted";
+    } catch (const Exception& e) {
+        message = e.what();
+    }
+    expectContainsAll(message, {"unknown.gltf", "no camera named 'Top'", "'Front', 'cameras[1]', 'Side'"});
 }
