@@ -8,7 +8,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${VISCACHE_BUILD_DIR:-$ROOT/build/release}"
 SCENE="${SCENE:-$ROOT/Scenes/CornellBox.gltf}"
-GRAPH="${GRAPH:-$ROOT/scripts/graphs/DirectLighting.py}"
+GRAPH="${GRAPH:-$ROOT/scripts/graphs/ReSTIRDI_VisCache.py}"
 FRAMES="${FRAMES:-16}"
 WIDTH="${WIDTH:-256}"
 HEIGHT="${HEIGHT:-256}"

@@ -77,6 +77,17 @@ bool traceVisibility(vec3 origin, vec3 dir, float tMax) {
     return rayQueryGetIntersectionTypeEXT(q, true) == gl_RayQueryCommittedIntersectionNoneEXT;
 }
 
+/// Like traceVisibility, but tells where: the distance of the (any) hit that ended the query,
+/// or -1 when nothing blocks the segment. A cache uses it for distance monotonicity: whatever
+/// lies beyond that hit in the same direction is occluded too.
+float traceOcclusionDistance(vec3 origin, vec3 dir, float tMax) {
+    rayQueryEXT q;
+    rayQueryInitializeEXT(q, gScene, gl_RayFlagsOpaqueEXT | gl_RayFlagsTerminateOnFirstHitEXT, 0xff, origin, 0.0, dir, tMax);
+    while (rayQueryProceedEXT(q)) {}
+    if (rayQueryGetIntersectionTypeEXT(q, true) == gl_RayQueryCommittedIntersectionNoneEXT) return -1.0;
+    return rayQueryGetIntersectionTEXT(q, true);
+}
+
 SurfaceHit loadSurfaceHit(HitInfo hit, vec3 rayDir) {
     InstanceData inst = gInstances[hit.instanceIndex];
     MeshData mesh = gMeshes[inst.meshIndex];

@@ -9,15 +9,15 @@ namespace viscache {
 /// throws naming the knob). They become the shader's VisCacheParams via makeShaderParams().
 struct VisCacheConfig {
     uint32_t levels = 4;               ///< 1..8 levels, level 0 the coarsest (cells double per coarser level)
-    float cellPixels = 4.0f;           ///< finest cell size in pixel footprints, (0, 4096]
-    float varThreshold = 0.1f;         ///< µ(1-µ) at which p reaches 1, (0, 0.25]
+    float cellPixels = 16.0f;          ///< finest cell size in pixel footprints, (0, 4096]
+    float varThreshold = 0.2f;         ///< µ(1-µ) at which p reaches 1, (0, 0.25]
     float pMin = 0.05f;                ///< lowest trace probability, (0, 1]
     float fireflyBudget = 0.0f;        ///< bound on C·|V-µ|/p in the contribution's units; 0 = off
     float muMin = 0.05f;               ///< RIS selection floor max(µ, muMin), (0, 1]
-    uint32_t trustThreshold = 16;      ///< samples before µ is used, 1..65535
+    uint32_t trustThreshold = 4;       ///< samples before µ is used, 1..65535
     uint32_t maxHistory = 1024;        ///< counts are rescaled to stay <= this, 2..65535 (µ preserved within 1/maxHistory)
     float refineVariance = 0.01f;      ///< parent µ(1-µ) at which inserts refine, [0, 0.25]
-    uint32_t dirResolution = 4;        ///< octahedral direction bins per side at level 0 (doubling per level), 1..256
+    uint32_t dirResolution = 2;        ///< octahedral direction bins per side at level 0 (doubling per level), 1..256
     uint32_t normalResolution = 2;     ///< octahedral normal bins per side, 1..16
     uint32_t distanceBinsPerOctave = 2;///< log-distance bins per doubling, 1..8
     uint32_t maxMonotoneBins = 4;      ///< extra distance bins one ray may update, 0..62

@@ -6,6 +6,19 @@ namespace viscache {
 
 using namespace shader;
 
+namespace {
+const char* const kCounterNames[kStatCounterCount] = {
+    "lookups", "traced", "skipped", "misses", "inserts", "casRetries", "droppedUpdates", "evictions", "claims",
+    "probeSlots", "monotoneUpdates", "combinedLanes", "rejectedNonFinite", "decayed", "decayCleared", "samplesLanded",
+    "hitsLevel0", "hitsLevel1", "hitsLevel2", "hitsLevel3", "hitsLevel4", "hitsLevel5", "hitsLevel6", "hitsLevel7",
+    "samplesDropped"};
+} // namespace
+
+const char* visCacheCounterName(uint32_t counter) {
+    if (counter >= kStatCounterCount) throwError("VisCache: no statistics counter ", counter);
+    return kCounterNames[counter];
+}
+
 VisCacheTableScan scanTable(const std::vector<uint64_t>& entries) {
     VisCacheTableScan scan;
     for (size_t base = 0; base + kBucketSize <= entries.size(); base += kBucketSize) {

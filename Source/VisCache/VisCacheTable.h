@@ -8,6 +8,8 @@
 namespace viscache {
 
 using VisCacheCounters = std::array<uint64_t, shader::kStatCounterCount>;
+/// The name of a statistics counter slot (shader::kStat*), e.g. "lookups", "hitsLevel2".
+const char* visCacheCounterName(uint32_t counter);
 
 /// What an invariant scan of a table's entries finds.
 struct VisCacheTableScan {
@@ -78,5 +80,15 @@ private:
     shader::VisCacheParams mParams{};
     std::shared_ptr<ComputePass> mDecayPass;
 };
+
+
+/// What the VisCache pass publishes in the graph dictionary for its consumers (ReSTIRDI …).
+/// Consumers order themselves after the pass with an execution edge "VisCache" -> "Consumer".
+struct VisCacheBinding {
+    std::shared_ptr<VisCacheTable> table;
+    shader::VisCacheParams params;
+    uint32_t keyMode = shader::kModePosNormDirDist; ///< the key mode consumers use for shadow rays
+};
+constexpr const char* kVisCacheDictionaryKey = "VisCache.binding";
 
 } // namespace viscache

@@ -349,7 +349,9 @@ TEST_F(ReSTIRDITest, PropertiesRoundTrip) {
                            {"spatialRadius", 12.0},
                            {"depthThreshold", 0.05},
                            {"normalThreshold", 0.9},
-                           {"seed", 7}});
+                           {"seed", 7},
+                           {"visibility", "None"},
+                           {"cacheSelection", true}});
     auto graph = RenderGraph::create(device, "Props");
     auto pass = graph->createPass("ReSTIRDI", "ReSTIRDI", in);
     EXPECT_EQ(pass->getProperties().toJson(), in.toJson());
@@ -362,7 +364,8 @@ TEST_F(ReSTIRDITest, PropertiesRoundTrip) {
     for (auto it = defaultJson.begin(); it != defaultJson.end(); ++it) keys.push_back(it.key());
     EXPECT_EQ(keys, (std::vector<std::string>{"mode", "lightSampler", "initialLightSamples", "initialBrdfSamples",
                                               "candidateVisibility", "biasCorrection", "maxHistoryLength", "spatialSamples",
-                                              "spatialRadius", "depthThreshold", "normalThreshold", "seed"}));
+                                              "spatialRadius", "depthThreshold", "normalThreshold", "seed",
+                                              "visibility", "cacheSelection"}));
     EXPECT_EQ(defaultJson["mode"], "Spatiotemporal");
     EXPECT_EQ(defaultJson["biasCorrection"], "Basic");
     EXPECT_EQ(defaultJson["initialLightSamples"], 8);

@@ -8,20 +8,20 @@
 
 layout(std430) readonly buffer ReservoirsIn { Reservoir gReservoirsIn[]; };
 layout(rgba32f) uniform writeonly image2D gColor;
+#ifndef is_valid_gVisCacheDebug
+#define is_valid_gVisCacheDebug 0
+#endif
+#if is_valid_gVisCacheDebug
+layout(rgba32f) uniform writeonly image2D gVisCacheDebug;
+#endif
+
+const uint kStreamFinal = 0x52490004u;
 #if is_valid_gEmissive
 layout(rgba32f) uniform readonly image2D gEmissive;
 #endif
 
-// ---- VisCache hook 2: the final visibility evaluation ------------------------------------------
-/// V(y) for the shading estimate: one shadow ray (counted in `rays`). A visibility cache plugs
-/// in here with its control variate + Russian roulette estimate µ + (V - µ)/p, traced with
-/// probability p (ANCHORS.md §5), which keeps the estimate unbiased.
-float finalVisibility(Surface s, LightPoint lp, inout uint rays) {
-    ++rays;
-    return traceShadowRay(s, lp) ? 1.0 : 0.0;
-}
-
 void main() {
+    visCacheBeginInvocation();
     uvec2 pixel = gl_GlobalInvocationID.xy;
     bool inside = all(lessThan(pixel, gFrameDim));
     ivec2 ip = ivec2(pixel);
@@ -38,14 +38,20 @@ void main() {
         if (hasSample(r)) {
             LightPoint lp = evalLightPoint(r.lightIndex, r.uv, s.posW);
             vec3 contribution = unshadowedContribution(s, lp) * r.W;
-            if (isFiniteVec(contribution) && any(greaterThan(contribution, vec3(0.0))))
-                L += contribution * finalVisibility(s, lp, rays);
+            if (isFiniteVec(contribution) && any(greaterThan(contribution, vec3(0.0)))) {
+                SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamFinal);
+                L += contribution * finalVisibilityEstimate(s, lp, contribution, sampleNext2D(sg), rays);
+            }
         }
     }
     if (inside) {
         if (!isFiniteVec(L)) L = vec3(0.0);
         imageStore(gColor, ip, vec4(L, 1.0));
         storePrevSurface(ip, s);
+#if is_valid_gVisCacheDebug
+        imageStore(gVisCacheDebug, ip, gVisCacheDebugValue);
+#endif
     }
     countRays(kCounterFinal, rays, ip, inside, false);
+    visCacheEndInvocation();
 }

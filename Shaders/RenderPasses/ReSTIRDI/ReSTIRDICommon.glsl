@@ -167,20 +167,6 @@ vec3 unshadowedContribution(Surface s, LightPoint lp) {
     return isFiniteVec(c) ? max(c, vec3(0.0)) : vec3(0.0);
 }
 
-// ---- VisCache hook 1: the visibility factor of the RIS target -----------------------------------
-/// The factor p̂ carries for visibility. ReSTIR's target is unshadowed (1); a visibility cache
-/// plugs in here as max(µ, µmin) (ARCHITECTURE.md, "ReSTIR DI"), which keeps p̂ > 0 wherever
-/// f > 0 so every estimator stays unbiased.
-float targetVisibilityFactor(Surface s, LightPoint lp) {
-    return 1.0;
-}
-
-/// The RIS target p̂(y) at shading point s (Bitterli et al. 2020, §3: p̂ ∝ unshadowed f).
-float targetFunction(Surface s, LightPoint lp) {
-    float t = luminance(unshadowedContribution(s, lp)) * targetVisibilityFactor(s, lp);
-    return t > 0.0 && !isinf(t) ? t : 0.0;
-}
-
 // ---- Shadow rays ------------------------------------------------------------------------------
 
 /// One shadow ray from s toward the light point (stopping just short of an area light so it
@@ -189,6 +175,16 @@ bool traceShadowRay(Surface s, LightPoint lp) {
     float tMax = lp.distance == FLT_MAX ? FLT_MAX : lp.distance * (1.0 - 1e-4);
     return traceVisibility(offsetRayOrigin(s.posW, s.Ng), lp.dir, tMax);
 }
+
+// ---- The visibility cache hooks (selection and final visibility) ------------------------------
+#include "RenderPasses/ReSTIRDI/VisCacheHooks.glsl"
+
+/// The RIS target p̂(y) at shading point s (Bitterli et al. 2020, §3: p̂ ∝ unshadowed f).
+float targetFunction(Surface s, LightPoint lp) {
+    float t = luminance(unshadowedContribution(s, lp)) * targetVisibilityFactor(s, lp);
+    return t > 0.0 && !isinf(t) ? t : 0.0;
+}
+
 
 // ---- BRDF sampling (the BRDF candidate of the initial RIS) --------------------------------------
 

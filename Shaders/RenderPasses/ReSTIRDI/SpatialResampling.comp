@@ -25,6 +25,7 @@ bool neighbourPixel(ivec2 pixel, ivec2 offset, out ivec2 neighbour) {
 }
 
 void main() {
+    visCacheBeginInvocation();
     uvec2 pixel = gl_GlobalInvocationID.xy;
     bool inside = all(lessThan(pixel, gFrameDim));
     ivec2 ip = ivec2(pixel);
@@ -84,4 +85,5 @@ void main() {
     }
     if (inside) gReservoirsOut[pixel.y * gFrameDim.x + pixel.x] = result;
     countRays(kCounterSpatial, rays, ip, inside, false);
+    visCacheEndInvocation();
 }

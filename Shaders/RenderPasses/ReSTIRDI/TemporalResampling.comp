@@ -24,6 +24,7 @@ layout(rg32f) uniform readonly image2D gMotionVector;
 #endif
 
 void main() {
+    visCacheBeginInvocation();
     uvec2 pixel = gl_GlobalInvocationID.xy;
     bool inside = all(lessThan(pixel, gFrameDim));
     ivec2 ip = ivec2(pixel);
@@ -80,4 +81,5 @@ void main() {
     }
     if (inside) gReservoirsOut[pixel.y * gFrameDim.x + pixel.x] = result;
     countRays(kCounterTemporal, rays, ip, inside, false);
+    visCacheEndInvocation();
 }

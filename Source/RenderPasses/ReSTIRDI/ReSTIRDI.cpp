@@ -21,6 +21,7 @@ const ChannelList kInputChannels = {
 const ChannelList kOutputChannels = {
     {"color", "gColor", "Direct illumination (emission + reflected light)"},
     {"shadowRays", "gShadowRays", "Shadow rays this pixel traced this frame, all stages", true, ResourceFormat::R32Uint},
+    {"visCacheDebug", "gVisCacheDebug", "Final visibility: cache level used + 1 (0 = miss), µ, p, traced (1/0)", true},
 };
 
 // Reservoir in Shaders/RenderPasses/ReSTIRDI/Reservoir.glsl (std430).
@@ -39,6 +40,10 @@ const char* toString(ReSTIRDI::Mode mode) {
     case ReSTIRDI::Mode::Spatial: return "Spatial";
     default: return "Spatiotemporal";
     }
+}
+
+const char* toString(ReSTIRDI::Visibility v) {
+    return v == ReSTIRDI::Visibility::Full ? "Full" : v == ReSTIRDI::Visibility::VisCache ? "VisCache" : "None";
 }
 
 const char* toString(ReSTIRDI::BiasCorrection b) {
@@ -91,6 +96,8 @@ ReSTIRDI::ReSTIRDI(std::shared_ptr<Device> device, const Properties& props) : Re
     mDepthThreshold = parseRange<double>(props, "depthThreshold", 0.1, 0.0, 1.0e6);
     mNormalThreshold = parseRange<double>(props, "normalThreshold", 0.5, -1.0, 1.0);
     mSeed = props.get<uint32_t>("seed", 0);
+    mVisibility = parseChoice(props, "visibility", Visibility::Full, {Visibility::Full, Visibility::VisCache, Visibility::None});
+    mCacheSelection = props.get<bool>("cacheSelection", false);
     props.warnUnknownKeys(kType);
     mStages = {Stage{"candidates", "RenderPasses/ReSTIRDI/InitialCandidates.comp", nullptr},
                Stage{"temporal", "RenderPasses/ReSTIRDI/TemporalResampling.comp", nullptr},
@@ -113,6 +120,8 @@ Properties ReSTIRDI::getProperties() const {
     p.set("depthThreshold", mDepthThreshold);
     p.set("normalThreshold", mNormalThreshold);
     p.set("seed", mSeed);
+    p.set("visibility", std::string(toString(mVisibility)));
+    p.set("cacheSelection", mCacheSelection);
     return p;
 }
 
@@ -169,6 +178,8 @@ void ReSTIRDI::bindStage(Stage& stage, const RenderData& renderData, uvec2 dims)
     bindChannels(vars, kInputChannels, renderData, mFallbackInput);
     if (vars.hasVariable("gShadowRays")) vars.setTexture("gShadowRays", renderData["shadowRays"]);
     if (vars.hasVariable("gColor")) vars.setTexture("gColor", renderData["color"]);
+    if (vars.hasVariable("gVisCacheDebug")) vars.setTexture("gVisCacheDebug", renderData["visCacheDebug"]);
+    if (mCacheTable) mCacheTable->bind(vars);
     const std::pair<const char*, std::shared_ptr<Texture>> history[] = {
         {"gPrevPosW", mPrevPosW}, {"gPrevNormW", mPrevNormW}, {"gPrevFaceNormW", mPrevFaceNormW},
         {"gPrevViewW", mPrevViewW}, {"gPrevAlbedo", mPrevAlbedo}};
@@ -214,6 +225,21 @@ void ReSTIRDI::execute(RenderContext& ctx, const RenderData& renderData) {
     defines["RESTIRDI_BRDF_CANDIDATES"] = mInitialBrdfSamples > 0 && mScene->emissiveTriangleCount() > 0 ? "1" : "0";
     for (auto& [k, v] : getValidResourceDefines(kInputChannels, renderData)) defines[k] = v;
     for (auto& [k, v] : getValidResourceDefines(kOutputChannels, renderData)) defines[k] = v;
+
+    // The cache is found through the graph's dictionary (the VisCache pass runs first, ordered
+    // by an execution edge). Without it, visibility falls back to full shadow rays, said once.
+    const bool wantsCache = mVisibility == Visibility::VisCache || mCacheSelection;
+    VisCacheBinding binding = renderData.getDictionary().getOr<VisCacheBinding>(kVisCacheDictionaryKey, VisCacheBinding{});
+    if (wantsCache && !binding.table && !mWarnedNoCache) {
+        logWarning(kType, " '", getName(), "': visibility '", toString(mVisibility), "'", mCacheSelection ? " with cacheSelection" : "",
+                   " needs a VisCache pass in the graph (ordered before this pass by an execution edge); using full shadow rays");
+        mWarnedNoCache = true;
+    }
+    mCacheTable = wantsCache ? binding.table : nullptr;
+    Visibility visibility = mVisibility == Visibility::VisCache && !mCacheTable ? Visibility::Full : mVisibility;
+    defines["RESTIRDI_VISIBILITY"] = std::to_string(uint32_t(visibility));
+    defines["RESTIRDI_CACHE_SELECTION"] = mCacheSelection && mCacheTable ? "1" : "0";
+    defines["RESTIRDI_VISCACHE_KEY_MODE"] = std::to_string(binding.keyMode);
     if (defines != mStageDefines) {
         for (auto& stage : mStages) stage.pass = ComputePass::create(mDevice, stage.shaderFile, defines);
         mStageDefines = defines;

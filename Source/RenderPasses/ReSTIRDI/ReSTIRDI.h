@@ -1,6 +1,7 @@
 #pragma once
 #include "RenderGraph/RenderPassHelpers.h"
 #include "Scene/LightCollection.h"
+#include "VisCache/VisCacheTable.h"
 #include <array>
 #include <memory>
 
@@ -24,6 +25,10 @@ namespace viscache {
 ///   biasCorrection       "Off" | "Basic" (default) | "RayTraced"
 ///   maxHistoryLength     default 20;  spatialSamples 1..32, default 1;  spatialRadius px, default 30
 ///   depthThreshold       default 0.1;  normalThreshold default 0.5;  seed default 0
+///   visibility           "Full" (default: a shadow ray every time) | "VisCache" (the cache's
+///                        unbiased control-variate estimate; needs a VisCache pass) | "None" (no
+///                        final ray: biased, a reference point)
+///   cacheSelection       bool, default false: RIS target p̂·max(µ, µmin) from the cache
 /// Statistics: "shadowRays" (all stages), "shadowRays.candidates", "shadowRays.temporal",
 /// "shadowRays.spatial", "shadowRays.final", and "brdfRays" (closest-hit rays of the BRDF
 /// candidates, not shadow rays). GPU timers "ReSTIRDI.<stage>".
@@ -34,6 +39,7 @@ public:
 
     enum class Mode : uint32_t { NoResampling, Temporal, Spatial, Spatiotemporal };
     enum class BiasCorrection : uint32_t { Off = 0, Basic = 1, RayTraced = 2 }; // = kBiasCorrection* in the shaders
+    enum class Visibility : uint32_t { Full = 0, VisCache = 1, None = 2 };      // = RESTIRDI_VISIBILITY_* in VisCacheHooks.glsl
 
     static std::shared_ptr<ReSTIRDI> create(std::shared_ptr<Device> device, const Properties& props);
 
@@ -68,6 +74,10 @@ private:
     double mDepthThreshold = 0.1; ///< double: round-trips through the JSON properties exactly
     double mNormalThreshold = 0.5; ///< double: round-trips through the JSON properties exactly
     uint32_t mSeed = 0;
+    Visibility mVisibility = Visibility::Full;
+    bool mCacheSelection = false;
+    bool mWarnedNoCache = false;
+    std::shared_ptr<VisCacheTable> mCacheTable; ///< this frame's, when the cache is in use
 
     std::shared_ptr<Scene> mScene;
     std::array<Stage, 4> mStages;
