@@ -78,7 +78,9 @@ VC_FUNC float cellSize(uint level, int lod, VisCacheParams p) {
     int octave = lod + int(p.levelCount) - 1 - int(level);
     VC_PRECISE float finest = p.cellPixels * p.footprintScale * p.referenceDistance;
     VC_PRECISE float size = finest * exp2Int(octave);
-    return size;
+    // Never below the smallest normal float: a zero or subnormal size would make quantization
+    // 0/0 (or lose all precision) for a scene given an absurdly small reference distance.
+    return max(size, 1.17549435e-38f);
 }
 
 /// floor(x / size + jitter - 0.5), clamped to ±2^30 so huge coordinates saturate instead of

@@ -46,6 +46,8 @@ VC_FUNC uint64_t findEntry(VC_TABLE_PARAM VisCacheSlot s, VC_INOUT(VisCacheLocal
 /// or (0, 0xffffffff) if the update was dropped.
 VC_FUNC uvec2 insertSamples(VC_TABLE_PARAM VisCacheSlot s, uint addVisible, uint addTotal, float uEvict, VisCacheParams p,
                             VC_INOUT(VisCacheLocalStats) stats) {
+    // No samples, nothing to record: an entry with total 0 would be a torn entry.
+    if (addTotal == 0u) return uvec2(0u, 0xffffffffu);
     uint base = s.bucket * kBucketSize;
     for (uint attempt = 0u; attempt <= p.maxCasRetries; ++attempt) {
         int match = -1;

@@ -39,6 +39,12 @@ shader::VisCacheParams makeShaderParams(const VisCacheConfig& c, const VisCacheV
         throwError("VisCache: camera field of view ", view.verticalFovRadians, " rad or height ", view.heightPixels, " px is invalid");
     if (!(view.referenceDistance > 0.0f) || !std::isfinite(view.referenceDistance))
         throwError("VisCache: reference distance must be positive and finite, got ", view.referenceDistance);
+    // Cell sizes grow to finest·2^(30 + levels): keep them far from float overflow (tiny sizes
+    // are clamped to the smallest normal float in cellSize()).
+    const float finest = c.cellPixels * 2.0f * std::tan(0.5f * view.verticalFovRadians) / float(view.heightPixels) * view.referenceDistance;
+    if (!(finest > 0.0f && finest * std::ldexp(1.0f, int(c.levels) + 31) < 1e30f))
+        throwError("VisCache: the finest cell size ", finest, " (cellPixels × pixel footprint × reference distance ",
+                   view.referenceDistance, ") must be positive and below 1e30 / 2^(levels + 31) for float keys");
     shader::VisCacheParams p{};
     p.bucketCount = bucketCount;
     p.levelCount = c.levels;
