@@ -50,4 +50,20 @@ inline const char* floatImageFormat(ResourceFormat format, const std::string& pa
     return glslImageFormat(format);
 }
 
+/// Inputs whose format follows the connected output (passes compiled for any float format):
+/// each declares the format of its incoming edge (the graph requires both ends of an edge to
+/// agree) or its listed default when unconnected; an integer format throws naming the pass.
+inline void addRenderPassInputsAdoptingConnectedFormats(RenderPassReflection& reflector, const ChannelList& channels,
+                                                        const CompileData& compileData, const std::string& passName) {
+    for (const auto& c : channels) {
+        ResourceFormat format = c.format;
+        auto connected = compileData.connectedInputs.find(c.name);
+        if (connected != compileData.connectedInputs.end()) {
+            floatImageFormat(connected->second, passName, c.name); // throws on a non-float format
+            format = connected->second;
+        }
+        reflector.addInput(c.name, c.description).setFormat(format).setOptional(c.optional);
+    }
+}
+
 } // namespace viscache

@@ -12,21 +12,13 @@ const char* const kShaderFile = "RenderPasses/AccumulatePass/Accumulate.comp";
 const char* const kEnabled = "enabled";
 const char* const kMaxFrameCount = "maxFrameCount";
 
-struct Channel {
-    const char* name;
-    const char* shaderVariable;
-    const char* description;
-    bool optional;
-    ResourceFormat format;
-};
-
 // The input may have any float format (the shader is compiled for it); the listed format is
 // what the graph allocates when it has to create the input itself.
-const Channel kInput{"input", "gInput", "Color to accumulate (any float format)", false, ResourceFormat::RGBA32Float};
-const Channel kOutput{"output", "gOutput", "Mean of the input over the accumulated frames", false,
+const ChannelDesc kInput{"input", "gInput", "Color to accumulate (any float format)", false, ResourceFormat::RGBA32Float};
+const ChannelDesc kOutput{"output", "gOutput", "Mean of the input over the accumulated frames", false,
                       ResourceFormat::RGBA32Float};
-const Channel kInputChannels[] = {kInput};
-const Channel kOutputChannels[] = {kOutput};
+const ChannelList kInputChannels = {kInput};
+const ChannelList kOutputChannels = {kOutput};
 
 // Must match MODE_* in Accumulate.comp.
 enum class Mode : uint32_t { PassThrough = 0, Accumulate = 1, Hold = 2 };
@@ -63,19 +55,8 @@ Properties AccumulatePass::getProperties() const {
 
 RenderPassReflection AccumulatePass::reflect(const CompileData& compileData) {
     RenderPassReflection reflector;
-    for (const Channel& c : kInputChannels) {
-        // The shader is compiled for whatever float format is connected, so the input declares
-        // that format (the graph requires the two ends of an edge to agree).
-        ResourceFormat format = c.format;
-        auto connected = compileData.connectedInputs.find(c.name);
-        if (connected != compileData.connectedInputs.end()) {
-            floatImageFormat(connected->second, kType, c.name); // throws on a non-float format
-            format = connected->second;
-        }
-        reflector.addInput(c.name, c.description).setFormat(format).setOptional(c.optional);
-    }
-    for (const Channel& c : kOutputChannels)
-        reflector.addOutput(c.name, c.description).setFormat(c.format).setOptional(c.optional);
+    addRenderPassInputsAdoptingConnectedFormats(reflector, kInputChannels, compileData, kType);
+    addRenderPassOutputs(reflector, kOutputChannels);
     return reflector;
 }
 

@@ -22,19 +22,11 @@ constexpr float kMaxExposureStops = 64.0f;
 // Luminance.comp's workgroup size: one partial sum per 16x16 tile.
 constexpr uint32_t kLuminanceTile = 16;
 
-struct Channel {
-    const char* name;
-    const char* shaderVariable;
-    const char* description;
-    bool optional;
-    ResourceFormat format;
-};
-
-const Channel kSrc{"src", "gSrc", "Linear HDR color (any float format)", false, ResourceFormat::RGBA32Float};
-const Channel kDst{"dst", "gDst", "Tone-mapped, sRGB-encoded color in [0,1] (when clamped)", false,
+const ChannelDesc kSrc{"src", "gSrc", "Linear HDR color (any float format)", false, ResourceFormat::RGBA32Float};
+const ChannelDesc kDst{"dst", "gDst", "Tone-mapped, sRGB-encoded color in [0,1] (when clamped)", false,
                    ResourceFormat::RGBA32Float};
-const Channel kInputChannels[] = {kSrc};
-const Channel kOutputChannels[] = {kDst};
+const ChannelList kInputChannels = {kSrc};
+const ChannelList kOutputChannels = {kDst};
 
 
 } // namespace
@@ -82,19 +74,8 @@ Properties ToneMapper::getProperties() const {
 
 RenderPassReflection ToneMapper::reflect(const CompileData& compileData) {
     RenderPassReflection reflector;
-    for (const Channel& c : kInputChannels) {
-        // The shader is compiled for whatever float format is connected, so the input declares
-        // that format (the graph requires the two ends of an edge to agree).
-        ResourceFormat format = c.format;
-        auto connected = compileData.connectedInputs.find(c.name);
-        if (connected != compileData.connectedInputs.end()) {
-            floatImageFormat(connected->second, kType, c.name); // throws on a non-float format
-            format = connected->second;
-        }
-        reflector.addInput(c.name, c.description).setFormat(format).setOptional(c.optional);
-    }
-    for (const Channel& c : kOutputChannels)
-        reflector.addOutput(c.name, c.description).setFormat(c.format).setOptional(c.optional);
+    addRenderPassInputsAdoptingConnectedFormats(reflector, kInputChannels, compileData, kType);
+    addRenderPassOutputs(reflector, kOutputChannels);
     return reflector;
 }
 
