@@ -6,6 +6,7 @@
 #include "RenderGraph/RenderGraph.h"
 #include "Scene/Scene.h"
 #include "Support/GpuTest.h"
+#include "Support/TestScenes.h"
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -13,17 +14,6 @@ namespace viscache::test {
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
-
-Mesh quadMesh(const std::string& name, vec3 center, vec2 halfSize, uint32_t material) {
-    Mesh m;
-    m.name = name;
-    m.positions = {center + vec3(-halfSize.x, 0, -halfSize.y), center + vec3(halfSize.x, 0, -halfSize.y),
-                   center + vec3(halfSize.x, 0, halfSize.y), center + vec3(-halfSize.x, 0, halfSize.y)};
-    m.normals.assign(4, vec3(0, 1, 0));
-    m.indices = {0, 2, 1, 0, 3, 2};
-    m.materialIndex = material;
-    return m;
-}
 
 /// The glTF 2.0 metallic-roughness BRDF times cos (spec Appendix B), written from the spec as
 /// an independent oracle of the shader.

@@ -6,21 +6,11 @@
 #include "RenderGraph/RenderGraph.h"
 #include "Scene/Scene.h"
 #include "Support/GpuTest.h"
+#include "Support/TestScenes.h"
 #include <cmath>
 
 namespace viscache::test {
 namespace {
-
-Mesh quadMesh(const std::string& name, vec3 center, vec2 halfSize, uint32_t material) {
-    Mesh m;
-    m.name = name;
-    m.positions = {center + vec3(-halfSize.x, 0, -halfSize.y), center + vec3(halfSize.x, 0, -halfSize.y),
-                   center + vec3(halfSize.x, 0, halfSize.y), center + vec3(-halfSize.x, 0, halfSize.y)};
-    m.normals.assign(4, vec3(0, 1, 0));
-    m.indices = {0, 2, 1, 0, 3, 2};
-    m.materialIndex = material;
-    return m;
-}
 
 struct SceneOptions {
     bool occluder = false;     ///< a quad at height 1 casting a shadow
