@@ -25,8 +25,6 @@ import time
 
 SOURCE_DIR = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 DEFAULT_OUTPUT = os.path.join(SOURCE_DIR, "results", "references")
-GBUFFER_CHANNELS = ["posW", "normW", "faceNormalW", "albedo", "viewW", "mtlParams", "emissive"]
-
 
 def scene_hash(scene_path):
     """SHA-256 over the glTF file and the external buffers it references (data: URIs are
@@ -65,15 +63,13 @@ def reference_name(scene_path, width, height, spp):
 
 
 def reference_graph(falcor, samples_per_frame, seed):
-    g = falcor.RenderGraph("Reference")
-    g.create_pass("GBufferRT", "GBufferRT", {})
-    g.create_pass("DirectLighting", "DirectLighting", {"samplesPerPixel": samples_per_frame, "seed": seed})
-    g.create_pass("AccumulatePass", "AccumulatePass", {"enabled": True})
-    for channel in GBUFFER_CHANNELS:
-        g.add_edge("GBufferRT." + channel, "DirectLighting." + channel)
-    g.add_edge("DirectLighting.color", "AccumulatePass.input")
-    g.mark_output("AccumulatePass.output")
-    return g
+    """scripts/graphs/Reference.py's graph (the script is the one definition of the reference)."""
+    import importlib.util
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "graphs", "Reference.py")
+    spec = importlib.util.spec_from_file_location("viscache_reference_graph", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.render_graph_Reference(samples_per_frame, seed)
 
 
 def is_current(exr_path, sidecar_path, digest):
