@@ -111,6 +111,8 @@ def main():
       f"`shadowRaysPerPixel`, final rays/px `shadowRays.finalPerPixel`, VisCache `vc.*`.")
     w("")
     last = max(checkpoints)
+    # The modes measured, in the order the run listed them.
+    modes = list(dict.fromkeys(c["mode"] for c in s["configs"]))
     w("## Headline: Full vs VisCache")
     w("")
     w(f"Savings = 1 − VisCache / Full; ratios are VisCache / Full (relMSE at equal frame counts, "
@@ -122,7 +124,7 @@ def main():
         w("| mode | visibility | rays/px | final rays/px | ms/frame | GPU ms | ray savings (final) | "
           f"ray savings (total) | relMSE@{last} ratio | ms/frame ratio | GPU ms ratio |")
         w("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-        for mode in ["NoResampling", "Spatiotemporal"]:
+        for mode in modes:
             full = summary(scene, f"{mode}.Full")
             w(f"| {mode} | Full | {full['rays']:.3f} | {full['final']:.3f} | {full['ms']:.1f} | {full['gpu']:.1f} "
               f"| | | | | |")

@@ -1,7 +1,6 @@
 #!/usr/bin/python3
 """ReSTIR DI benchmark (not a test): ms/frame, shadow rays per pixel, relMSE of the accumulated
-image against a converged reference, and VisCache statistics, for ReSTIR DI modes
-NoResampling and Spatiotemporal x final visibility Full / VisCache / VisCache + cacheSelection /
+image against a converged reference, and VisCache statistics, for every ReSTIR DI mode (NoResampling, Temporal, Spatial, Spatiotemporal) x final visibility Full / VisCache / VisCache + cacheSelection /
 None, per scene.
 
     PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/restir_bench.py            # Pillars + City, 256x256
@@ -37,9 +36,10 @@ import make_references  # noqa: E402  (reused: reference graph, caching by scene
 GBUFFER_CHANNELS = ["posW", "normW", "faceNormalW", "albedo", "viewW", "mtlParams", "emissive", "mvec"]
 # (name, ReSTIR mode, final visibility, cacheSelection). cacheSelection only means something with
 # the cache; the graph default (ReSTIRDI_VisCache.py) turns it on, so both variants are measured.
+MODES = ["NoResampling", "Temporal", "Spatial", "Spatiotemporal"]
 CONFIGS = [
     (f"{mode}.{vis_name}", mode, visibility, selection)
-    for mode in ["NoResampling", "Spatiotemporal"]
+    for mode in MODES
     for vis_name, visibility, selection in [("Full", "Full", False), ("VisCache", "VisCache", False),
                                             ("VisCache+sel", "VisCache", True), ("None", "None", False)]
 ]
