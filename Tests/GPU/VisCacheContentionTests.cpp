@@ -74,7 +74,9 @@ TEST_P(VisCacheContentionTest, ConcurrentInsertsLoseNoSampleAndTearNoEntry) {
     EXPECT_EQ(scan.duplicates, 0u);
     EXPECT_EQ(scan.occupied, uint64_t(c.keys));
     EXPECT_EQ(counters[kStatClaims], uint64_t(c.keys));
-    if (!c.combine) EXPECT_EQ(counters[kStatCombinedLanes], 0u);
+    if (!c.combine) {
+        EXPECT_EQ(counters[kStatCombinedLanes], 0u);
+    }
 
     double worstMuError = 0.0;
     uint64_t exactKeys = 0;
