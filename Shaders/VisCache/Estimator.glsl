@@ -48,6 +48,9 @@ VC_FUNC VisCacheDecision visCacheDecide(uint visible, uint total, float contribu
         pFloor = clamp(bound, pMin, 1.0f);
     }
     VC_PRECISE float ratio = p.varThreshold > 0.0f ? var / p.varThreshold : 1.0f;
+    // The fixed-probability control variate of Szécsi et al. 2003 is the baseline the variance
+    // rule is measured against: same µ, but every trusted query traces with one constant p.
+    if ((p.flags & kFlagFixedProbability) != 0u) ratio = 0.0f;
     d.mu = mu;
     d.p = clamp(ratio, pFloor, 1.0f);
     if (!(d.p >= pMin)) d.p = 1.0f; // NaN guard

@@ -13,6 +13,7 @@ const uint kFlagVarianceGatedWrites = 4u; ///< inserts refine only below high-va
 const uint kFlagSubgroupCombine = 8u;     ///< lanes hitting one entry share one CAS
 const uint kFlagEviction = 16u;           ///< full buckets evict their weakest entry
 const uint kFlagMonotonicity = 32u;       ///< one ray also updates the implied distance bins
+const uint kFlagFixedProbability = 64u;   ///< baseline: p = pMin for every trusted entry (Szécsi et al. 2003)
 const uint kDefaultFlags = 2u | 4u | 8u | 16u | 32u;
 
 // Key modes (two bits in the key header).

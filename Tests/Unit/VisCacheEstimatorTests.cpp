@@ -285,5 +285,21 @@ TEST(VisCacheEstimator, SelectionWeightIsMuFlooredAtMuMinAndOneWhenUntrusted) {
     EXPECT_GT(visCacheSelectionWeight(0u, 100u, params), 0.0f) << "a zero floor is raised: no light may get weight 0";
 }
 
+TEST(VisCacheEstimator, FixedProbabilityTracesWithPMinWhateverTheVarianceButKeepsTheFireflyFloor) {
+    VisCacheConfig config;
+    config.flags |= kFlagFixedProbability;
+    config.pMin = 0.25f;
+    config.trustThreshold = 1;
+    VisCacheParams params = makeShaderParams(config, VisCacheView{}, 1u, 1u, 0u);
+    for (uint visible = 0; visible <= 100; ++visible) {
+        VisCacheDecision d = visCacheDecide(visible, 100u, 1.0f, 0.5f, params);
+        ASSERT_TRUE(d.trusted);
+        ASSERT_EQ(d.p, 0.25f) << "µ " << visible / 100.0 << ": the variance rule would give " << (visible * (100 - visible)) / 2000.0;
+    }
+    EXPECT_EQ(visCacheDecide(0u, 0u, 1.0f, 0.5f, params).p, 1.0f) << "a miss still traces with p = 1";
+    params.fireflyBudget = 1.0f;
+    EXPECT_EQ(visCacheDecide(50u, 100u, 1.0f, 0.5f, params).p, 0.5f) << "C·max(µ,1-µ)/budget = 0.5 still floors p";
+}
+
 } // namespace
 } // namespace viscache::test

@@ -19,6 +19,7 @@ PRESETS = {
     "no_subgroup_combining": {"subgroupCombining": False},
     "no_eviction": {"eviction": False},
     "no_monotonicity": {"distanceMonotonicity": False},
+    "fixed_probability": {"fixedProbability": True, "pMin": 0.25},
     "jitter": {"jitter": True},
     "decay": {"decayPeriod": 16},
     "pospos": {"keyMode": "PosPos"},

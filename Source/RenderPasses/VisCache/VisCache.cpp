@@ -21,6 +21,7 @@ const FlagProperty kFlagProperties[] = {
     {"subgroupCombining", kFlagSubgroupCombine},
     {"eviction", kFlagEviction},
     {"distanceMonotonicity", kFlagMonotonicity},
+    {"fixedProbability", kFlagFixedProbability},
 };
 
 uint32_t parseKeyMode(const std::string& name) {
