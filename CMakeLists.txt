@@ -12,6 +12,15 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(VISCACHE_BUILD_TESTS "Build the GoogleTest suites" ON)
+# The asan preset (scripts/test-sanitizers.sh): AddressSanitizer (leaks included) and
+# UndefinedBehaviorSanitizer on every target. UB aborts instead of printing and carrying on, so
+# a report fails the test that caused it. Shared libraries link the runtime dynamically (gcc),
+# which is what lets dlopen'ed plugins and the Python module share the executable's one copy.
+option(VISCACHE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(VISCACHE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Everything that runs lands in bin/: the runner, the framework library, the Python module,
 # and plugins/ next to them (Falcor's layout: plugins are found relative to the binary).
