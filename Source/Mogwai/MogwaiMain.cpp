@@ -6,6 +6,7 @@
 #include "Core/Log.h"
 #include "Mogwai/FalcorBindings.h"
 #include "Mogwai/Mogwai.h"
+#include "Mogwai/MogwaiOptions.h"
 #include <pybind11/embed.h>
 #include <algorithm>
 #include <cstdio>
@@ -21,85 +22,6 @@ PYBIND11_EMBEDDED_MODULE(falcor, module) { viscache::bindFalcor(module); }
 
 namespace viscache {
 namespace {
-
-struct Options {
-    std::string script;
-    std::string scene;
-    uint32_t width = 256; // small default: every pixel costs real CPU time on lavapipe
-    uint32_t height = 256;
-    std::optional<uint64_t> frames;
-    int verbosity = static_cast<int>(LogLevel::Warning);
-    std::string outputDir;
-    bool validation = false;
-};
-
-const char* const kUsage =
-    "usage: mogwai [options]\n"
-    "  --headless           accepted for Falcor compatibility (there is never a window)\n"
-    "  -s, --script FILE    Python render-graph script, run with `m` (the runner) predefined\n"
-    "  -S, --scene FILE     glTF scene loaded before the script runs\n"
-    "  --width N            frame width in pixels (default 256)\n"
-    "  --height N           frame height in pixels (default 256)\n"
-    "  --frames N           total frames to render, counting those the script rendered\n"
-    "                       (default: up to the last scheduled capture, at least 1)\n"
-    "  --output-dir DIR     capture directory; the marked outputs of the last frame are written there\n"
-    "  -v, --verbosity N    0 error, 1 warning (default), 2 info, 3 debug\n"
-    "  --validation         enable the Vulkan validation layer (also VISCACHE_VALIDATION=1)\n"
-    "  -h, --help           this text\n";
-
-struct UsageError {
-    std::string message;
-};
-
-uint64_t parseNumber(const std::string& flag, const std::string& text, uint64_t min, uint64_t max) {
-    size_t used = 0;
-    unsigned long long value = 0;
-    try {
-        if (!text.empty() && text[0] != '-') value = std::stoull(text, &used, 10);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    if (text.empty() || used != text.size() || value < min || value > max)
-        throw UsageError{concat(flag, ": expected an integer in ", min, "..", max, ", got '", text, "'")};
-    return value;
-}
-
-/// Returns false if --help was given.
-bool parseArguments(int argc, char** argv, Options& options) {
-    for (int i = 1; i < argc; ++i) {
-        std::string arg = argv[i];
-        // Accept both "--flag value" and "--flag=value".
-        std::string inlineValue;
-        bool hasInline = false;
-        if (arg.rfind("--", 0) == 0 && arg.find('=') != std::string::npos) {
-            inlineValue = arg.substr(arg.find('=') + 1);
-            arg = arg.substr(0, arg.find('='));
-            hasInline = true;
-        }
-        auto value = [&]() -> std::string {
-            if (hasInline) return inlineValue;
-            if (i + 1 >= argc) throw UsageError{concat(arg, ": missing value")};
-            return argv[++i];
-        };
-        auto noValue = [&]() {
-            if (hasInline) throw UsageError{concat(arg, ": takes no value")};
-        };
-        if (arg == "-h" || arg == "--help") return false;
-        else if (arg == "--headless") noValue();
-        else if (arg == "--validation") { noValue(); options.validation = true; }
-        else if (arg == "-s" || arg == "--script") options.script = value();
-        else if (arg == "-S" || arg == "--scene") options.scene = value();
-        else if (arg == "--width") options.width = uint32_t(parseNumber(arg, value(), 1, 16384));
-        else if (arg == "--height") options.height = uint32_t(parseNumber(arg, value(), 1, 16384));
-        else if (arg == "--frames") options.frames = parseNumber(arg, value(), 0, 1u << 30);
-        else if (arg == "-v" || arg == "--verbosity") options.verbosity = int(parseNumber(arg, value(), 0, 3));
-        else if (arg == "--output-dir") {
-            options.outputDir = value();
-            if (options.outputDir.empty()) throw UsageError{"--output-dir: empty directory name"};
-        } else throw UsageError{concat("unknown argument '", arg, "'")};
-    }
-    return true;
-}
 
 /// Outcome of running the script: go on, stop rendering (the script called exit()), or fail.
 struct ScriptResult {
@@ -157,7 +79,7 @@ ScriptResult runScript(const std::string& path, const std::shared_ptr<Mogwai>& m
 
 /// Frames still to render after the script: --frames counts the script's frames too; without
 /// it, render up to the last scheduled capture of the active graph, and at least one frame.
-uint64_t framesToRender(const Options& options, Mogwai& mogwai) {
+uint64_t framesToRender(const MogwaiOptions& options, Mogwai& mogwai) {
     uint64_t done = mogwai.framesRendered();
     if (options.frames) return *options.frames > done ? *options.frames - done : 0;
     uint64_t remaining = done == 0 ? 1 : 0;
@@ -170,7 +92,7 @@ uint64_t framesToRender(const Options& options, Mogwai& mogwai) {
     return remaining;
 }
 
-void printStats(const Options& options, Mogwai& mogwai) {
+void printStats(const MogwaiOptions& options, Mogwai& mogwai) {
     auto graph = mogwai.activeGraph();
     uvec2 dims = mogwai.frameDims();
     double raysPerPixel = mogwai.framesRendered() ? mogwai.lastFrame().shadowRays / (double(dims.x) * dims.y) : 0.0;
@@ -189,10 +111,9 @@ void reportValidation(const Device& device) {
     for (size_t i = 0; i < messages.size() && i < 5; ++i) logWarning("  ", messages[i]);
 }
 
-int run(const Options& options) {
+int run(const MogwaiOptions& options) {
     // Checked before the device exists so a mistyped path fails in milliseconds.
-    if (!options.script.empty() && !std::ifstream(options.script))
-        throwError("script '", options.script, "': cannot open the file");
+    if (!options.script.empty()) checkScriptFile(options.script);
     DeviceDesc desc;
     desc.enableValidation = options.validation;
     std::shared_ptr<Device> device = Device::create(desc);
@@ -240,14 +161,14 @@ int run(const Options& options) {
 
 int main(int argc, char** argv) {
     using namespace viscache;
-    Options options;
+    MogwaiOptions options;
     try {
-        if (!parseArguments(argc, argv, options)) {
-            std::fputs(kUsage, stdout);
+        if (!parseMogwaiArguments(argc, argv, options)) {
+            std::fputs(kMogwaiUsage, stdout);
             return 0;
         }
     } catch (const UsageError& e) {
-        std::fprintf(stderr, "mogwai: %s\n%s", e.message.c_str(), kUsage);
+        std::fprintf(stderr, "mogwai: %s\n%s", e.message.c_str(), kMogwaiUsage);
         return 2;
     }
     setLogVerbosity(static_cast<LogLevel>(options.verbosity));
