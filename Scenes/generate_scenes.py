@@ -481,10 +481,19 @@ def cornell_lights(scale=1.0):
     return builder
 
 
-def pillars(scale=1.0):
+def pillars(scale=1.0, lights=None):
     """Pillars: many shadow boundaries. 8 × 8 square pillars on a ground plane among 256 point
     lights and 64 small downward emissive quads at mixed heights (some above the pillar tops,
-    some at knee height): every shading point sees a different subset of lights."""
+    some at knee height): every shading point sees a different subset of lights.
+
+    lights: a variant with about this many lights in all (a third of them emissive triangles,
+    as in the committed scene), intensities scaled so the total power stays that of the
+    committed scene; None writes the committed scene."""
+    point_count, lamp_count, power_scale = 256, 64, 1.0
+    if lights is not None:
+        lamp_count = max(1, round(lights / 6))  # two emissive triangles per quad
+        point_count = max(1, lights - 2 * lamp_count)
+        power_scale = 384.0 / (point_count + 2 * lamp_count)
     builder = GltfBuilder("Pillars", scale)
     rng = random.Random(8)
     ground_material = builder.add_material("Ground", base_color=(0.6, 0.6, 0.58), roughness=0.8)
@@ -506,16 +515,16 @@ def pillars(scale=1.0):
             if y > height or all(max(abs(x - cx), abs(z - cz)) > half_width + 0.05 for cx, cz in centres):
                 return x, y, z
 
-    for i in range(256):
+    for i in range(point_count):
         x, y, z = free_position(0.2, 4.0)
         warmth = rng.random()
-        builder.add_point_light("Light%03d" % i, (x, y, z), intensity=0.08,
+        builder.add_point_light("Light%03d" % i, (x, y, z), intensity=0.08 * power_scale,
                                 color=(1.0, 0.75 + 0.25 * warmth, 0.55 + 0.45 * warmth))
 
     emitter = builder.add_material("Lamp", base_color=(0.0, 0.0, 0.0), roughness=1.0,
-                                   emissive=(0.8, 0.9, 1.0), emissive_strength=20.0)
+                                   emissive=(0.8, 0.9, 1.0), emissive_strength=20.0 * power_scale)
     lamp_parts = []
-    for i in range(64):
+    for i in range(lamp_count):
         x, y, z = free_position(0.5, 3.6)
         lamp_parts.append(GltfBuilder.quad([x - 0.05, y, z - 0.05], [0.1, 0, 0], [0, 0, 0.1]))  # faces -Y
     builder.add_node("Lamps", mesh=builder.add_mesh("Lamps", [GltfBuilder.merge(lamp_parts) + (emitter,)]))
@@ -573,10 +582,14 @@ def blinds(scale=1.0):
     return builder
 
 
-def city(scale=1.0):
+def city(scale=1.0, detail=1.0):
     """City: scale. A 10 × 10 grid of city blocks, four buildings each, with facades divided
     into floors and bays (110k triangles in a few primitives, so large BLASes) and 1,724
-    emissive street-lamp quads (3,448 emissive triangles) along both sides of every street."""
+    emissive street-lamp quads (3,448 emissive triangles) along both sides of every street.
+
+    detail: a variant whose facades have about detail × as many cells per side (so about
+    detail² × the triangles) with the same buildings, lamps and camera; 1 writes the committed
+    scene."""
     builder = GltfBuilder("City", scale)
     rng = random.Random(1000)
     facade_materials = [builder.add_material("Facade%d" % i, base_color=color, roughness=0.8)
@@ -610,6 +623,9 @@ def city(scale=1.0):
                     height = 7.0 + (10.0 + 60.0 * tallness * tallness) * (0.5 + rng.random())
                     floors = max(2, round(height / floor_height))
                     cells = (max(2, round(width / bay_width)), floors, max(2, round(depth / bay_width)))
+                    if detail != 1.0:
+                        # Only the tessellation changes: building sizes (whole floors) stay.
+                        cells = tuple(max(1, round(c * detail)) for c in cells)
                     part = GltfBuilder.box((width, floors * floor_height, depth), cells, bottom=False)
                     part = transform_part(part, translation=(lot_x + 0.25 * block_size, 0.5 * floors * floor_height,
                                                              lot_z + 0.25 * block_size))
@@ -755,6 +771,11 @@ def main(arguments):
                         help="multiply every length by this factor (intensities by its square)")
     parser.add_argument("--output-dir", default=None,
                         help="where to write (default: this folder; required with --scale)")
+    parser.add_argument("--pillars-lights", type=int, default=None, metavar="N",
+                        help="Pillars variant with about N lights (same total power); needs --output-dir")
+    parser.add_argument("--city-detail", type=float, default=1.0, metavar="D",
+                        help="City variant with D x the facade cells per side (about D^2 x the triangles); "
+                             "needs --output-dir")
     args = parser.parse_args(arguments)
     unknown = [name for name in args.scenes if name not in SCENES]
     if unknown:
@@ -763,9 +784,17 @@ def main(arguments):
         parser.error("--scale %r: expected a finite factor > 0" % args.scale)
     if args.scale != 1.0 and args.output_dir is None:
         parser.error("--scale needs --output-dir: scaled copies are not written over the committed scenes")
+    if args.pillars_lights is not None and not 3 <= args.pillars_lights <= 1 << 20:
+        parser.error("--pillars-lights %d: expected a light count in 3..1048576" % args.pillars_lights)
+    if not (math.isfinite(args.city_detail) and 0.01 <= args.city_detail <= 16.0):
+        parser.error("--city-detail %r: expected a factor in 0.01..16" % args.city_detail)
+    variant = args.pillars_lights is not None or args.city_detail != 1.0
+    if variant and args.output_dir is None:
+        parser.error("--pillars-lights/--city-detail need --output-dir: variants are not written over the committed scenes")
+    variant_options = {"Pillars": {"lights": args.pillars_lights}, "City": {"detail": args.city_detail}}
     directory = args.output_dir or SCENE_DIR
     for name in args.scenes or SCENES:
-        builder = SCENES[name](args.scale)
+        builder = SCENES[name](args.scale, **variant_options.get(name, {}))
         for path in builder.write(directory):
             print(path)
 
