@@ -8,6 +8,8 @@
 #
 # Ablations: VISCACHE_PRESET=<name> in the environment, or render_graph_ReSTIRDI_VisCache(preset)
 # from a script; the presets are the PRESETS table below (each overrides VisCache properties).
+# render_graph_ReSTIRDI_VisCache(visibility="Full" | "None") is the same pipeline without the
+# cache, the baseline scripts/bench/run.py measures the presets against.
 import os
 
 from falcor import *
@@ -29,21 +31,32 @@ RESTIR_PRESETS = {
 }
 
 
-def render_graph_ReSTIRDI_VisCache(preset=None):
+def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, name="ReSTIRDI_VisCache", cache=None):
+    """visibility "Full" or "None" builds the same pipeline without the cache (the baselines the
+    presets are measured against); seed goes to ReSTIRDI and VisCache (independent runs); cache
+    holds further VisCache properties, applied over the preset's (e.g. a table capacity)."""
     preset = preset or os.environ.get("VISCACHE_PRESET", "default")
     if preset not in PRESETS and preset not in RESTIR_PRESETS:
         raise ValueError(f"unknown VisCache preset '{preset}'; known: {', '.join(sorted([*PRESETS, *RESTIR_PRESETS]))}")
-    g = RenderGraph("ReSTIRDI_VisCache")
+    if visibility not in ("VisCache", "Full", "None"):
+        raise ValueError(f"visibility '{visibility}': expected VisCache, Full or None")
+    cached = visibility == "VisCache"
+    if not cached and (preset != "default" or cache):
+        raise ValueError(f"preset '{preset}' and cache properties configure the cache; visibility '{visibility}' has none")
+    g = RenderGraph(name)
     g.create_pass("GBufferRT", "GBufferRT", {})
-    g.create_pass("VisCache", "VisCache", PRESETS.get(preset, {}))
-    restir = {"mode": "Spatiotemporal", "biasCorrection": "Basic", "visibility": "VisCache", "cacheSelection": True}
+    if cached:
+        g.create_pass("VisCache", "VisCache", {"seed": seed, **PRESETS.get(preset, {}), **(cache or {})})
+    restir = {"mode": "Spatiotemporal", "biasCorrection": "Basic", "visibility": visibility, "cacheSelection": cached,
+              "seed": seed}
     restir.update(RESTIR_PRESETS.get(preset, {}))
     g.create_pass("ReSTIRDI", "ReSTIRDI", restir)
     g.create_pass("AccumulatePass", "AccumulatePass", {"enabled": True})
     g.create_pass("ToneMapper", "ToneMapper", {"exposure": 0.0, "autoExposure": False})
     for channel in ["posW", "normW", "faceNormalW", "albedo", "viewW", "mtlParams", "emissive", "mvec"]:
         g.add_edge("GBufferRT." + channel, "ReSTIRDI." + channel)
-    g.add_edge("VisCache", "ReSTIRDI")
+    if cached:
+        g.add_edge("VisCache", "ReSTIRDI")
     g.add_edge("ReSTIRDI.color", "AccumulatePass.input")
     g.add_edge("AccumulatePass.output", "ToneMapper.src")
     g.mark_output("ToneMapper.dst")
