@@ -1,24 +1,24 @@
 #!/usr/bin/python3
-"""Writes docs/RESULTS.md from the JSON of scripts/bench/restir_bench.py (nothing in it is
-typed by hand: rerun the benchmark and this script to change it).
+"""Writes docs/RESULTS.md and its plots (docs/images/*.png) from the results of
+scripts/bench/run.py; nothing in either is typed by hand: rerun both to change them.
 
-    /usr/bin/python3 scripts/bench/report.py [results/bench/restir_bench.json] [-o docs/RESULTS.md]
+    /usr/bin/python3 scripts/bench/report.py [--results results/bench] [-o docs/RESULTS.md] [--images docs/images]
 
-Every number is a CSV row's value (relMSE after n frames: the row with frame = n) or a mean of
-a stated set of rows of results/bench/restir_bench.csv (the JSON holds the same rows).
+Every number is a value or a stated mean of rows of the run's CSV files (summary.py holds the
+rules); the sections of scripts/bench/report_dynamic.py (debug views, Orbit recovery) follow
+when that file exists.
 """
 import argparse
+import importlib.util
 import json
+import math
 import os
-import statistics
+import sys
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-LEVELS = 8
-
-
-def mean(rows, key):
-    values = [float(r[key]) for r in rows if r[key] != ""]
-    return statistics.fmean(values) if values else float("nan")
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, HERE)
+from summary import Results, fit_exponent, sweep  # noqa: E402
 
 
 def pct(a, b):
@@ -26,146 +26,272 @@ def pct(a, b):
     return 100.0 * (1.0 - a / b) if b else float("nan")
 
 
-def ratio(a, b):
-    return a / b if b else float("nan")
+def f(value, digits=2):
+    return "–" if value == "" or value is None or (isinstance(value, float) and not math.isfinite(value)) \
+        else f"{value:.{digits}f}"
+
+
+def signed_pct(mean, ci):
+    return f"{100 * mean:+.2f} ± {100 * ci:.2f} %" if math.isfinite(ci) else "–"
+
+
+def dynamic_sections():
+    path = os.path.join(HERE, "report_dynamic.py")
+    if not os.path.exists(path):
+        print(f"note: {os.path.relpath(path, ROOT)} does not exist yet; its sections (debug views, Orbit recovery) "
+              f"are left out")
+        return None
+    spec = importlib.util.spec_from_file_location("report_dynamic", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.markdown_sections(ROOT)
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("json", nargs="?", default=os.path.join(ROOT, "results", "bench", "restir_bench.json"))
+    parser.add_argument("--results", default=os.path.join(ROOT, "results", "bench"),
+                        help="run.py's --output-dir (default results/bench)")
     parser.add_argument("-o", "--output", default=os.path.join(ROOT, "docs", "RESULTS.md"))
+    parser.add_argument("--images", default=None, help="plot folder (default: images/ beside the output)")
+    parser.add_argument("--no-dynamic", action="store_true", help="leave out report_dynamic.py's sections")
     args = parser.parse_args()
-    with open(args.json) as f:
-        data = json.load(f)
-    s = data["settings"]
-    frames, checkpoints = s["frames"], s["checkpoints"]
-    rows = data["rows"]
-    # Timing rows: the first measured frame follows a scene load, which rebuilds pipelines (the
-    # JIT cost the warm-up was for), so it is left out of every ms mean; rays are averaged over all.
-    time_from = 2 if frames > 1 else 1
+    json_path = os.path.join(args.results, "run.json")
+    try:
+        with open(json_path) as fh:
+            data = json.load(fh)
+    except (OSError, ValueError) as e:
+        sys.exit(f"error: {json_path}: {e} (run scripts/bench/run.py first)")
+    for key in ("settings", "frames", "tiles", "grid", "scaling", "csv", "machine", "git"):
+        if key not in data:
+            sys.exit(f"error: {json_path}: no '{key}' (not a scripts/bench/run.py result)")
+    images = os.path.abspath(args.images or os.path.join(os.path.dirname(os.path.abspath(args.output)), "images"))
 
-    def select(scene, config):
-        return [r for r in rows if r["scene"] == scene and r["config"] == config]
+    import numpy as np
+    import plots
+    res = Results(data)
+    pngs = plots.plot_all(res, images, np.load, ROOT)
+    text = render(res, data, pngs, os.path.dirname(os.path.abspath(args.output)))
+    dynamic = None if args.no_dynamic else dynamic_sections()
+    if dynamic:
+        text += "\n" + dynamic.rstrip("\n") + "\n"
+    os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
+    with open(args.output + ".tmp", "w") as fh:
+        fh.write(text)
+    os.replace(args.output + ".tmp", args.output)
+    print(f"wrote {os.path.relpath(args.output, ROOT)} and {len(pngs)} plots in {os.path.relpath(images, ROOT)}")
 
-    def summary(scene, config):
-        rs = select(scene, config)
-        timed = [r for r in rs if r["frame"] >= time_from]
-        by_frame = {r["frame"]: r for r in rs}
-        out = {"ms": mean(timed, "frameMs"), "gpu": mean(timed, "gpuMs.lighting"),
-               "rays": mean(rs, "shadowRaysPerPixel"), "final": mean(rs, "shadowRays.finalPerPixel"),
-               "rel": {n: float(by_frame[n]["relMSE"]) for n in checkpoints if n in by_frame}}
-        for key in ["traced", "skipped", "lookups"] + [f"hitsLevel{i}" for i in range(LEVELS)]:
-            out[key] = mean(rs, "vc." + key)
-        return out
 
-    m, g = data["machine"], data["git"]
+def render(res, data, pngs, doc_dir):
+    s, m, g = data["settings"], data["machine"], data["git"]
+    csv = data["csv"]
+    scenes, last = s["scenes"], s["frames"]
     out = []
     w = out.append
-    w("# ReSTIR DI with the visibility cache: measured results")
+    w("# Speed against error: measured results")
     w("")
-    w("Generated by `scripts/bench/report.py` from `results/bench/restir_bench.json`, written by "
-      "`scripts/bench/restir_bench.py`; do not edit by hand, rerun both instead.")
+    w("Generated by `scripts/bench/report.py` from the files `scripts/bench/run.py` writes under "
+      "`results/bench/`; do not edit by hand, rerun both instead:")
     w("")
+    w("```")
+    w(data["command"] + " && /usr/bin/python3 scripts/bench/report.py")
+    w("```")
+    w("")
+    load = data.get("loadAverage", {})
+    load_text = ""
+    if load.get("before") and load.get("after"):
+        load_text = (f"; load average (1/5/15 min) {'/'.join(f'{x:.2f}' for x in load['before'])} at the start, "
+                     f"{'/'.join(f'{x:.2f}' for x in load['after'])} at the end")
+    phases = ", ".join(f"{k} {v:.0f} s" for k, v in data.get("phaseSeconds", {}).items())
+    w(f"- Run time: {data['seconds']:.0f} s ({data['seconds'] / 60:.1f} min: {phases}){load_text}.")
     w(f"- Machine: {m['cpu']}, Vulkan device {m['device']}, Mesa {m['mesa']}, Linux {m['kernel']}, "
-      f"Python {m['python']}")
+      f"Python {m['python']}. The machine is shared: absolute ms move with its load, ratios much less "
+      f"(configurations render round-robin).")
     dirty = f" (working tree with local changes to: {', '.join(g['dirtyFiles'])})" if g["dirtyFiles"] else ""
-    w(f"- Commit: `{g['commit']}`{dirty}")
-    w(f"- Date: {data['started']}")
-    w(f"- Command: `{data['command']}`")
-    w(f"- Run time: {data['seconds']:.1f} s in all, of which {data['benchSeconds']:.1f} s rendering the "
-      f"configurations (the rest: references)")
+    w(f"- Commit: `{g['commit']}`{dirty}; started {data['started']}.")
     w("")
     w("## Settings")
     w("")
-    w(f"- Scenes: {', '.join(s['scenes'])}; {s['width']}×{s['height']} pixels; scenes are static.")
-    w(f"- Per configuration: {s['warmup']} warm-up frames (lavapipe compiles pipelines at their first "
-      f"dispatch), then the scene is loaded again (history, cache, accumulation and error measurement "
-      f"restart) and {frames} measured frames. All configurations of a scene are graphs in one process "
-      f"rendering round-robin, one frame each in turn.")
-    w(f"- ReSTIR DI: biasCorrection {s['biasCorrection']}, every other property at its default "
-      f"(8 light + 1 BRDF candidates, candidate visibility on). Visibility is the final shading's: "
-      f"`Full` a shadow ray, `VisCache` the cache's control-variate estimate (`+sel`: cacheSelection on), "
-      f"`None` no ray. VisCache pass at its defaults.")
-    w(f"- Reference: DirectLighting accumulated to {s['refSpp']} light samples per pixel "
-      f"(`scripts/make_references.py`, seed 1000):")
+    w(f"- Suite `{s['suite']}`: {', '.join(scenes)} at {s['width']}×{s['height']} pixels; per configuration and "
+      f"seed {s['warmup']} warm-up frames (lavapipe compiles pipelines at their first dispatch), then a restart "
+      f"(scene loaded again, clock rewound: ReSTIR history, cache, accumulation and error measurement start over) "
+      f"and {last} measured frames; seeds: {s['seeds']} (ReSTIRDI and VisCache `seed` 0…{s['seeds'] - 1}).")
+    w("- Each configuration is its own runner (`falcor.Mogwai`: scene, clock, render context); all configurations "
+      "of a scene and seed render round-robin, one frame each in turn, so load changes hit them alike. "
+      "The pipeline is `scripts/graphs/ReSTIRDI_VisCache.py` (ReSTIR DI Spatiotemporal, biasCorrection Basic, "
+      "candidate visibility on) with an ErrorMeasure pass on `AccumulatePass.output`.")
+    w("- Configurations (final-shading visibility; preset = the graph script's `PRESETS` / `RESTIR_PRESETS`):")
+    for c in s["configs"]:
+        props = ", ".join(f"`{k}: {json.dumps(v)}`" for k, v in c["properties"].items())
+        what = {"Full": "a shadow ray every time (the baseline)", "None": "no ray (biased reference point)"}.get(
+            c["name"], f"VisCache, preset `{c['preset']}`" + (f" ({props})" if props else ""))
+        w(f"  - `{c['name']}`: {what}")
+    w(f"- References (`scripts/make_references.py`, DirectLighting, seed {s['referenceSeed']}):")
     for scene, ref in data["references"].items():
         sc = ref["sidecar"]
-        w(f"  - {scene}: `{ref['path']}`, {sc['frames']} frames × {sc['samplesPerFrame']} samples, "
-          f"{sc['seconds']} s to render")
-    w(f"- relMSE: ErrorMeasure on AccumulatePass.output (mean of the first n measured frames) against the "
-      f"reference, mean over pixels and RGB of (a − b)² / (b² + ε), ε = {s['epsilon']}. The reference's own "
-      f"noise is part of it, so small differences between configurations at {max(checkpoints)} frames are "
-      f"within that floor.")
-    w(f"- ms/frame: host wall clock of a frame (`m.stats['frameMs']`: update, record, submit, wait, "
-      f"read-backs; it includes the ErrorMeasure pass, the same for every configuration), mean over measured "
-      f"frames {time_from}–{frames} (frame 1 follows the scene reload, which rebuilds pipelines). "
-      f"GPU ms: the `VisCache` + `ReSTIRDI` timer regions alone, same frames.")
-    w(f"- Rays/px: `shadowRays` (all stages) and `shadowRays.final` of the ReSTIRDI pass per pixel, mean "
-      f"over all {frames} measured frames. VisCache columns: the pass's per-frame statistics, mean over all "
-      f"measured frames.")
+        extra = (f"; animated: the same {sc['frames']} clock frames as the measurement, so only relMSE after "
+                 f"{last} frames compares like with like") if ref.get("animated") else ""
+        w(f"  - {scene}: `{ref['path']}`, {sc['frames']} frames × {sc['samplesPerFrame']} samples per pixel, "
+          f"{sc['seconds']} s to render{extra}")
+    w(f"- relMSE: mean over pixels and RGB of (a − b)² / (b² + ε), ε = {s['epsilon']}, of the mean of the first n "
+      f"measured frames against the reference; it includes the reference's own noise (a floor).")
+    w(f"- ms/frame: host wall clock of a frame (`frameMs`: scene update, record, submit, wait, read-backs; the "
+      f"ErrorMeasure and ToneMapper passes are in it for every configuration alike), mean over measured frames "
+      f"{res.time_from}–{last} of every seed (frame 1 follows the restart's scene load). GPU ms: the `VisCache` + "
+      f"`ReSTIRDI` timer regions (`gpuMs.lighting`). rays/px: `shadowRays` of the ReSTIRDI pass (every stage) per "
+      f"pixel, mean over all measured frames.")
+    w(f"- Bias: the signed error of the accumulated image (ErrorMeasure's `bias` output, mean(x) − reference, after "
+      f"{last} frames), averaged over tiles of {data['tiles'][0]['tilePixels'] if data['tiles'] else '–'}² pixels "
+      f"and divided by the reference's image mean; mean ± 95 % interval (1.96 standard errors) over tiles × seeds. "
+      f"\"vs Full\" is the paired difference (same seed and tile), in which the reference's own error cancels; "
+      f"\"no added bias detected\" means 0 lies inside its interval. Tiles are the samples because spatial reuse "
+      f"correlates nearby pixels; neighbouring tiles still share some reuse, so the intervals are if anything "
+      f"too narrow.")
+    w(f"- Equal-time relMSE ratio: after the time the faster configuration needs for {last} frames, the slower "
+      f"one's relMSE read at the fraction of its frames that fit (log-log interpolation between frames). "
+      + (f"For the animated {', '.join(sorted(res.animated))} (one reference, for all {last} frames) the slower one's "
+         f"relMSE is extrapolated as 1/frames instead: ratio = relMSE ratio × ms ratio. " if res.animated else ""))
     w("")
-    csv_name = data["csv"]
-    w(f"Traceability: for scene S and configuration C, a mean is over the rows of `{csv_name}` with "
-      f"`scene` = S and `config` = C (ms columns: `frame` ≥ {time_from}); relMSE@n is the `relMSE` of the "
-      f"row with `frame` = n. Columns: ms/frame `frameMs`, GPU ms `gpuMs.lighting`, rays/px "
-      f"`shadowRaysPerPixel`, final rays/px `shadowRays.finalPerPixel`, VisCache `vc.*`.")
+    w(f"Traceability: `{csv['frames']}` has one row per scene × config × seed × frame: ms/frame = mean `frameMs` "
+      f"over rows with `frame` ≥ {res.time_from}, GPU ms = mean `gpuMs.lighting` (same rows), rays/px = mean "
+      f"`shadowRaysPerPixel` (stages: `shadowRays.<stage>PerPixel`), relMSE@n = mean `relMSE` of the rows with "
+      f"`frame` = n, VisCache columns = mean `vc.*`. Bias: `{csv.get('tiles', '–')}` column `biasRel`. "
+      f"Equal-time images: `{csv.get('grid', '–')}`. Scaling: `{csv.get('scaling', '–')}`, one row per point.")
     w("")
-    last = max(checkpoints)
-    # The modes measured, in the order the run listed them.
-    modes = list(dict.fromkeys(c["mode"] for c in s["configs"]))
+
+    def img(name, alt):
+        if name in pngs:
+            w(f"![{alt}]({os.path.relpath(pngs[name], doc_dir)})")
+            w("")
+
+    # Headline.
     w("## Headline: Full vs VisCache")
     w("")
-    w(f"Savings = 1 − VisCache / Full; ratios are VisCache / Full (relMSE at equal frame counts, "
-      f"after {last} frames).")
+    w(f"Per scene, the cache configurations against `Full`. Savings = 1 − cache / Full (all shadow rays); "
+      f"equal-frame ratio = relMSE(cache) / relMSE(Full) after {last} frames; equal-time ratio as defined above "
+      f"(< 1: the cache wins at equal time). Bias vs Full: the paired difference of the relative image-mean error.")
     w("")
-    for scene in s["scenes"]:
-        w(f"### {scene}")
-        w("")
-        w("| mode | visibility | rays/px | final rays/px | ms/frame | GPU ms | ray savings (final) | "
-          f"ray savings (total) | relMSE@{last} ratio | ms/frame ratio | GPU ms ratio |")
-        w("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-        for mode in modes:
-            full = summary(scene, f"{mode}.Full")
-            w(f"| {mode} | Full | {full['rays']:.3f} | {full['final']:.3f} | {full['ms']:.1f} | {full['gpu']:.1f} "
-              f"| | | | | |")
-            for vis in ["VisCache", "VisCache+sel"]:
-                vc = summary(scene, f"{mode}.{vis}")
-                w(f"| {mode} | {vis} | {vc['rays']:.3f} | {vc['final']:.3f} | {vc['ms']:.1f} | {vc['gpu']:.1f} | "
-                  f"{pct(vc['final'], full['final']):.1f} % | {pct(vc['rays'], full['rays']):.1f} % | "
-                  f"{ratio(vc['rel'][last], full['rel'][last]):.3f} | {ratio(vc['ms'], full['ms']):.3f} | "
-                  f"{ratio(vc['gpu'], full['gpu']):.3f} |")
-        w("")
-    w("## Per configuration")
+    w("| scene | cache config | rays/px Full | rays/px cache | ms/frame Full | ms/frame cache | ray savings | "
+      "equal-frame relMSE ratio | equal-time relMSE ratio | bias vs Full | bias test |")
+    w("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+    for scene in scenes:
+        for config in ("VisCache", "VisCache+sel"):
+            if not res.has(scene, config):
+                continue
+            d, ci, _ = res.bias(scene, config, "Full")
+            w(f"| {scene} | {config} | {f(res.rays(scene, 'Full'), 3)} | {f(res.rays(scene, config), 3)} | "
+              f"{f(res.ms(scene, 'Full'), 1)} | {f(res.ms(scene, config), 1)} | "
+              f"{f(pct(res.rays(scene, config), res.rays(scene, 'Full')), 1)} % | "
+              f"{f(res.equal_frame_ratio(scene, config), 3)} | {f(res.equal_time_ratio(scene, config), 3)} | "
+              f"{signed_pct(d, ci)} | {res.bias_verdict(scene, config)} |")
     w("")
-    for scene in s["scenes"]:
+    img("relmse_vs_time", "relMSE against accumulated render time per scene and configuration")
+    img("relmse_vs_rays", "relMSE against accumulated shadow rays per pixel")
+    img("ray_savings", "shadow-ray savings against Full per scene")
+
+    # Per configuration.
+    checkpoints = [n for n in (1, 4, 16, 64, 256) if n < last] + [last]
+    w("## Every configuration")
+    w("")
+    w("relMSE@n: after n measured frames. Bias: relative image-mean error ± 95 % (absolute, against the reference; "
+      "its own error included) and the test of the paired difference to Full. VisCache columns: per frame over the "
+      "whole image — traced / skipped: cache-path visibility evaluations that did / did not trace a ray; misses: "
+      "no trusted entry (traced unconditionally); occupancy: live entries / capacity after the last frame.")
+    w("")
+    for scene in scenes:
         w(f"### {scene}")
         w("")
         rel_heads = " | ".join(f"relMSE@{n}" for n in checkpoints)
-        w(f"| configuration | ms/frame | GPU ms | rays/px | final rays/px | {rel_heads} | "
-          f"VisCache traced | skipped | hits per level (L0/L1/…) |")
-        w("|---|---:|---:|---:|---:|" + "---:|" * len(checkpoints) + "---:|---:|---|")
-        for c in s["configs"]:
-            r = summary(scene, c["name"])
-            rels = " | ".join(f"{r['rel'][n]:.4f}" for n in checkpoints)
-            if c["visibility"] == "VisCache":
-                hits = [r[f"hitsLevel{i}"] for i in range(LEVELS)]
-                while len(hits) > 1 and hits[-1] == 0:
-                    hits.pop()
-                vc = f"{r['traced']:.0f} | {r['skipped']:.0f} | {' / '.join(f'{h:.0f}' for h in hits)}"
-            else:
-                vc = "– | – | –"
-            w(f"| {c['name']} | {r['ms']:.1f} | {r['gpu']:.1f} | {r['rays']:.3f} | {r['final']:.3f} | {rels} | {vc} |")
+        w(f"| config | ms/frame | GPU ms | rays/px | cand. | temp. | spat. | final | {rel_heads} | equal-time ratio | "
+          f"bias | bias test | traced | skipped | misses | occupancy |")
+        w("|---|" + "---:|" * (7 + len(checkpoints) + 1) + "---:|---|---:|---:|---:|---:|")
+        for config in res.config_names:
+            if not res.has(scene, config):
+                continue
+            curve = res.rel_curve(scene, config)
+            rels = " | ".join(f(curve.get(n, float("nan")), 4) for n in checkpoints)
+            stages = " | ".join(f(res.rays(scene, config, st), 3) for st in ("candidates", "temporal", "spatial", "final"))
+            b, bci, _ = res.bias(scene, config)
+            cached = res.rows(scene, config)[0]["vc.lookups"] != ""
+            vc = " | ".join(f(res.mean(scene, config, "vc." + k), 0) for k in ("traced", "skipped", "misses")) + \
+                f" | {f(100 * float(res.rows(scene, config)[-1]['vc.occupancy']), 1)} %" if cached else "– | – | – | –"
+            base = config == "Full"
+            w(f"| {config} | {f(res.ms(scene, config), 1)} | {f(res.mean(scene, config, 'gpuMs.lighting', True), 1)} | "
+              f"{f(res.rays(scene, config), 3)} | {stages} | {rels} | "
+              f"{'1' if base else f(res.equal_time_ratio(scene, config), 3)} | {signed_pct(b, bci)} | "
+              f"{'–' if base else res.bias_verdict(scene, config)} | {vc} |")
         w("")
-    w("VisCache counts are per frame over the whole image (not per pixel), from the pass's statistics: "
-      "`traced` cache-path visibility evaluations that traced a shadow ray, `skipped` those the cache "
-      "answered without one, and hits per level: lookups answered by that level (with `+sel` these include "
-      "cacheSelection's lookups in the RIS target, hence the larger level-0 count).")
-    w("")
-    os.makedirs(os.path.dirname(args.output), exist_ok=True)
-    with open(args.output + ".tmp", "w") as f:
-        f.write("\n".join(out))
-    os.replace(args.output + ".tmp", args.output)
-    print(f"wrote {os.path.relpath(args.output, ROOT)}")
+
+    # Equal-time images.
+    if data["grid"]:
+        w("## Equal-time images")
+        w("")
+        w(f"Each configuration accumulated for the time `Full` needs for {s['gridFrames']} frames, at each "
+          f"configuration's measured ms/frame (seed 0); centre crops, clamped radiance with gamma 2.2. "
+          f"Rows of `{csv['grid']}`:")
+        w("")
+        w("| scene | config | budget (ms) | ms/frame | frames | relMSE |")
+        w("|---|---|---:|---:|---:|---:|")
+        for r in data["grid"]:
+            w(f"| {r['scene']} | {r['config']} | {r['budgetMs']:.0f} | {r['msPerFrame']:.1f} | {r['frames']} | "
+              f"{r['relMSE']:.4f} |")
+        w("")
+        img("image_grid", "reference, Full, VisCache and None after equal render time")
+
+    # Scaling.
+    if data["scaling"]:
+        sw = s["scaling"]
+        w("## Scaling")
+        w("")
+        w(f"One runner per configuration renders {sw['warmup']} warm-up and {sw['frames']} measured frames per point "
+          f"(means over the measured ones); resolution on Pillars, light count on Pillars variants "
+          f"(`Scenes/generate_scenes.py --pillars-lights N`, same total power), triangle count on City variants "
+          f"(`--city-detail D`: the same buildings, lamps and camera, finer facades), written under "
+          f"`results/bench/scenes/`. Growth exponents: least-squares slope of log ms against log x over the "
+          f"points shown.")
+        w("")
+        for name, label, unit in [("pixels", "pixels", "px"), ("lights", "lights", ""), ("triangles", "triangles", "")]:
+            rows = [r for r in data["scaling"] if r["sweep"] == name]
+            if not rows:
+                continue
+            configs = list(dict.fromkeys(r["config"] for r in rows))
+            fits = ", ".join(f"{c}: ms ∝ {label}^{fit_exponent(*zip(*sweep(data, name, c, 'frameMs'))):.2f}"
+                             for c in configs)
+            w(f"### Against {label}")
+            w("")
+            w(f"Fitted: {fits}.")
+            w("")
+            heads = " | ".join(f"{c} ms/frame | {c} rays/px" for c in configs)
+            w(f"| {label} | size | triangles | lights | {heads} | cache MiB |")
+            w("|---:|---|---:|---:|" + "---:|" * (2 * len(configs)) + "---:|")
+            for x in sorted(dict.fromkeys(r["x"] for r in rows)):
+                at = {r["config"]: r for r in rows if r["x"] == x}
+                any_row = next(iter(at.values()))
+                cells = " | ".join(f"{f(at[c]['frameMs'], 1)} | {f(at[c]['shadowRaysPerPixel'], 3)}" if c in at else "– | –"
+                                   for c in configs)
+                cache = next((r["vc.tableBytes"] for r in at.values() if r["vc.tableBytes"] != ""), "")
+                w(f"| {x:,} | {any_row['width']}×{any_row['height']} | {any_row['triangles']:,} | {any_row['lights']:,} | "
+                  f"{cells} | {f(cache / 2 ** 20 if cache != '' else '', 2)} |")
+            w("")
+        img("scaling", "ms per frame against pixels, lights and triangles; cache memory against pixels")
+        rows = sorted((r for r in data["scaling"] if r["sweep"] == "capacity"), key=lambda r: r["x"])
+        if rows:
+            w("### Table size")
+            w("")
+            w(f"VisCache on Pillars at {s['width']}×{s['height']} with the table's `capacity` set (the default is "
+              f"width × height × levels × 4 entries). Occupancy: live entries (claimed minus emptied by decay) / "
+              f"capacity after the last frame; probe slots per lookup: bucket slots examined by lookups and inserts "
+              f"per visibility lookup; misses and evictions per frame.")
+            w("")
+            w("| capacity (entries) | MiB | occupancy | probe slots / lookup | misses / frame | evictions / frame | "
+              "rays/px | ms/frame |")
+            w("|---:|---:|---:|---:|---:|---:|---:|---:|")
+            for r in rows:
+                w(f"| {r['x']:,} | {f(r['vc.tableBytes'] / 2 ** 20, 2)} | {f(100 * r['vc.occupancy'], 1)} % | "
+                  f"{f(r['vc.probeSlotsPerLookup'], 2)} | {f(r['vc.misses'], 0)} | {f(r['vc.evictions'], 0)} | "
+                  f"{f(r['shadowRaysPerPixel'], 3)} | {f(r['frameMs'], 1)} |")
+            w("")
+            img("capacity", "occupancy, probe length and rays against table capacity")
+    return "\n".join(out) + "\n"
 
 
 if __name__ == "__main__":

@@ -1,0 +1,108 @@
+"""The speed-against-error harness itself: `scripts/bench/run.py --quick` then
+`scripts/bench/report.py` into a temporary folder must produce every result file, finite
+values, every plot and a RESULTS.md that names them. It judges no speed (a shared machine)."""
+import csv
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import unittest
+
+from mogwai_test_support import SOURCE_DIR
+
+RUN = os.path.join(SOURCE_DIR, "scripts", "bench", "run.py")
+REPORT = os.path.join(SOURCE_DIR, "scripts", "bench", "report.py")
+PLOTS = ["relmse_vs_time", "relmse_vs_rays", "ray_savings", "image_grid", "scaling", "capacity"]
+
+
+def run(*args, timeout=900):
+    return subprocess.run([sys.executable, *args], capture_output=True, text=True, timeout=timeout)
+
+
+class QuickBenchmark(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory(prefix="viscache-bench-")
+        cls.results = os.path.join(cls.tmp.name, "results")
+        cls.bench = run(RUN, "--quick", "--output-dir", cls.results, "--references-dir", os.path.join(cls.tmp.name, "refs"))
+        cls.report = None
+        if cls.bench.returncode == 0:
+            cls.report = run(REPORT, "--results", cls.results, "-o", os.path.join(cls.tmp.name, "RESULTS.md"),
+                             "--no-dynamic")
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def setUp(self):
+        self.assertEqual(self.bench.returncode, 0, f"run.py --quick failed:\n{self.bench.stdout}\n{self.bench.stderr}")
+
+    def rows(self, table):
+        with open(os.path.join(self.results, table + ".csv"), newline="") as f:
+            return list(csv.DictReader(f))
+
+    def test_result_files_have_rows_with_finite_values(self):
+        with open(os.path.join(self.results, "run.json")) as f:
+            data = json.load(f)
+        configs = [c["name"] for c in data["settings"]["configs"]]
+        self.assertIn("Full", configs)
+        self.assertIn("fixed_probability", configs)
+        frames = self.rows("frames")
+        self.assertEqual(len(frames), len(configs) * data["settings"]["frames"] * data["settings"]["seeds"])
+        self.assertEqual(len(data["frames"]), len(frames))
+        for table in ("frames", "tiles", "grid", "scaling"):
+            rows = self.rows(table)
+            self.assertTrue(rows, f"{table}.csv has no rows")
+            for row in rows:
+                for key, value in row.items():
+                    try:
+                        number = float(value)
+                    except ValueError:
+                        continue  # names, paths and the empty cells of cache-less configurations
+                    self.assertTrue(math.isfinite(number), f"{table}.csv: {key} = {value} in {row}")
+        for row in frames:
+            self.assertGreater(float(row["frameMs"]), 0.0)
+            self.assertGreater(float(row["relMSE"]), 0.0)
+            if row["config"] == "None":
+                self.assertEqual(float(row["shadowRays.finalPerPixel"]), 0.0)
+            if row["visibility"] == "VisCache":
+                self.assertGreater(float(row["vc.lookups"]), 0.0)
+        self.assertEqual({r["sweep"] for r in self.rows("scaling")}, {"pixels", "lights", "capacity"})
+
+    def test_report_writes_every_plot_and_names_it(self):
+        self.assertIsNotNone(self.report)
+        self.assertEqual(self.report.returncode, 0, f"report.py failed:\n{self.report.stdout}\n{self.report.stderr}")
+        with open(os.path.join(self.tmp.name, "RESULTS.md")) as f:
+            text = f.read()
+        self.assertIn("## Headline: Full vs VisCache", text)
+        self.assertIn("| Pillars | VisCache |", text)
+        self.assertIsNone(re.search(r"\bnan\b", text, re.I), "a NaN reached RESULTS.md")
+        for name in PLOTS:
+            path = os.path.join(self.tmp.name, "images", name + ".png")
+            with open(path, "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n", path)
+            self.assertGreater(os.path.getsize(path), 10_000, f"{path}: suspiciously small plot")
+            self.assertIn(f"(images/{name}.png)", text)
+
+
+class BadInput(unittest.TestCase):
+    def test_unknown_scene_and_configuration_are_named(self):
+        r = run(RUN, "--scenes", "NoSuchScene")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("NoSuchScene", r.stderr)
+        r = run(RUN, "--configs", "Full", "NoSuchConfig")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("NoSuchConfig", r.stderr)
+
+    def test_report_without_results_names_the_file(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = run(REPORT, "--results", tmp, "-o", os.path.join(tmp, "RESULTS.md"))
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("run.json", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()

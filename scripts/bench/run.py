@@ -1,0 +1,575 @@
+#!/usr/bin/python3
+"""Speed against error: ReSTIR DI with Full visibility, no visibility, a fixed-probability control
+variate, VisCache, VisCache + cacheSelection and every ablation preset of
+scripts/graphs/ReSTIRDI_VisCache.py, per scene, against converged references; then a scaling
+study (resolution, light count, triangle count, table size).
+
+    PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite default   # docs/RESULTS.md's run
+    PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --quick           # smoke run, about a minute
+    PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --scenes Pillars --size 64 --no-scaling
+    /usr/bin/python3 scripts/bench/report.py                                             # -> docs/RESULTS.md + plots
+
+Writes into --output-dir (default results/bench/, not committed):
+  frames.csv   one row per scene x configuration x seed x measured frame: ms, GPU ms per timer,
+               shadow rays per pixel per stage, relMSE, bias, VisCache statistics
+  tiles.csv    the signed relative error of the accumulated image per tile, per scene x
+               configuration x seed (the bias test's samples)
+  grid.csv     equal-time renders (reference / Full / VisCache / None) and their relMSE
+  scaling.csv  one row per scaling point: ms/frame, rays/px, cache bytes, occupancy, probe length
+  run.json     machine, commit, settings, command, run time, references, and every row above
+  captures/    the EXR captures those rows name
+
+Method. Each configuration is its own runner (falcor.Mogwai: own scene, clock and render
+context) and all configurations of a scene and seed render round-robin, one frame each in
+turn, so a change in machine load hits them alike and ratios stay fair; an animated scene
+(Orbit) advances in each runner exactly as in a run of its own. Each runner renders --warmup
+frames first (lavapipe JIT-compiles a pipeline at its first dispatch), then loads the scene
+again and rewinds its clock (history, cache, accumulation and error measurement restart) and
+renders --frames measured frames. relMSE: the ErrorMeasure pass on AccumulatePass.output (the
+mean of the measured frames so far) against the reference. For an animated scene the reference
+is DirectLighting accumulated over the same --frames clock frames, so only the last frame's
+relMSE compares like with like.
+"""
+import argparse
+import csv
+import importlib.util
+import json
+import math
+import os
+import platform
+import subprocess
+import sys
+import time
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import make_references  # noqa: E402  (reused: the reference graph and its cache by scene hash)
+
+ANIMATED_SCENES = {"Orbit"}
+REFERENCE_SEED = 1000
+VISCACHE_LEVELS = 8
+RESTIR_STATS = ["shadowRays", "shadowRays.candidates", "shadowRays.temporal", "shadowRays.spatial",
+                "shadowRays.final", "brdfRays"]
+VISCACHE_STATS = ["lookups", "traced", "skipped", "misses", "inserts", "claims", "evictions", "probeSlots",
+                  "droppedUpdates", "tableBytes", "tableEntries", "total.claims", "total.decayCleared"] + \
+    [f"hitsLevel{i}" for i in range(VISCACHE_LEVELS)]
+ERROR_STATS = ["relMSE", "mse", "mae", "nonFinite", "biasMean", "biasWithinSigma"]
+# Suites: what --suite selects (command-line options override single settings).
+SUITES = {
+    "default": {"scenes": ["Pillars", "Blinds", "City", "Orbit"], "size": 128, "frames": 32, "warmup": 4,
+                "seeds": 2, "ref_spp": 1024, "configs": None, "grid_frames": 16, "scaling": "default"},
+    "quick": {"scenes": ["Pillars"], "size": 48, "frames": 6, "warmup": 2, "seeds": 1, "ref_spp": 128,
+              "configs": ["Full", "None", "VisCache", "VisCache+sel", "fixed_probability"], "grid_frames": 4,
+              "scaling": "quick"},
+}
+# Scaling sweeps per suite: resolution on Pillars, light count on Pillars variants, City facade
+# detail (triangle count), table capacity (entries) on Pillars at the suite's size.
+SCALING = {
+    "default": {"sizes": [64, 128, 256, 512], "lights": [16, 64, 256, 1024, 4096],
+                "city_detail": [0.25, 0.5, 1.0, 2.0, 3.0], "capacities": [1 << 12, 1 << 14, 1 << 16, 1 << 18, 1 << 20],
+                "frames": 6, "warmup": 3},
+    "quick": {"sizes": [32, 48], "lights": [16, 64], "city_detail": [], "capacities": [1 << 10, 1 << 14],
+              "frames": 3, "warmup": 1},
+}
+SCALING_CONFIGS = ["Full", "VisCache"]
+
+
+def load_graph_script():
+    """scripts/graphs/ReSTIRDI_VisCache.py: the one definition of the pipeline and its presets."""
+    path = os.path.join(ROOT, "scripts", "graphs", "ReSTIRDI_VisCache.py")
+    spec = importlib.util.spec_from_file_location("viscache_restir_graph", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def all_configs(graphs):
+    """(name, visibility, preset): the two cache-less baselines, then every preset. The graph's
+    default preset is VisCache with cacheSelection; no_cache_selection is plain VisCache."""
+    configs = [("Full", "Full", "default"), ("None", "None", "default"),
+               ("VisCache", "VisCache", "no_cache_selection"), ("VisCache+sel", "VisCache", "default")]
+    configs += [(p, "VisCache", p) for p in [*graphs.PRESETS, *graphs.RESTIR_PRESETS]
+                if p not in ("default", "no_cache_selection")]
+    return configs
+
+
+class Progress:
+    """One line on stderr with a bar and an ETA from the work done so far; without a terminal,
+    a plain line every 10 % (a log stays readable)."""
+
+    def __init__(self, total):
+        self.total, self.done, self.start = max(1, total), 0, time.monotonic()
+        self.tty = sys.stderr.isatty()
+        self.last_decile = -1
+
+    def add_total(self, n):
+        self.total += n
+
+    def step(self, label, n=1):
+        self.done = min(self.total, self.done + n)
+        elapsed = time.monotonic() - self.start
+        eta = elapsed / self.done * (self.total - self.done)
+        fraction = self.done / self.total
+        if self.tty:
+            bar = "#" * int(30 * fraction)
+            sys.stderr.write(f"\r[{bar:<30}] {100 * fraction:5.1f} %  {fmt_s(elapsed)} elapsed  ETA {fmt_s(eta)}  "
+                             f"{label[:40]:<40}")
+            sys.stderr.flush()
+        elif int(10 * fraction) > self.last_decile:
+            self.last_decile = int(10 * fraction)
+            print(f"{100 * fraction:5.1f} % ({self.done}/{self.total} frames), {fmt_s(elapsed)} elapsed, "
+                  f"ETA {fmt_s(eta)}: {label}", file=sys.stderr, flush=True)
+
+    def note(self, text):
+        if self.tty:
+            sys.stderr.write("\r" + " " * 110 + "\r")
+        print(text, file=sys.stderr, flush=True)
+
+    def finish(self):
+        if self.tty:
+            sys.stderr.write("\n")
+
+
+def fmt_s(s):
+    return f"{int(s) // 60}:{int(s) % 60:02d}"
+
+
+def machine_info(device_name):
+    cpu = platform.processor() or "unknown"
+    try:
+        with open("/proc/cpuinfo") as f:
+            names = [line.split(":", 1)[1].strip() for line in f if line.startswith("model name")]
+        cpu = f"{names[0]} ({len(names)} logical CPUs)" if names else cpu
+    except OSError:
+        pass
+    mesa = "unknown"
+    try:
+        mesa = subprocess.run(["dpkg-query", "-W", "-f=${Version}", "mesa-vulkan-drivers"], capture_output=True,
+                              text=True, timeout=10).stdout.strip() or mesa
+    except (OSError, subprocess.SubprocessError):
+        pass
+    return {"cpu": cpu, "mesa": mesa, "device": device_name, "kernel": platform.release(),
+            "python": platform.python_version()}
+
+
+def load_average():
+    try:
+        return list(os.getloadavg())
+    except OSError:
+        return None
+
+
+def git_info():
+    def git(*a):
+        return subprocess.run(["git", "-C", ROOT, *a], capture_output=True, text=True).stdout
+    # Porcelain lines are "XY path"; the leading status column may be a space, so no strip() first.
+    dirty = [line[3:] for line in git("status", "--porcelain", "--untracked-files=no").splitlines() if line]
+    return {"commit": git("rev-parse", "HEAD").strip(), "dirtyFiles": dirty}
+
+
+def read_rgb(falcor, path):
+    """An EXR as a float32 array (height, width, 3)."""
+    import numpy as np
+    width, height, texels = falcor.read_exr(path)
+    return np.frombuffer(texels, dtype=np.float32).reshape(height, width, 4)[..., :3]
+
+
+class Runner:
+    """One configuration of one scene and seed: its own Mogwai, scene and graph."""
+
+    def __init__(self, falcor, graphs, scene_path, size, config, seed, reference=None, epsilon=0.01, cache=None):
+        self.name, self.visibility, self.preset = config
+        self.scene_path = scene_path
+        self.m = falcor.Mogwai(width=size, height=size)
+        self.m.load_scene(scene_path)
+        graph_name = f"{self.name}.s{seed}".replace("+", "_")
+        g = graphs.render_graph_ReSTIRDI_VisCache(self.preset, self.visibility, seed, graph_name, cache)
+        if reference:
+            g.create_pass("ErrorMeasure", "ErrorMeasure", {"referenceImagePath": reference, "epsilon": epsilon})
+            g.add_edge("AccumulatePass.output", "ErrorMeasure.source")
+            # Marked so the pass is never culled: its statistics and the bias image are what we read.
+            g.mark_output("ErrorMeasure.bias")
+        self.m.add_graph(g)
+
+    def restart(self):
+        """History, cache, accumulation and error measurement restart; an animation rewinds."""
+        self.m.load_scene(self.scene_path)
+        self.m.clock.frame = 0
+
+    def render(self, pixels):
+        self.m.render_frame()
+        return row_from_stats(self.m.stats, pixels)
+
+    def capture(self, directory, base):
+        self.m.frame_capture.output_dir = directory
+        self.m.frame_capture.base_filename = base
+        return self.m.frame_capture.capture()
+
+
+def row_from_stats(stats, pixels):
+    passes = stats["passes"]
+    restir = passes["ReSTIRDI"]
+    row = {"frameMs": stats["frameMs"]}
+    for name, ms in sorted(stats.get("timings", {}).items()):
+        row["gpuMs." + name] = ms
+    # GPU time of the lighting work alone (cache + ReSTIR), without the measurement passes.
+    row["gpuMs.lighting"] = stats["timings"].get("VisCache", 0.0) + stats["timings"].get("ReSTIRDI", 0.0)
+    for s in RESTIR_STATS:
+        row[s + "PerPixel"] = restir.get(s, 0.0) / pixels
+    vc = passes.get("VisCache")
+    for s in VISCACHE_STATS:
+        row["vc." + s] = vc.get(s, "") if vc else ""
+    # Live entries: claimed minus those the decay sweep emptied (an eviction replaces one).
+    row["vc.occupancy"] = ((vc["total.claims"] - vc["total.decayCleared"]) / vc["tableEntries"]
+                           if vc and vc.get("tableEntries") else "")
+    row["vc.probeSlotsPerLookup"] = vc["probeSlots"] / vc["lookups"] if vc and vc.get("lookups") else ""
+    err = passes.get("ErrorMeasure", {})
+    for s in ERROR_STATS:
+        row[s] = err.get(s, "")
+    row["accumulatedFrames"] = passes["AccumulatePass"]["accumulatedFrames"]
+    return row
+
+
+def tile_bias(falcor, bias_exr, reference_mean, tile):
+    """Signed error of each tile's mean, relative to the reference's image mean, so the mean over
+    tiles is the relative error of the image mean. Tiles (not pixels) are the samples: spatial
+    reuse correlates nearby pixels, tiles far apart much less."""
+    import numpy as np
+    bias = read_rgb(falcor, bias_exr)
+    h, w, _ = bias.shape
+    values = []
+    for y in range(0, h - tile + 1, tile):
+        for x in range(0, w - tile + 1, tile):
+            block = bias[y:y + tile, x:x + tile]
+            finite = np.isfinite(block).all(axis=2)
+            if finite.any():
+                values.append(float(block[finite].mean() / reference_mean))
+    return values
+
+
+def reference_for(scene, path, size, args, progress):
+    """Static scenes: ref_spp light samples per pixel, 64 per frame. Animated: the same clock
+    frames the measurement renders, ref_spp / frames samples each (the reference of the mean of
+    those frames)."""
+    if scene in ANIMATED_SCENES:
+        per_frame = max(1, args.ref_spp // args.frames)
+        spp, frames_needed = per_frame * args.frames, args.frames
+    else:
+        per_frame, spp, frames_needed = min(64, args.ref_spp), args.ref_spp, None
+        spp -= spp % per_frame
+    t = time.monotonic()
+    progress.note(f"reference {scene} {size}x{size}, {spp} spp ({per_frame} per frame) ...")
+    exr, sidecar = make_references.make_reference(path, size, size, spp, per_frame, REFERENCE_SEED,
+                                                  args.references_dir, quiet=True)
+    if frames_needed is not None and sidecar["frames"] != frames_needed:
+        # The cache is keyed by samples per pixel; an animated reference also needs its frames.
+        exr, sidecar = make_references.make_reference(path, size, size, spp, per_frame, REFERENCE_SEED,
+                                                      args.references_dir, force=True, quiet=True)
+    return {"path": os.path.relpath(exr, ROOT), "sidecar": sidecar, "animated": scene in ANIMATED_SCENES,
+            "secondsThisRun": round(time.monotonic() - t, 3)}
+
+
+def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out):
+    """Warm-up, restart, round-robin measured frames for every configuration and seed."""
+    import numpy as np
+    path = scene_path(scene)
+    pixels = args.size * args.size
+    ref_abs = os.path.join(ROOT, reference["path"])
+    ref_rgb = read_rgb(falcor, ref_abs)
+    reference_mean = float(ref_rgb[np.isfinite(ref_rgb).all(axis=2)].mean())
+    captures = os.path.join(args.output_dir, "captures", scene)
+    os.makedirs(captures, exist_ok=True)
+    tile = max(8, args.size // 4)
+    for seed in range(args.seeds):
+        runners = [Runner(falcor, graphs, path, args.size, c, seed, ref_abs, args.epsilon) for c in configs]
+        for _ in range(args.warmup):
+            for r in runners:
+                r.render(pixels)
+                progress.step(f"{scene} s{seed} warm-up {r.name}")
+        for r in runners:
+            r.restart()
+        for frame in range(1, args.frames + 1):
+            for r in runners:
+                row = {"scene": scene, "config": r.name, "visibility": r.visibility, "preset": r.preset,
+                       "seed": seed, "frame": frame}
+                row.update(r.render(pixels))
+                if row["accumulatedFrames"] != frame:
+                    raise RuntimeError(f"{scene} {r.name}: AccumulatePass holds {row['accumulatedFrames']} frames at "
+                                       f"measured frame {frame}; the restart after warm-up did not happen")
+                out["frames"].append(row)
+                progress.step(f"{scene} s{seed} frame {frame}/{args.frames}")
+        for r in runners:
+            files = r.capture(captures, f"{r.name}.s{seed}".replace("+", "_"))
+            bias = [p for p in files if ".ErrorMeasure.bias." in p and p.endswith(".exr")]
+            if len(bias) != 1:
+                raise RuntimeError(f"{scene} {r.name}: expected one ErrorMeasure.bias EXR capture, got {files}")
+            for i, value in enumerate(tile_bias(falcor, bias[0], reference_mean, tile)):
+                out["tiles"].append({"scene": scene, "config": r.name, "seed": seed, "tile": i, "tilePixels": tile,
+                                     "biasRel": value})
+        del runners
+
+
+def mean_ms(rows, scene, config):
+    """Mean frameMs of seed 0's measured frames from frame 2 on (frame 1 follows the restart's
+    scene load, which rebuilds pipelines) -- report.py's timing rule too."""
+    rows = [r for r in rows if r["scene"] == scene and r["config"] == config and r["seed"] == 0]
+    timed = [r["frameMs"] for r in rows if r["frame"] >= 2] or [r["frameMs"] for r in rows]
+    return sum(timed) / len(timed)
+
+
+def equal_time_grid(falcor, graphs, scene, configs, reference, args, progress, out):
+    """Full, VisCache and None accumulated for the same time budget: grid_frames frames of Full
+    at Full's measured ms/frame; the others get budget / their own ms/frame frames."""
+    import numpy as np
+    by_name = {c[0]: c for c in configs}
+    names = [n for n in ("Full", "VisCache", "None") if n in by_name]
+    pixels = args.size * args.size
+    ref_abs = os.path.join(ROOT, reference["path"])
+    budget = args.grid_frames * mean_ms(out["frames"], scene, "Full")
+    captures = os.path.join(args.output_dir, "captures", scene)
+    reference_npy = os.path.join(captures, "grid.reference.npy")
+    np.save(reference_npy, read_rgb(falcor, ref_abs))
+    for name in names:
+        ms = mean_ms(out["frames"], scene, name)
+        frames = max(1, round(budget / ms))
+        if reference["animated"]:
+            frames = min(frames, args.frames)  # the reference covers those clock frames only
+        r = Runner(falcor, graphs, scene_path(scene), args.size, by_name[name], 0, ref_abs, args.epsilon)
+        for _ in range(args.warmup):
+            r.render(pixels)
+        r.restart()
+        for i in range(frames):
+            row = r.render(pixels)
+            progress.step(f"{scene} equal-time {name} {i + 1}/{frames}")
+        files = r.capture(captures, f"grid.{name}")
+        image = [p for p in files if ".AccumulatePass.output." in p and p.endswith(".exr")]
+        if len(image) != 1:
+            raise RuntimeError(f"{scene} grid {name}: expected one AccumulatePass.output EXR, got {files}")
+        # Plain arrays beside the EXRs, so the plots need numpy only (not the falcor module).
+        np.save(os.path.join(captures, f"grid.{name}.npy"), read_rgb(falcor, image[0]))
+        out["grid"].append({"scene": scene, "config": name, "budgetMs": budget, "msPerFrame": ms, "frames": frames,
+                            "relMSE": row["relMSE"], "exr": os.path.relpath(image[0], ROOT),
+                            "image": os.path.relpath(os.path.join(captures, f"grid.{name}.npy"), ROOT),
+                            "reference": os.path.relpath(reference_npy, ROOT), "referenceExr": reference["path"]})
+
+
+def scene_path(scene):
+    """A suite scene name, or a path to a .gltf (scaling variants)."""
+    return scene if scene.endswith(".gltf") else os.path.join(ROOT, "Scenes", scene + ".gltf")
+
+
+def generate_variant(kind, value, directory):
+    """Scenes/generate_scenes.py's variant, written under the results folder (never Scenes/)."""
+    scene, option = {"lights": ("Pillars", "--pillars-lights"), "city_detail": ("City", "--city-detail")}[kind]
+    target = os.path.join(directory, f"{scene}.{kind}{value:g}")
+    path = os.path.join(target, scene + ".gltf")
+    if not os.path.exists(path):
+        subprocess.run([sys.executable, os.path.join(ROOT, "Scenes", "generate_scenes.py"), scene, option, f"{value:g}",
+                        "--output-dir", target], check=True, capture_output=True, text=True)
+    return path
+
+
+def scaling_study(falcor, graphs, sweeps, args, progress, out):
+    """Frame time, rays and cache memory against resolution, lights, triangles; occupancy and
+    probe length against table capacity. One runner per configuration and sweep: a resize or a
+    scene load keeps its pipelines where it can, so most points pay no compile."""
+    configs = [c for c in all_configs(graphs) if c[0] in SCALING_CONFIGS]
+    variants = os.path.join(args.output_dir, "scenes")
+
+    def measure(runner, sweep, x, size):
+        pixels = size * size
+        for _ in range(sweeps["warmup"]):
+            runner.render(pixels)
+            progress.step(f"scaling {sweep} {x:g} {runner.name} warm-up")
+        rows = []
+        for _ in range(sweeps["frames"]):
+            rows.append(runner.render(pixels))
+            progress.step(f"scaling {sweep} {x:g} {runner.name}")
+        m = runner.m
+
+        def avg(key):
+            values = [r[key] for r in rows if r[key] != ""]
+            return sum(values) / len(values) if values else ""
+        out["scaling"].append({
+            "sweep": sweep, "x": x, "config": runner.name, "scene": os.path.relpath(runner.scene_path, ROOT),
+            "width": size, "height": size, "triangles": m.scene_triangle_count, "lights": m.scene_light_count,
+            "frames": len(rows), "frameMs": avg("frameMs"), "gpuMs.lighting": avg("gpuMs.lighting"),
+            "shadowRaysPerPixel": avg("shadowRaysPerPixel"), "vc.tableBytes": rows[-1]["vc.tableBytes"],
+            "vc.tableEntries": rows[-1]["vc.tableEntries"], "vc.occupancy": rows[-1]["vc.occupancy"],
+            "vc.probeSlotsPerLookup": avg("vc.probeSlotsPerLookup"), "vc.misses": avg("vc.misses"),
+            "vc.evictions": avg("vc.evictions"), "vc.lookups": avg("vc.lookups")})
+
+    pillars = scene_path("Pillars")
+    for config in configs:
+        runner = Runner(falcor, graphs, pillars, sweeps["sizes"][0], config, 0)
+        for size in sweeps["sizes"]:
+            runner.m.resize_frame_buffer(size, size)
+            runner.restart()
+            measure(runner, "pixels", size * size, size)
+        runner.m.resize_frame_buffer(args.size, args.size)
+        for lights in sweeps["lights"]:
+            runner.scene_path = generate_variant("lights", lights, variants)
+            runner.restart()
+            measure(runner, "lights", runner.m.scene_light_count, args.size)
+        for detail in sweeps["city_detail"]:
+            runner.scene_path = generate_variant("city_detail", detail, variants)
+            runner.restart()
+            measure(runner, "triangles", runner.m.scene_triangle_count, args.size)
+        del runner
+    by_name = {c[0]: c for c in all_configs(graphs)}
+    for capacity in sweeps["capacities"]:
+        runner = Runner(falcor, graphs, pillars, args.size, by_name["VisCache"], 0, cache={"capacity": capacity})
+        runner.restart()
+        measure(runner, "capacity", capacity, args.size)
+        del runner
+
+
+def scaling_frames(sweeps):
+    points = (len(sweeps["sizes"]) + len(sweeps["lights"]) + len(sweeps["city_detail"])) * len(SCALING_CONFIGS)
+    return (points + len(sweeps["capacities"])) * (sweeps["warmup"] + sweeps["frames"])
+
+
+def write_csv(path, rows):
+    fields = list(dict.fromkeys(k for r in rows for k in r))
+    with open(path + ".tmp", "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=fields, restval="")
+        writer.writeheader()
+        writer.writerows(rows)
+    os.replace(path + ".tmp", path)
+
+
+def check_finite(out):
+    """A benchmark that measured NaN measured nothing: say where, and fail."""
+    for table, rows in out.items():
+        for row in rows:
+            for key, value in row.items():
+                if isinstance(value, float) and not math.isfinite(value):
+                    raise RuntimeError(f"{table}: non-finite {key} = {value} in row {row}")
+
+
+def parse_args(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--suite", choices=sorted(SUITES), default="default",
+                        help="settings preset (default: default, the docs/RESULTS.md run)")
+    parser.add_argument("--quick", action="store_true", help="same as --suite quick: Pillars, 48x48, 5 configurations, "
+                        "6 frames, a tiny scaling study (the harness's own test)")
+    parser.add_argument("--scenes", nargs="+", help="scene names in Scenes/")
+    parser.add_argument("--configs", nargs="+", help="configuration names (default: all; see --list-configs)")
+    parser.add_argument("--list-configs", action="store_true", help="print the configurations and exit")
+    parser.add_argument("--size", type=int, help="width = height in pixels")
+    parser.add_argument("--frames", type=int, help="measured frames per configuration and seed")
+    parser.add_argument("--warmup", type=int, help="frames per configuration before measuring")
+    parser.add_argument("--seeds", type=int, help="independent runs (ReSTIRDI and VisCache seeds 0..S-1)")
+    parser.add_argument("--ref-spp", type=int, help="reference light samples per pixel")
+    parser.add_argument("--grid-frames", type=int, help="Full's frames in the equal-time image grid")
+    parser.add_argument("--epsilon", type=float, default=0.01, help="relMSE epsilon (default 0.01)")
+    parser.add_argument("--no-scaling", action="store_true", help="skip the scaling study")
+    parser.add_argument("--output-dir", default=os.path.join(ROOT, "results", "bench"))
+    parser.add_argument("--references-dir", default=make_references.DEFAULT_OUTPUT,
+                        help="reference cache (default results/references, shared with make_references.py)")
+    args = parser.parse_args(argv)
+    if args.quick:
+        args.suite = "quick"
+    for key, value in SUITES[args.suite].items():
+        if getattr(args, key, None) is None:
+            setattr(args, key, value)
+    if args.no_scaling:
+        args.scaling = None
+    for key in ("size", "frames", "warmup", "seeds", "ref_spp", "grid_frames"):
+        if getattr(args, key) < 1:
+            parser.error(f"--{key.replace('_', '-')} must be at least 1, got {getattr(args, key)}")
+    for scene in args.scenes:
+        if not os.path.exists(scene_path(scene)):
+            parser.error(f"--scenes: no scene '{scene}' (expected a name of Scenes/*.gltf)")
+    args.output_dir = os.path.abspath(args.output_dir)
+    return parser, args
+
+
+def main(argv):
+    parser, args = parse_args(argv)
+    graphs = load_graph_script()
+    known = all_configs(graphs)
+    if args.list_configs:
+        for name, visibility, preset in known:
+            print(f"{name:<24} visibility {visibility:<9} preset {preset}")
+        return
+    if args.configs:
+        unknown = [c for c in args.configs if c not in {k[0] for k in known}]
+        if unknown:
+            parser.error(f"--configs: unknown configuration '{unknown[0]}'; known: {', '.join(k[0] for k in known)}")
+    configs = [c for c in known if args.configs is None or c[0] in args.configs]
+    if "Full" not in [c[0] for c in configs]:
+        parser.error("--configs must include Full (every ratio is against it)")
+
+    import falcor
+    start = time.monotonic()
+    started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
+    load_before = load_average()
+    git = git_info()  # recorded before rendering: the tree may move on while a long run goes
+    sweeps = SCALING.get(args.scaling) if args.scaling else None
+    per_scene = args.seeds * len(configs) * (args.warmup + args.frames) + 3 * args.grid_frames
+    progress = Progress(len(args.scenes) * per_scene + (scaling_frames(sweeps) if sweeps else 0))
+    out = {"frames": [], "tiles": [], "grid": [], "scaling": []}
+    references, phase_seconds = {}, {}
+    for scene in args.scenes:
+        references[scene] = reference_for(scene, scene_path(scene), args.size, args, progress)
+    phase_seconds["references"] = round(time.monotonic() - start, 1)
+    for scene in args.scenes:
+        t = time.monotonic()
+        measure_scene(falcor, graphs, scene, configs, references[scene], args, progress, out)
+        equal_time_grid(falcor, graphs, scene, configs, references[scene], args, progress, out)
+        phase_seconds[scene] = round(time.monotonic() - t, 1)
+    if sweeps:
+        t = time.monotonic()
+        scaling_study(falcor, graphs, sweeps, args, progress, out)
+        phase_seconds["scaling"] = round(time.monotonic() - t, 1)
+    progress.finish()
+    device = falcor.device()
+    if device.validation_enabled and device.validation_message_count:
+        raise RuntimeError(f"{device.validation_message_count} Vulkan validation messages, the first: "
+                           f"{device.validation_messages[0]}")
+    check_finite(out)
+    seconds = time.monotonic() - start
+
+    os.makedirs(args.output_dir, exist_ok=True)
+    csvs = {}
+    for table, rows in out.items():
+        if rows:
+            csvs[table] = os.path.join(args.output_dir, table + ".csv")
+            write_csv(csvs[table], rows)
+    command = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py " + " ".join(argv)
+    meta = {
+        "command": command.strip(), "started": started, "seconds": round(seconds, 1), "phaseSeconds": phase_seconds,
+        "loadAverage": {"before": load_before, "after": load_average()},
+        "machine": machine_info(falcor.device().name), "git": git,
+        "settings": {"suite": args.suite, "scenes": args.scenes, "width": args.size, "height": args.size,
+                     "frames": args.frames, "warmup": args.warmup, "seeds": args.seeds, "epsilon": args.epsilon,
+                     "refSpp": args.ref_spp, "gridFrames": args.grid_frames, "referenceSeed": REFERENCE_SEED,
+                     "animatedScenes": sorted(ANIMATED_SCENES & set(args.scenes)),
+                     "configs": [{"name": n, "visibility": v, "preset": p,
+                                  "properties": graphs.PRESETS.get(p, graphs.RESTIR_PRESETS.get(p, {}))}
+                                 for n, v, p in configs],
+                     "scaling": sweeps},
+        "references": references,
+        "csv": {table: os.path.relpath(path, ROOT) for table, path in csvs.items()},
+        **out,
+    }
+    json_path = os.path.join(args.output_dir, "run.json")
+    with open(json_path + ".tmp", "w") as f:
+        json.dump(meta, f, indent=1)
+        f.write("\n")
+    os.replace(json_path + ".tmp", json_path)
+    print(f"{sum(len(r) for r in out.values())} rows -> {', '.join(os.path.relpath(p, ROOT) for p in csvs.values())}, "
+          f"{os.path.relpath(json_path, ROOT)} ({seconds:.1f} s)")
+
+
+if __name__ == "__main__":
+    try:
+        from falcor import FalcorError
+    except ImportError as e:
+        sys.exit(f"error: cannot import the falcor module ({e}); set PYTHONPATH=<build>/bin")
+    try:
+        main(sys.argv[1:])
+    except (OSError, ValueError, RuntimeError, subprocess.CalledProcessError, FalcorError) as e:
+        print(file=sys.stderr)
+        sys.exit(f"error: {e}")
