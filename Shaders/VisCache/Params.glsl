@@ -14,7 +14,10 @@ const uint kFlagSubgroupCombine = 8u;     ///< lanes hitting one entry share one
 const uint kFlagEviction = 16u;           ///< full buckets evict their weakest entry
 const uint kFlagMonotonicity = 32u;       ///< one ray also updates the implied distance bins
 const uint kFlagFixedProbability = 64u;   ///< baseline: p = pMin for every trusted entry (Szécsi et al. 2003)
-const uint kDefaultFlags = 2u | 4u | 8u | 16u | 32u;
+// Distance monotonicity is off by default: a direction cell is a cone several degrees wide, so
+// "visible up to D" from one point in a cell says little about a nearer light elsewhere in the
+// cone; on Pillars it raised the share of mixed-µ lookups and cost rays (docs/DESIGN.md).
+const uint kDefaultFlags = 2u | 4u | 8u | 16u;
 
 // Key modes (two bits in the key header).
 const uint kModePosNormDirDist = 1u; ///< shading point (position + normal) × query (direction + distance)

@@ -17,8 +17,8 @@ struct VisCacheConfig {
     uint32_t trustThreshold = 4;       ///< samples before µ is used, 1..65535
     uint32_t maxHistory = 1024;        ///< counts are rescaled to stay <= this, 2..65535 (µ preserved within 1/maxHistory)
     float refineVariance = 0.01f;      ///< parent µ(1-µ) at which inserts refine, [0, 0.25]
-    uint32_t dirResolution = 2;        ///< octahedral direction bins per side at level 0 (doubling per level), 1..256
-    uint32_t normalResolution = 2;     ///< octahedral normal bins per side, 1..16
+    uint32_t dirResolution = 8;        ///< octahedral direction bins per side at level 0 (doubling per level), 1..256
+    uint32_t normalResolution = 4;     ///< octahedral normal bins per side, 1..16
     uint32_t distanceBinsPerOctave = 2;///< log-distance bins per doubling, 1..8
     uint32_t maxMonotoneBins = 4;      ///< extra distance bins one ray may update, 0..62
     uint32_t maxCasRetries = 16;       ///< bounded CAS retry loop, 1..1024

@@ -19,6 +19,9 @@ const uint kTrust = 4u;
 const uint kLevels = 4u;
 const uint kQueryBin = 30u;
 const vec3 kJitter(0.5f);
+/// Distance monotonicity is off by default (it extrapolates across a whole direction cone);
+/// its tests switch it on.
+const uint kWithMonotonicity = kDefaultFlags | kFlagMonotonicity;
 
 VisCacheParams recordParams(uint flags = kDefaultFlags) {
     VisCacheConfig c;
@@ -190,7 +193,7 @@ TEST(VisCacheRecord, AnOccludedRayMarksFartherBinsOccluded) {
     // Occluder at hitT (bin kQueryBin-2): the bins beyond it get V = 0, up to maxMonotoneBins of
     // them; the query's own bin is skipped (it has its one sample from the record itself), bins
     // up to the hit's bin are untouched. Only the finest level written gets them.
-    Cache c;
+    Cache c(kWithMonotonicity);
     VisCacheQuery q = surfaceQuery(c.p);
     const uint finest = kLevels - 1, hitBin = kQueryBin - 2;
     float hitT = distanceInBin(q, finest, hitBin, c.p);
@@ -205,7 +208,7 @@ TEST(VisCacheRecord, AnOccludedRayMarksFartherBinsOccluded) {
 }
 
 TEST(VisCacheRecord, AnOccludedRayFarNearerThanTheLightMarksTheBinsJustBeyondTheHit) {
-    Cache c;
+    Cache c(kWithMonotonicity);
     VisCacheQuery q = surfaceQuery(c.p);
     const uint finest = kLevels - 1, hitBin = kQueryBin - 10;
     c.record(q, false, distanceInBin(q, finest, hitBin, c.p));
@@ -215,7 +218,7 @@ TEST(VisCacheRecord, AnOccludedRayFarNearerThanTheLightMarksTheBinsJustBeyondThe
 }
 
 TEST(VisCacheRecord, AnUnoccludedRayMarksNearerBinsVisible) {
-    Cache c;
+    Cache c(kWithMonotonicity);
     VisCacheQuery q = surfaceQuery(c.p);
     const uint finest = kLevels - 1;
     c.record(q, true, q.distance);
@@ -227,7 +230,7 @@ TEST(VisCacheRecord, AnUnoccludedRayMarksNearerBinsVisible) {
 }
 
 TEST(VisCacheRecord, AnUnoccludedRayToInfinityMarksTheFarthestFiniteBinsVisible) {
-    Cache c;
+    Cache c(kWithMonotonicity);
     VisCacheQuery q = surfaceQuery(c.p);
     q.distance = std::numeric_limits<float>::infinity();
     c.record(q, true, q.distance);
@@ -238,7 +241,7 @@ TEST(VisCacheRecord, AnUnoccludedRayToInfinityMarksTheFarthestFiniteBinsVisible)
 }
 
 TEST(VisCacheRecord, NoBinIsImpliedBeyondTheEdgesOfTheBinRange) {
-    Cache c;
+    Cache c(kWithMonotonicity);
     VisCacheQuery q = surfaceQuery(c.p);
     const uint finest = kLevels - 1;
     q.distance = distanceInBin(q, finest, 0, c.p);
@@ -250,7 +253,7 @@ TEST(VisCacheRecord, NoBinIsImpliedBeyondTheEdgesOfTheBinRange) {
 }
 
 TEST(VisCacheRecord, AnOccludedRayWithoutAFiniteHitDistanceImpliesNothing) {
-    Cache c;
+    Cache c(kWithMonotonicity);
     VisCacheQuery q = surfaceQuery(c.p);
     for (float hitT : {kNaN, std::numeric_limits<float>::infinity(), -1.0f}) c.record(q, false, hitT);
     EXPECT_EQ(c.counter(kStatMonotoneUpdates), 0u);
@@ -259,7 +262,7 @@ TEST(VisCacheRecord, AnOccludedRayWithoutAFiniteHitDistanceImpliesNothing) {
 
 TEST(VisCacheRecord, MonotonicityOffOrWithoutBudgetUpdatesOnlyTheQueryBins) {
     for (bool flagOff : {true, false}) {
-        Cache c(flagOff ? kDefaultFlags & ~kFlagMonotonicity : kDefaultFlags);
+        Cache c(flagOff ? kDefaultFlags & ~kFlagMonotonicity : kWithMonotonicity);
         if (!flagOff) c.p.maxMonotoneBins = 0;
         VisCacheQuery q = surfaceQuery(c.p);
         c.record(q, false, distanceInBin(q, kLevels - 1, kQueryBin - 3, c.p));

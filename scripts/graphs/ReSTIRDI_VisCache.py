@@ -20,7 +20,7 @@ PRESETS = {
     "no_variance_gate": {"varianceGatedWrites": False},
     "no_subgroup_combining": {"subgroupCombining": False},
     "no_eviction": {"eviction": False},
-    "no_monotonicity": {"distanceMonotonicity": False},
+    "monotonicity": {"distanceMonotonicity": True},
     "fixed_probability": {"fixedProbability": True, "pMin": 0.25},
     "jitter": {"jitter": True},
     "decay": {"decayPeriod": 16},
