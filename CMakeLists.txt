@@ -20,6 +20,9 @@ option(VISCACHE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 if(VISCACHE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Debian builds glslang without RTTI, so the vptr check's typeinfo lookups for its classes
+  # cannot link; the one file that derives from and casts glslang types goes without it.
+  set_source_files_properties(Source/Core/ShaderCompiler.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
 endif()
 
 # Everything that runs lands in bin/: the runner, the framework library, the Python module,

@@ -1,6 +1,9 @@
 #pragma once
 #include "Core/Error.h"
 #include <nlohmann/json.hpp>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <set>
 #include <string>
 
@@ -19,10 +22,12 @@ public:
     template <typename T> T get(const std::string& key, const T& defaultValue) const {
         mRead.insert(key);
         if (!mJson.contains(key)) return defaultValue;
+        const json& value = mJson.at(key);
+        if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) return getNumber<T>(key, value);
         try {
-            return mJson.at(key).get<T>();
+            return value.get<T>();
         } catch (const std::exception& e) {
-            throwError("property '", key, "': expected ", typeNameOf(defaultValue), ", got ", mJson.at(key).dump());
+            throwError("property '", key, "': expected ", typeNameOf(defaultValue), ", got ", value.dump());
         }
     }
     template <typename T> void set(const std::string& key, const T& value) { mJson[key] = value; }
@@ -32,6 +37,35 @@ public:
     std::set<std::string> unknownKeys() const;
 
 private:
+    /// nlohmann converts numbers with a plain cast: 1e30 into an integer is undefined behaviour,
+    /// -1 into an unsigned wraps to 4294967295 and 1e300 into a float becomes infinity. Numbers
+    /// are therefore checked against T's range here (infinity and NaN are left to the pass); an
+    /// integer property also takes a float with an integral value (4.0), as Python users write.
+    template <typename T> static T getNumber(const std::string& key, const json& value) {
+        using limits = std::numeric_limits<T>;
+        const char* expected = std::is_integral_v<T> ? "an integer" : "a number";
+        if (!value.is_number()) throwError("property '", key, "': expected ", expected, ", got ", value.dump());
+        if constexpr (std::is_integral_v<T>) {
+            bool inRange;
+            if (value.is_number_unsigned()) {
+                inRange = value.get<uint64_t>() <= uint64_t(limits::max());
+            } else if (value.is_number_integer()) {
+                const int64_t i = value.get<int64_t>();
+                inRange = i >= 0 ? uint64_t(i) <= uint64_t(limits::max()) : std::is_signed_v<T> && i >= int64_t(limits::min());
+            } else {
+                // [lower, upper) are exact doubles: +-2^digits for signed T, [0, 2^digits) for unsigned.
+                const double d = value.get<double>(), upper = std::ldexp(1.0, limits::digits);
+                inRange = std::isfinite(d) && d == std::trunc(d) && d >= (std::is_signed_v<T> ? -upper : 0.0) && d < upper;
+            }
+            if (!inRange)
+                throwError("property '", key, "': expected an integer in ", +limits::min(), "..", +limits::max(), ", got ",
+                           value.dump());
+        } else if (const double d = value.get<double>(); std::isfinite(d) && std::abs(d) > double(limits::max())) {
+            throwError("property '", key, "': expected a number in ", -limits::max(), "..", limits::max(), ", got ",
+                       value.dump());
+        }
+        return value.get<T>();
+    }
     template <typename T> static const char* typeNameOf(const T&) {
         if constexpr (std::is_same_v<T, bool>) return "a boolean";
         else if constexpr (std::is_integral_v<T>) return "an integer";

@@ -49,6 +49,38 @@ TEST(Properties, ValueOfTheWrongTypeNamesTheKey) {
     }
 }
 
+/// The message of the viscache::Exception that reading `key` as T throws ("" if none).
+template <typename T> std::string numberError(const char* text, const char* key) {
+    try {
+        Properties(json::parse(text)).get<T>(key, T{});
+    } catch (const Exception& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(Properties, NumbersOutsideTheTypeAreRefusedNotWrapped) {
+    // Each used to be a silent wrap (-1 -> 4294967295), a float infinity, or undefined behaviour
+    // (1e30 into an integer).
+    EXPECT_EQ(numberError<uint32_t>(R"({"levels": -1})", "levels"),
+              "property 'levels': expected an integer in 0..4294967295, got -1");
+    EXPECT_EQ(numberError<uint32_t>(R"({"levels": 4294967296})", "levels"),
+              "property 'levels': expected an integer in 0..4294967295, got 4294967296");
+    EXPECT_EQ(numberError<int64_t>(R"({"spp": 1e30})", "spp"),
+              "property 'spp': expected an integer in -9223372036854775808..9223372036854775807, got 1e+30");
+    EXPECT_EQ(numberError<int>(R"({"n": 2.5})", "n"), "property 'n': expected an integer in -2147483648..2147483647, got 2.5");
+    EXPECT_NE(numberError<float>(R"({"pMin": 1e300})", "pMin").find("property 'pMin': expected a number in"), std::string::npos);
+    EXPECT_EQ(numberError<float>(R"({"pMin": true})", "pMin"), "property 'pMin': expected a number, got true");
+}
+
+TEST(Properties, NumbersInsideTheTypeAreRead) {
+    Properties props(json::parse(R"({"a": 4.0, "b": -9223372036854775808, "c": 18446744073709551615, "d": 0.25})"));
+    EXPECT_EQ(props.get<uint32_t>("a", 0), 4u);
+    EXPECT_EQ(props.get<int64_t>("b", 0), std::numeric_limits<int64_t>::min());
+    EXPECT_EQ(props.get<uint64_t>("c", 0), std::numeric_limits<uint64_t>::max());
+    EXPECT_EQ(props.get<float>("d", 0.0f), 0.25f);
+}
+
 TEST(Properties, OnlyAJsonObjectIsAccepted) {
     EXPECT_THROW(Properties(json::parse("[1, 2]")), Exception);
     EXPECT_THROW(Properties(json(3)), Exception);
