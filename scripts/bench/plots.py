@@ -20,6 +20,35 @@ def style(config):
     return STYLE.get(config, ABLATION)
 
 
+def _short(v):
+    """Tick text: 4096, 65k, 1.2M rather than 10^3-style exponents."""
+    if v >= 1e6:
+        return f"{v / 1e6:.3g}M"
+    if v >= 1e4:
+        return f"{v / 1e3:.3g}k"
+    return f"{v:.0f}" if v >= 100 else f"{v:.3g}"
+
+
+def _plain_log_axes(ax, xticks=None):
+    """Log axes labelled with plain numbers; minor ticks labelled too when an axis spans less
+    than about a decade (else it would show one label or none). xticks: label these values."""
+    from matplotlib.ticker import FuncFormatter, NullFormatter
+    label = FuncFormatter(lambda v, _: _short(v))
+    axes = [(ax.yaxis, ax.get_ylim())]
+    if xticks is not None:
+        ax.set_xticks(sorted(set(xticks)))
+        ax.xaxis.set_major_formatter(label)
+        ax.xaxis.set_minor_formatter(NullFormatter())
+    else:
+        axes.append((ax.xaxis, ax.get_xlim()))
+    for axis, (lo, hi) in axes:
+        axis.set_major_formatter(label)
+        span = hi / lo if lo > 0 else float("inf")
+        digits = "123456789" if span < 3 else "235" if span < 15 else ""
+        axis.set_minor_formatter(FuncFormatter(lambda v, _, d=digits: _short(v) if f"{v:.1e}"[0] in d else "")
+                                 if digits else NullFormatter())
+
+
 def _grid(n):
     cols = 2 if n > 1 else 1
     rows = math.ceil(n / cols)
@@ -65,6 +94,7 @@ def relmse_curves(res, path, x_kind):
                     marker="o" if len(xs) == 1 else None, label=config if config in STYLE else "ablation presets")
         ax.set_xscale("log")
         ax.set_yscale("log")
+        _plain_log_axes(ax)
         ax.grid(True, which="both", alpha=0.3)
         ax.set_title(scene + (" (animated: last frame only)" if scene in res.animated else ""))
         ax.set_xlabel("accumulated render time (s)" if x_kind == "time" else "accumulated shadow rays per pixel")
@@ -162,6 +192,7 @@ def scaling(res, path):
                     label=f"{config}: ms ∝ {name}^{k:.2f}")
         ax.set_xscale("log")
         ax.set_yscale("log")
+        _plain_log_axes(ax, [p[0] for c in configs for p in sweep(data, name, c, "frameMs")])
         ax.grid(True, which="both", alpha=0.3)
         ax.set_xlabel(label)
         ax.set_ylabel("host ms per frame")
@@ -174,6 +205,7 @@ def scaling(res, path):
                 label=f"VisCache table: bytes ∝ pixels^{fit_exponent(xs, ys):.2f}")
         ax.set_xscale("log")
         ax.set_yscale("log")
+        _plain_log_axes(ax, xs)
         ax.legend(fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
     ax.set_xlabel("pixels (width × height)")

@@ -102,8 +102,9 @@ class Progress:
         self.tty = sys.stderr.isatty()
         self.last_decile = -1
 
-    def add_total(self, n):
-        self.total += n
+    def restart_clock(self):
+        """The ETA extrapolates rendered frames; the references before them are another cost."""
+        self.start = time.monotonic()
 
     def step(self, label, n=1):
         self.done = min(self.total, self.done + n)
@@ -514,6 +515,7 @@ def main(argv):
     for scene in args.scenes:
         references[scene] = reference_for(scene, scene_path(scene), args.size, args, progress)
     phase_seconds["references"] = round(time.monotonic() - start, 1)
+    progress.restart_clock()
     for scene in args.scenes:
         t = time.monotonic()
         measure_scene(falcor, graphs, scene, configs, references[scene], args, progress, out)
