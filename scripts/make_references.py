@@ -57,9 +57,11 @@ def camera_name(scene_path):
     return "default"
 
 
-def reference_name(scene_path, width, height, spp):
+def reference_name(scene_path, width, height, spp, scene_time=None):
     scene = os.path.splitext(os.path.basename(scene_path))[0]
-    return f"{scene}.{camera_name(scene_path)}.{width}x{height}.{spp}spp"
+    # An animated scene's reference is one pose: the held scene time is part of what it is.
+    held = "" if scene_time is None else f".t{scene_time:g}s"
+    return f"{scene}.{camera_name(scene_path)}.{width}x{height}.{spp}spp{held}"
 
 
 def reference_graph(falcor, samples_per_frame, seed):
@@ -83,13 +85,17 @@ def is_current(exr_path, sidecar_path, digest):
 
 
 def make_reference(scene, width, height, spp, samples_per_frame, seed, output_dir, force=False, validation=False,
-                   quiet=False):
-    """Returns (exr path, sidecar dict); renders only if needed."""
+                   quiet=False, scene_time=None):
+    """Returns (exr path, sidecar dict); renders only if needed. With `scene_time` (seconds) the clock
+    is held there, so every frame of an animated scene accumulates that one pose; without it the
+    clock runs from 0 as in any render (a static scene does not care)."""
     if spp % samples_per_frame:
         raise ValueError(f"--spp {spp} must be a multiple of --spp-per-frame {samples_per_frame}")
     scene = os.path.abspath(scene)
     digest = scene_hash(scene)
-    name = reference_name(scene, width, height, spp)
+    if scene_time is not None and not (scene_time >= 0.0):
+        raise ValueError(f"--time must be a scene time >= 0 s, got {scene_time}")
+    name = reference_name(scene, width, height, spp, scene_time)
     exr_path = os.path.join(output_dir, name + ".exr")
     sidecar_path = os.path.join(output_dir, name + ".json")
     if not force and is_current(exr_path, sidecar_path, digest):
@@ -101,6 +107,9 @@ def make_reference(scene, width, height, spp, samples_per_frame, seed, output_di
     m = falcor.Mogwai(width=width, height=height, validation=validation)
     m.load_scene(scene)
     m.add_graph(reference_graph(falcor, samples_per_frame, seed))
+    if scene_time is not None:
+        m.clock.time = scene_time
+        m.clock.pause()
     start = time.monotonic()
     for frame in range(frames):
         m.render_frame()
@@ -121,7 +130,7 @@ def make_reference(scene, width, height, spp, samples_per_frame, seed, output_di
     sidecar = {
         "scene": os.path.relpath(scene, SOURCE_DIR), "sceneSha256": digest, "camera": camera_name(scene),
         "width": width, "height": height, "samplesPerPixel": spp, "samplesPerFrame": samples_per_frame,
-        "frames": frames, "seed": seed, "graph": "GBufferRT -> DirectLighting -> AccumulatePass.output",
+        "frames": frames, "seed": seed, "time": scene_time, "graph": "GBufferRT -> DirectLighting -> AccumulatePass.output",
         "seconds": round(seconds, 3), "device": m.device.name,
         "created": time.strftime("%Y-%m-%dT%H:%M:%S%z"),
     }
@@ -143,12 +152,14 @@ def main():
                         help="DirectLighting.samplesPerPixel; frames = spp / this (default 64)")
     parser.add_argument("--seed", type=int, default=1000)
     parser.add_argument("--output-dir", default=DEFAULT_OUTPUT)
+    parser.add_argument("--time", type=float, default=None,
+                        help="hold the scene's animations at this time in seconds (name gets .t<time>s)")
     parser.add_argument("--force", action="store_true", help="render even if the cached reference is current")
     parser.add_argument("--validation", action="store_true", help="Vulkan validation layer on (slower)")
     args = parser.parse_args()
     for scene in args.scene or [os.path.join(SOURCE_DIR, "Scenes", "CornellBox.gltf")]:
         path, sidecar = make_reference(scene, args.width, args.height, args.spp, args.spp_per_frame, args.seed,
-                                       args.output_dir, args.force, args.validation)
+                                       args.output_dir, args.force, args.validation, scene_time=args.time)
         print(f"{path}: {sidecar['samplesPerPixel']} spp ({sidecar['frames']} frames x {sidecar['samplesPerFrame']}),"
               f" {sidecar['seconds']} s to render")
 

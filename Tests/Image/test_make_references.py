@@ -73,6 +73,23 @@ class MakeReferences(unittest.TestCase):
         self.make(force=True)
         self.assertNotEqual(os.stat(path).st_mtime, 1, "--force renders even a current reference")
 
+    def test_held_time_names_the_pose_and_renders_it_in_every_frame(self):
+        orbit = os.path.join(SOURCE_DIR, "Scenes", "Orbit.gltf")  # animated: the plate turns 90 degrees a second
+        held = {t: self.make(scene=orbit, width=32, height=24, spp=64, samples_per_frame=32, scene_time=t)
+                for t in (0.5, 1.5)}
+        path, sidecar = held[0.5]
+        self.assertEqual(os.path.basename(path), "Orbit.Camera.32x24.64spp.t0.5s.exr")
+        self.assertEqual((sidecar["time"], sidecar["frames"]), (0.5, 2))
+        # The held clock shows the pose of 0.5 s: the image matches one frame at 0.5 s with all 64
+        # samples, up to noise, and not the pose of 1.5 s (a clock never moved would show 0 s).
+        one_frame, _ = self.make(scene=orbit, width=32, height=24, spp=64, samples_per_frame=64, scene_time=0.5,
+                                 output_dir=os.path.join(self.dir.name, "one"))
+        a, b, far = read_exr(path)[..., :3], read_exr(one_frame)[..., :3], read_exr(held[1.5][0])[..., :3]
+        self.assertLess(numpy.abs(a - b).mean(), 0.5 * numpy.abs(a - far).mean(),
+                        "another time shows another pose; the same held time the same one")
+        with self.assertRaises(ValueError):
+            self.make(scene=orbit, scene_time=-1.0)
+
     def test_sample_count_must_split_into_whole_frames(self):
         with self.assertRaises(ValueError):
             self.make(spp=10, samples_per_frame=4)
