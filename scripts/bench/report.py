@@ -261,16 +261,20 @@ def render(res, data, pngs, doc_dir):
             w(f"Fitted: {fits}.")
             w("")
             heads = " | ".join(f"{c} ms/frame | {c} rays/px" for c in configs)
-            w(f"| {label} | size | triangles | lights | {heads} | cache MiB |")
-            w("|---:|---|---:|---:|" + "---:|" * (2 * len(configs)) + "---:|")
+            # The swept quantity first, then the two that stay (nearly) fixed.
+            others = [k for k in ("size", "triangles", "lights") if k != name]
+            w(f"| {label} | {' | '.join(others)} | {heads} | cache MiB |")
+            w("|---:|" + "---:|" * len(others) + "---:|" * (2 * len(configs)) + "---:|")
             for x in sorted(dict.fromkeys(r["x"] for r in rows)):
                 at = {r["config"]: r for r in rows if r["x"] == x}
                 any_row = next(iter(at.values()))
+                fixed = {"size": f"{any_row['width']}×{any_row['height']}", "triangles": f"{any_row['triangles']:,}",
+                         "lights": f"{any_row['lights']:,}"}
                 cells = " | ".join(f"{f(at[c]['frameMs'], 1)} | {f(at[c]['shadowRaysPerPixel'], 3)}" if c in at else "– | –"
                                    for c in configs)
                 cache = next((r["vc.tableBytes"] for r in at.values() if r["vc.tableBytes"] != ""), "")
-                w(f"| {x:,} | {any_row['width']}×{any_row['height']} | {any_row['triangles']:,} | {any_row['lights']:,} | "
-                  f"{cells} | {f(cache / 2 ** 20 if cache != '' else '', 2)} |")
+                w(f"| {x:,} | {' | '.join(fixed[k] for k in others)} | {cells} | "
+                  f"{f(cache / 2 ** 20 if cache != '' else '', 2)} |")
             w("")
         img("scaling", "ms per frame against pixels, lights and triangles; cache memory against pixels")
         rows = sorted((r for r in data["scaling"] if r["sweep"] == "capacity"), key=lambda r: r["x"])

@@ -56,7 +56,7 @@ VISCACHE_STATS = ["lookups", "traced", "skipped", "misses", "inserts", "claims",
 ERROR_STATS = ["relMSE", "mse", "mae", "nonFinite", "biasMean", "biasWithinSigma"]
 # Suites: what --suite selects (command-line options override single settings).
 SUITES = {
-    "default": {"scenes": ["Pillars", "Blinds", "City", "Orbit"], "size": 128, "frames": 32, "warmup": 4,
+    "default": {"scenes": ["Pillars", "Blinds", "City", "Orbit"], "size": 128, "frames": 32, "warmup": 2,
                 "seeds": 2, "ref_spp": 1024, "configs": None, "grid_frames": 16, "scaling": "default"},
     "quick": {"scenes": ["Pillars"], "size": 48, "frames": 6, "warmup": 2, "seeds": 1, "ref_spp": 128,
               "configs": ["Full", "None", "VisCache", "VisCache+sel", "fixed_probability"], "grid_frames": 4,
