@@ -88,6 +88,22 @@ const char* kRequiredExtensions[] = {
     VK_KHR_DEFERRED_HOST_OPERATIONS_EXTENSION_NAME,
 };
 
+/// The names VISCACHE_DISABLE_FEATURES and DeviceDesc::disabledFeatures accept. A name outside
+/// this list is an error: a misspelt one would silently disable nothing, and a test meant to
+/// see a device refused would pass or fail for the wrong reason.
+void checkDisableableNames(const std::vector<std::string>& names, const char* source) {
+    std::string known;
+    for (const auto& req : kRequiredFeatures) known += concat(known.empty() ? "" : ", ", req.name);
+    for (const char* e : kRequiredExtensions) known += concat(", ", e);
+    for (const std::string& name : names) {
+        bool found = std::any_of(std::begin(kRequiredFeatures), std::end(kRequiredFeatures),
+                                 [&](const Requirement& r) { return name == r.name; }) ||
+                     std::any_of(std::begin(kRequiredExtensions), std::end(kRequiredExtensions),
+                                 [&](const char* e) { return name == e; });
+        if (!found) throwError(source, ": unknown feature '", name, "' (known: ", known, ")");
+    }
+}
+
 std::string defaultCacheDir() {
     if (const char* v = std::getenv("VISCACHE_SHADER_CACHE_DIR")) return v;
     if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/viscache/spirv";
@@ -171,8 +187,11 @@ void Device::init(const DeviceDesc& desc) {
     }
 
     // Pick the first device that has everything; otherwise report what each one lacks.
+    const std::vector<std::string> disabledByEnvironment = splitList(std::getenv("VISCACHE_DISABLE_FEATURES"));
+    checkDisableableNames(desc.disabledFeatures, "DeviceDesc::disabledFeatures");
+    checkDisableableNames(disabledByEnvironment, "VISCACHE_DISABLE_FEATURES");
     std::set<std::string> disabled(desc.disabledFeatures.begin(), desc.disabledFeatures.end());
-    for (auto& f : splitList(std::getenv("VISCACHE_DISABLE_FEATURES"))) disabled.insert(f);
+    disabled.insert(disabledByEnvironment.begin(), disabledByEnvironment.end());
     uint32_t count = 0;
     vkEnumeratePhysicalDevices(mInstance, &count, nullptr);
     std::vector<VkPhysicalDevice> devices(count);

@@ -20,7 +20,8 @@ struct DeviceDesc {
     bool enableValidation = false;
     /// Features to treat as absent, e.g. {"rayQuery"}: lets tests and users check the
     /// "device lacks a feature" path on a device that has it. VISCACHE_DISABLE_FEATURES
-    /// (comma separated) adds to this list.
+    /// (comma separated) adds to this list. Names: the required features and extensions that
+    /// Device.cpp lists (rayQuery, VK_KHR_ray_query, ...); any other name is an error.
     std::vector<std::string> disabledFeatures;
     /// Root that `#include` and program file names resolve against. Empty: VISCACHE_SHADER_DIR,
     /// else the source tree's Shaders/.

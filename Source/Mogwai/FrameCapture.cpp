@@ -3,6 +3,9 @@
 #include "Core/Log.h"
 #include "Core/Texture.h"
 #include "RenderGraph/RenderGraph.h"
+#include <unistd.h>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 
 namespace viscache {
@@ -35,13 +38,28 @@ std::string FrameCapture::path(const std::string& outputName, uint64_t frame, co
     return (dir / concat(mBaseFilename, ".", outputName, ".", frame, ".", extension)).string();
 }
 
+void FrameCapture::prepareOutputDirectory(const std::string& dir) {
+    namespace fs = std::filesystem;
+    const fs::path path(dir.empty() ? "." : dir);
+    std::error_code ec;
+    if (fs::exists(path, ec) && !fs::is_directory(path, ec))
+        throwError("frameCapture: output directory '", dir, "' exists and is not a directory");
+    fs::create_directories(path, ec);
+    if (ec) throwError("frameCapture: cannot create output directory '", dir, "': ", ec.message());
+    // Permission bits do not say whether a file can be created (root ignores them, a read-only
+    // mount or a full quota overrides them): creating one does.
+    std::string probe = (path / ".viscache-write-test-XXXXXX").string();
+    const int fd = ::mkstemp(probe.data());
+    if (fd < 0) throwError("frameCapture: cannot write to output directory '", dir, "': ", std::strerror(errno));
+    ::close(fd);
+    ::unlink(probe.c_str());
+}
+
 std::vector<std::string> FrameCapture::capture(const RenderGraph& graph, uint64_t frame) const {
     std::vector<std::string> outputs = graph.getOutputs();
     if (outputs.empty()) throwError("frameCapture: graph '", graph.getName(), "' has no marked output to capture");
 
-    std::error_code ec;
-    std::filesystem::create_directories(mOutputDir.empty() ? "." : mOutputDir, ec);
-    if (ec) throwError("frameCapture: cannot create output directory '", mOutputDir, "': ", ec.message());
+    prepareOutputDirectory(mOutputDir);
 
     std::vector<std::string> written;
     for (const std::string& name : outputs) {

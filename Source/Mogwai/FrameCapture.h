@@ -33,6 +33,11 @@ public:
     /// returns the written paths (EXR and PNG). Throws naming the output or path at fault.
     std::vector<std::string> capture(const RenderGraph& graph, uint64_t frame) const;
 
+    /// Creates `dir` if needed and checks that a file can be created in it; throws naming the
+    /// directory and the reason. capture() calls it; the runner calls it at start-up, so a
+    /// capture directory that cannot be written fails before any frame is rendered.
+    static void prepareOutputDirectory(const std::string& dir);
+
     /// `<outputDir>/<baseFilename>.<outputName>.<frame>.<extension>`.
     std::string path(const std::string& outputName, uint64_t frame, const std::string& extension) const;
 

@@ -5,6 +5,7 @@
 #include "Core/Device.h"
 #include "Core/Log.h"
 #include "Mogwai/FalcorBindings.h"
+#include "Mogwai/Interrupt.h"
 #include "Mogwai/Mogwai.h"
 #include "Mogwai/MogwaiOptions.h"
 #include <pybind11/embed.h>
@@ -58,7 +59,9 @@ ScriptResult runScript(const std::string& path, const std::shared_ptr<Mogwai>& m
     } catch (py::error_already_set& e) {
         result.exitRequested = true;
         flushPythonStreams();
-        if (e.matches(PyExc_SystemExit)) {
+        if (e.matches(PyExc_KeyboardInterrupt)) {
+            InterruptHandler::noteKeyboardInterrupt(); // run() reports it like any stop signal
+        } else if (e.matches(PyExc_SystemExit)) {
             py::object code = e.value().attr("code");
             if (code.is_none()) result.exitCode = 0;
             else if (py::isinstance<py::int_>(code)) result.exitCode = code.cast<int>();
@@ -111,9 +114,21 @@ void reportValidation(const Device& device) {
     for (size_t i = 0; i < messages.size() && i < 5; ++i) logWarning("  ", messages[i]);
 }
 
+/// After SIGINT/SIGTERM (Mogwai/Interrupt.h): one line on what the stopped run left behind.
+int reportInterrupted(const Mogwai& mogwai) {
+    const int signal = InterruptHandler::received();
+    std::fprintf(stderr,
+                 "mogwai: interrupted by %s after %llu frame(s); every capture written so far is complete, "
+                 "the end-of-run capture was skipped\n",
+                 InterruptHandler::signalName(signal), (unsigned long long)mogwai.framesRendered());
+    return 128 + signal;
+}
+
 int run(const MogwaiOptions& options) {
+    InterruptHandler interrupt;
     // Checked before the device exists so a mistyped path fails in milliseconds.
     if (!options.script.empty()) checkScriptFile(options.script);
+    if (!options.outputDir.empty()) FrameCapture::prepareOutputDirectory(options.outputDir);
     DeviceDesc desc;
     desc.enableValidation = options.validation;
     std::shared_ptr<Device> device = Device::create(desc);
@@ -127,8 +142,12 @@ int run(const MogwaiOptions& options) {
     ScriptResult script;
     if (!options.script.empty()) {
         const char* scriptArgv[] = {options.script.c_str()};
+        interrupt.letPythonHandleSigint(true);
         interpreter.emplace(true, 1, scriptArgv);
-        script = runScript(options.script, mogwai);
+        if (!InterruptHandler::received()) script = runScript(options.script, mogwai);
+        interrupt.letPythonHandleSigint(false);
+        interrupt.adoptPendingPythonInterrupt();
+        if (InterruptHandler::received()) return reportInterrupted(*mogwai);
         if (script.exitRequested && script.exitCode != 0) return script.exitCode;
     }
 
@@ -139,8 +158,9 @@ int run(const MogwaiOptions& options) {
                 throwError(options.script.empty() ? "no render graph: give a script (-s) that calls m.addGraph(g)"
                                                   : concat("no render graph: script '", options.script,
                                                            "' did not call m.addGraph(g)"));
-            for (uint64_t i = 0; i < frames; ++i) mogwai->renderFrame();
+            for (uint64_t i = 0; i < frames && !InterruptHandler::received(); ++i) mogwai->renderFrame();
         }
+        if (InterruptHandler::received()) return reportInterrupted(*mogwai);
         if (!options.outputDir.empty() && mogwai->framesRendered() > 0) {
             mogwai->frameCapture().setOutputDir(options.outputDir);
             mogwai->capture();

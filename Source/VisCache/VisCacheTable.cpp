@@ -50,12 +50,15 @@ void VisCacheCpuTable::clear() {
 }
 
 std::shared_ptr<VisCacheTable> VisCacheTable::create(std::shared_ptr<Device> device, uint64_t entryCount) {
+    const uint64_t maxRange = device->properties().limits.maxStorageBufferRange;
+    const uint64_t maxEntries = maxRange / sizeof(uint64_t) / kBucketSize * kBucketSize;
+    // Compared as a count, before rounding up to whole buckets: a count near 2^64 (capacity -1
+    // from a script) would wrap to a tiny table there.
+    if (entryCount > maxEntries)
+        throwError("VisCache: a table of ", entryCount, " entries (8 bytes each) exceeds the largest storage buffer ", device->name(),
+                   " can address (maxStorageBufferRange = ", maxRange, " bytes, ", maxEntries, " entries)");
     uint64_t buckets = std::max<uint64_t>((entryCount + kBucketSize - 1) / kBucketSize, 1);
     uint64_t bytes = buckets * kBucketSize * sizeof(uint64_t);
-    uint64_t maxRange = device->properties().limits.maxStorageBufferRange;
-    if (bytes > maxRange)
-        throwError("VisCache: a table of ", buckets * kBucketSize, " entries (", bytes, " bytes) exceeds the largest storage buffer ",
-                   device->name(), " can address (maxStorageBufferRange = ", maxRange, " bytes, ", maxRange / 8, " entries)");
     if (bytes > device->deviceLocalMemoryBytes())
         throwError("VisCache: a table of ", bytes, " bytes exceeds the device-local memory of ", device->name(), " (",
                    device->deviceLocalMemoryBytes(), " bytes)");
