@@ -39,3 +39,42 @@ target_compile_definitions(FuzzSceneImporter PRIVATE
 target_compile_options(FuzzSceneImporter PRIVATE ${VISCACHE_FUZZ_FLAGS})
 target_link_options(FuzzSceneImporter PRIVATE ${VISCACHE_FUZZ_FLAGS})
 target_link_libraries(FuzzSceneImporter PRIVATE glm::glm nlohmann_json::nlohmann_json)
+
+# The render-graph core (Core and RenderGraph, as in the framework library) built once with the
+# same instrumentation, for the targets that need a device: FuzzRenderGraph creates one lavapipe
+# device per process. Vulkan, glslang and OpenEXR stay the system's (uninstrumented) libraries.
+find_package(Threads REQUIRED)
+find_package(Vulkan REQUIRED)
+find_package(glslang CONFIG REQUIRED)
+find_package(OpenEXR CONFIG REQUIRED)
+file(GLOB FUZZ_FRAMEWORK_SOURCES CONFIGURE_DEPENDS
+  ${VISCACHE_ROOT}/Source/Core/*.cpp ${VISCACHE_ROOT}/Source/RenderGraph/*.cpp)
+add_library(FuzzFramework STATIC ${FUZZ_FRAMEWORK_SOURCES})
+target_include_directories(FuzzFramework PUBLIC ${VISCACHE_ROOT}/Source ${VISCACHE_ROOT}/Shaders)
+target_compile_definitions(FuzzFramework PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_ENABLE_EXPERIMENTAL
+  VISCACHE_SOURCE_SHADER_DIR="${VISCACHE_ROOT}/Shaders")
+# fuzzer-no-link: coverage instrumentation without a second main().
+target_compile_options(FuzzFramework PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+  -fno-omit-frame-pointer)
+# Debian's glslang has no RTTI: the vptr check on its types would not link (CMakeLists.txt).
+set_source_files_properties(${VISCACHE_ROOT}/Source/Core/ShaderCompiler.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+target_link_libraries(FuzzFramework PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
+  Threads::Threads glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits OpenEXR::OpenEXR)
+
+function(add_fuzz_target NAME)
+  add_executable(${NAME} ${ARGN})
+  target_compile_options(${NAME} PRIVATE ${VISCACHE_FUZZ_FLAGS})
+  target_link_options(${NAME} PRIVATE ${VISCACHE_FUZZ_FLAGS})
+endfunction()
+
+# Graph edits against the graph-test passes, which are linked in (their library's entry point
+# registers them) because an instrumented executable cannot dlopen the framework's plugins.
+add_fuzz_target(FuzzRenderGraph FuzzRenderGraph.cpp
+  ${VISCACHE_ROOT}/Tests/Graph/plugins/GraphTestPasses.cpp
+  ${VISCACHE_ROOT}/Tests/Graph/plugins/ChannelPass.cpp
+  ${VISCACHE_ROOT}/Tests/Graph/plugins/CopyPass.cpp)
+target_link_libraries(FuzzRenderGraph PRIVATE FuzzFramework)
+
+# The runner's argument parser and script-file check (no device, no interpreter).
+add_fuzz_target(FuzzMogwaiCommandLine FuzzMogwaiCommandLine.cpp ${VISCACHE_ROOT}/Source/Mogwai/MogwaiOptions.cpp)
+target_include_directories(FuzzMogwaiCommandLine PRIVATE ${VISCACHE_ROOT}/Source)

@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
-"""Writes the committed glTF corpora, so that every byte of them can be reviewed and rebuilt:
+"""Writes the committed fuzzing corpora, so that every byte of them can be reviewed and rebuilt:
 
-  Tests/Fuzz/corpus/scene_importer/  small valid .gltf/.glb files, the fuzzer's seeds
-  Tests/Data/gltf/hostile/           invalid or abusive files and expected.json, which says
-                                     what the importer must answer to each (HostileGltfTests)
+  Tests/Fuzz/corpus/scene_importer/        small valid .gltf/.glb files, the importer's seeds
+  Tests/Data/gltf/hostile/                 invalid or abusive files and expected.json, which says
+                                           what the importer must answer to each (HostileGltfTests)
+  Tests/Fuzz/corpus/render_graph/          graph-edit programs for FuzzRenderGraph (its header
+                                           describes the format), valid graphs and refused edits
+  Tests/Fuzz/corpus/mogwai_command_line/   NUL-separated argument lists for FuzzMogwaiCommandLine
 
 Run from anywhere: python3 Tests/Fuzz/make_corpora.py. The output is deterministic.
 """
@@ -16,6 +19,8 @@ import struct
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 SEEDS = os.path.join(ROOT, "Tests", "Fuzz", "corpus", "scene_importer")
 HOSTILE = os.path.join(ROOT, "Tests", "Data", "gltf", "hostile")
+RENDER_GRAPH = os.path.join(ROOT, "Tests", "Fuzz", "corpus", "render_graph")
+COMMAND_LINE = os.path.join(ROOT, "Tests", "Fuzz", "corpus", "mogwai_command_line")
 
 FLOAT, UBYTE, USHORT, UINT = 5126, 5121, 5123, 5125
 TRIANGLE = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)]
@@ -367,6 +372,100 @@ def hostile():
         f.write("\n")
 
 
+# ---- Render-graph edit programs ------------------------------------------------------------------
+
+def channel_pass(name, **channels):
+    """A `pass` line creating a ChannelPass with the given properties (inputs=[...], ...)."""
+    return "pass %s ChannelPass %s" % (name, json.dumps(channels, separators=(",", ":")))
+
+
+def render_graphs():
+    programs = {
+        # Valid graphs: every field kind, both pass types, in-place chains, execution edges, culling.
+        "chain_execute.txt": [
+            channel_pass("GBuffer", outputs=["color", "depth"], internals=["scratch"]),
+            channel_pass("Shade", inputs=["color"], optionalInputs=["depth", "motion"], outputs=["out"]),
+            "pass Copy CopyPass {}",
+            "edge GBuffer.color Shade.color", "edge GBuffer.depth Shade.depth", "edge Shade.out Copy.src",
+            "output Copy.dst", "output GBuffer.depth", "compile", "execute", "execute"],
+        "in_place_chain.txt": [
+            channel_pass("A", outputs=["x"]),
+            channel_pass("B", inputOutputs=["x"]), channel_pass("C", inputOutputs=["x"], clearValue=0.5),
+            "edge A.x B.x", "edge B.x C.x", "output C.x", "execute"],
+        "execution_edges_and_culling.txt": [
+            channel_pass("First", outputs=["a"]), channel_pass("Second", outputs=["b"]),
+            channel_pass("Unused", outputs=["c"]),
+            "edge First Second", "output Second.b", "resize 16 9", "compile", "execute"],
+        "formats_and_recompile.txt": [
+            channel_pass("Ids", outputs=["id"], format="R32Uint", clearValue=7, requestRecompileAtFrame=1),
+            channel_pass("Half", outputs=["h"], format="RGBA16Float"),
+            channel_pass("Rgba8", outputs=["c"], format="RGBA8Unorm"),
+            "output Ids.id", "output Half.h", "output Rgba8.c", "execute", "execute", "execute"],
+        "edit_after_compile.txt": [
+            channel_pass("A", outputs=["x"]), channel_pass("B", inputs=["x"], outputs=["y"]),
+            "edge A.x B.x", "output B.y", "execute", "removeEdge A.x B.x", "compile",
+            "edge A.x B.x", "unmark B.y", "output A.x", "removePass B", "execute", "resize 32 32", "execute"],
+        # Refused edits: each line must fail with a message and leave the graph usable.
+        "refused_edits.txt": [
+            channel_pass("A", outputs=["x"]), channel_pass("A", outputs=["y"]),
+            "pass a.b ChannelPass {}", "pass Bad NoSuchPass {}", "pass Bad ../plugins/VisCache {}",
+            "pass Bad ChannelPass [1,2]", channel_pass("Dup", outputs=["x", "x"]),
+            channel_pass("Dot", outputs=["a.b"]), channel_pass("Empty", outputs=[""]),
+            channel_pass("B", inputs=["x"], outputs=["y"]), channel_pass("C", inputs=["x", "z"]),
+            "edge A.x B.nope", "edge A.nope B.x", "edge B.x A.x", "edge A.x B", "edge A.x.y B.x",
+            "edge A.x B.x", "edge A.x B.x", "edge B.y C.x", "edge C B", "edge B A", "edge A A",
+            "output A", "output A.nope", "output B.x", "output Missing.x", "unmark A.x",
+            "removeEdge A.x C.x", "removeEdge A B", "removePass Missing",
+            "compile", "output C.x", "compile", "execute"],
+        "cycles.txt": [
+            channel_pass("A", inputs=["in"], outputs=["out"]), channel_pass("B", inputs=["in"], outputs=["out"]),
+            channel_pass("C", inputs=["in"], outputs=["out"]),
+            "edge A.out B.in", "edge B.out C.in", "edge C.out A.in", "edge C A", "output C.out", "compile"],
+        "unconnected_and_mismatched.txt": [
+            channel_pass("A", outputs=["x"], format="RGBA16Float"), channel_pass("B", inputs=["x"], outputs=["y"]),
+            "pass Copy CopyPass {\"unknown\":1}",
+            "edge A.x B.x", "output B.y", "compile", "edge A.x Copy.src", "output Copy.dst", "compile",
+            "resize 0 8", "execute"],
+        "properties_of_the_wrong_type.txt": [
+            "pass A ChannelPass {\"outputs\":\"x\"}", "pass B ChannelPass {\"outputs\":[1]}",
+            "pass C ChannelPass {\"format\":\"RGB9E5\"}", "pass D ChannelPass {\"clearValue\":\"one\"}",
+            "pass E ChannelPass {\"requestRecompileAtFrame\":1e30}", "pass F ChannelPass {\"clearValue\":1e300}",
+            "pass G ChannelPass {\"requestRecompileAtFrame\":-9223372036854775809}", "pass H ChannelPass null",
+            "pass I ChannelPass {\"outputs\":[\"x\"],\"requestRecompileAtFrame\":0.5}"],
+    }
+    os.makedirs(RENDER_GRAPH, exist_ok=True)
+    for name, lines in programs.items():
+        write(RENDER_GRAPH, name, ("\n".join(lines) + "\n").encode())
+
+
+# ---- Runner command lines ----------------------------------------------------------------------
+
+def command_lines():
+    """Paths name the fuzzer's fixture directory: script.py, graphs/ (with Graph.py), dangling.py
+    (a dangling link) and graphs_link (a link to graphs/)."""
+    command_lines = {
+        "full.args": ["--headless", "-s", "script.py", "-S", "scene.gltf", "--width", "64", "--height=48",
+                      "--frames", "16", "--output-dir", "captures", "-v", "2", "--validation"],
+        "inline_values.args": ["--script=graphs/Graph.py", "--scene=a=b.gltf", "--frames=0", "--verbosity=0"],
+        "help.args": ["--width", "8", "--help", "--bogus"],
+        "script_is_directory.args": ["-s", "graphs"],
+        "script_dangling_link.args": ["--script", "dangling.py"],
+        "script_link_to_directory.args": ["-s", "graphs_link"],
+        "script_missing.args": ["-s", "missing.py"],
+        "missing_value.args": ["--width"],
+        "value_out_of_range.args": ["--frames=99999999999999999999999", "--width", "0"],
+        "negative_and_signs.args": ["--height", "-5", "--width", "+64", "--verbosity", " 3"],
+        "flag_takes_no_value.args": ["--headless=yes"],
+        "empty_output_dir.args": ["--output-dir="],
+        "unknown_argument.args": ["-x"],
+    }
+    os.makedirs(COMMAND_LINE, exist_ok=True)
+    for name, args in command_lines.items():
+        write(COMMAND_LINE, name, b"\0".join(arg.encode() for arg in args))
+
+
 if __name__ == "__main__":
     seeds()
     hostile()
+    render_graphs()
+    command_lines()
