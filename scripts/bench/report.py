@@ -154,7 +154,8 @@ def render(res, data, pngs, doc_dir):
     w(f"Traceability: `{csv['frames']}` has one row per scene × config × seed × frame: ms/frame = mean `frameMs` "
       f"over rows with `frame` ≥ {res.time_from}, GPU ms = mean `gpuMs.lighting` (same rows), rays/px = mean "
       f"`shadowRaysPerPixel` (stages: `shadowRays.<stage>PerPixel`), relMSE@n = mean `relMSE` of the rows with "
-      f"`frame` = n, VisCache columns = mean `vc.*`. Bias: `{csv.get('tiles', '–')}` column `biasRel`. "
+      f"`frame` = n, VisCache columns = mean `vc.*` (per frame there also `biasRel`: ErrorMeasure's mean signed error "
+      f"over the reference's image mean). Bias: `{csv.get('tiles', '–')}` column `biasRel`. "
       f"Equal-time images: `{csv.get('grid', '–')}`. Scaling: `{csv.get('scaling', '–')}`, one row per point.")
     w("")
 

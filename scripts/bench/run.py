@@ -294,6 +294,8 @@ def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out
                 row = {"scene": scene, "config": r.name, "visibility": r.visibility, "preset": r.preset,
                        "seed": seed, "frame": frame}
                 row.update(r.render(pixels))
+                # ErrorMeasure's mean signed error of the accumulated image, relative to the reference.
+                row["biasRel"] = row["biasMean"] / reference_mean
                 if row["accumulatedFrames"] != frame:
                     raise RuntimeError(f"{scene} {r.name}: AccumulatePass holds {row['accumulatedFrames']} frames at "
                                        f"measured frame {frame}; the restart after warm-up did not happen")
