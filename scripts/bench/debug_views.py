@@ -172,12 +172,17 @@ def plot_views(scene, views, summary, args, image_dir):
     level_colors = ["#d62728"] + [plt.get_cmap("Blues")(0.35 + 0.6 * i / max(1, levels - 1)) for i in range(levels)]
     level_cmap = ListedColormap(level_colors)
     level_cmap.set_bad(grey)
+    # The shadow-test maps share one scale, set by the data (Pillars traces a few percent, Blinds
+    # most of the time): the 99.5th percentile rounded up to 0.05, so the cells keep their contrast.
+    tests_max = float(numpy.nanpercentile(numpy.concatenate([views["shadow_tests"].ravel(),
+                                                              views["expected_shadow_tests"].ravel()]), 99.5))
+    tests_max = min(1.0, max(0.05, numpy.ceil(tests_max * 20.0) / 20.0))
     specs = {
         "frame": ("rendered frame (tone mapped, accumulated over all frames)", None, None, None, None),
         "shadow_tests": (f"final shadow tests per pixel per frame (mean of {n} frames)", heat, 0.0,
-                         1.0, "traced final-visibility rays / pixel / frame"),
+                         tests_max, "traced final-visibility rays / pixel / frame"),
         "expected_shadow_tests": (f"expected final shadow tests per pixel per frame (mean p of {n} frames)", heat,
-                                  0.0, 1.0, "mean trace probability p (0 without an evaluation)"),
+                                  0.0, tests_max, "mean trace probability p (0 without an evaluation)"),
         "shadow_rays_total": (f"all shadow rays per pixel per frame (mean of {n} frames)", heat, 0.0,
                               max(1.0, float(numpy.nanmax(views["shadow_rays_total"]))),
                               "shadow rays / pixel / frame (candidate + reuse + final)"),

@@ -335,7 +335,7 @@ def main():
     parser.add_argument("--size", type=int, default=128, help="width = height in pixels (default 128)")
     parser.add_argument("--t0", type=float, default=0.5, help="scene time of the first pose, s (default 0.5)")
     parser.add_argument("--t1", type=float, default=1.5, help="scene time of the second pose, s (default 1.5)")
-    parser.add_argument("--fill", type=int, default=40, help="frames on the first pose before the move (default 40)")
+    parser.add_argument("--fill", type=int, default=48, help="frames on the first pose before the move (default 48)")
     parser.add_argument("--hold", type=int, default=64, help="frames held on the second pose (default 64)")
     parser.add_argument("--window", type=int, default=16,
                         help="last fill frames that define the steady state (default 16)")
