@@ -1,11 +1,17 @@
-// The VisCache pass in the ReSTIR DI pipeline: it saves final-visibility rays, the image keeps
-// its expectation (also with a deliberately wrong cache), and a graph without the pass falls
-// back to full shadow rays.
+// The VisCache pass in the ReSTIR DI pipeline: it saves final-visibility rays, a graph without
+// the pass falls back to full shadow rays, and the image converges to the DirectLighting
+// reference on CornellLights, Pillars and Blinds, with and without cache-driven selection, also
+// when the cache holds deliberately wrong predictions.
 #include "RenderGraph/RenderGraph.h"
 #include "RenderPasses/VisCache/VisCache.h"
 #include "Scene/Scene.h"
+#include "Support/Convergence.h"
 #include "Support/GpuTest.h"
-#include <cmath>
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <string>
+#include <vector>
 
 namespace viscache::test {
 namespace {
@@ -16,66 +22,29 @@ class VisCachePipelineTest : public GpuTest {
 protected:
     /// GBufferRT -> [VisCache ->] ReSTIRDI(NoResampling); `visibility` is ReSTIRDI's property.
     std::shared_ptr<RenderGraph> makeGraph(const std::shared_ptr<Scene>& scene, const std::string& visibility, bool withCache,
-                                           uint32_t seed, bool cacheSelection = false) {
+                                           uint32_t seed, bool cacheSelection = false, uvec2 dims = kDims) {
         auto g = RenderGraph::create(device, "VisCachePipeline");
         g->createPass("GBufferRT", "GBufferRT");
         if (withCache) g->createPass("VisCache", "VisCache", Properties(Properties::json{{"seed", seed}}));
         g->createPass("ReSTIRDI", "ReSTIRDI",
                       Properties(Properties::json{{"mode", "NoResampling"}, {"candidateVisibility", false}, {"seed", seed},
                                                   {"visibility", visibility}, {"cacheSelection", cacheSelection}}));
-        for (const char* c : {"posW", "normW", "faceNormalW", "albedo", "viewW", "mtlParams", "emissive", "mvec"})
-            g->addEdge(std::string("GBufferRT.") + c, std::string("ReSTIRDI.") + c);
+        connectGBuffer(*g, "ReSTIRDI", true);
         if (withCache) g->addEdge("VisCache", "ReSTIRDI");
         g->markOutput("ReSTIRDI.color");
-        g->onResize(kDims);
+        g->onResize(dims);
         g->setScene(*ctx, scene);
         return g;
     }
 
     /// Renders one frame; returns ReSTIRDI's final-visibility ray count.
     double renderFrame(RenderGraph& g) {
-        ctx->begin();
-        g.execute(*ctx);
-        ctx->submit();
-        g.endFrame(*ctx);
+        test::renderFrame(*ctx, g);
         return g.getStatistics().at("ReSTIRDI").at("shadowRays.final");
     }
 
-    struct Moments {
-        std::vector<double> sum, sumSq;
-        uint32_t frames = 0;
-    };
-    void accumulate(RenderGraph& g, Moments& m) {
-        renderFrame(g);
-        auto c = g.getOutput("ReSTIRDI.color")->readRGBA();
-        if (m.sum.empty()) m.sum.assign(c.size() / 4, 0.0), m.sumSq.assign(c.size() / 4, 0.0);
-        for (size_t i = 0; i < m.sum.size(); ++i) {
-            double y = 0.2126 * c[i * 4] + 0.7152 * c[i * 4 + 1] + 0.0722 * c[i * 4 + 2];
-            ASSERT_TRUE(std::isfinite(y)) << "pixel " << i;
-            m.sum[i] += y;
-            m.sumSq[i] += y * y;
-        }
-        ++m.frames;
-    }
-
-    /// Fraction of pixels whose means agree within `k` standard errors of their difference,
-    /// and the relative difference of the image means.
-    static std::pair<double, double> agreement(const Moments& a, const Moments& b, double k) {
-        size_t agree = 0;
-        double meanA = 0, meanB = 0;
-        for (size_t i = 0; i < a.sum.size(); ++i) {
-            double ma = a.sum[i] / a.frames, mb = b.sum[i] / b.frames;
-            double va = std::max(a.sumSq[i] / a.frames - ma * ma, 0.0) / (a.frames - 1);
-            double vb = std::max(b.sumSq[i] / b.frames - mb * mb, 0.0) / (b.frames - 1);
-            double se = std::sqrt(va + vb);
-            if (std::abs(ma - mb) <= k * se + 1e-7 * std::max(ma, mb)) ++agree;
-            meanA += ma;
-            meanB += mb;
-        }
-        return {double(agree) / double(a.sum.size()), std::abs(meanA - meanB) / std::max(meanB, 1e-12)};
-    }
-
-    std::shared_ptr<Scene> pillars() { return Scene::load(device, sourcePath("Scenes/Pillars.gltf")); }
+    std::shared_ptr<Scene> load(const std::string& name) { return Scene::load(device, sourcePath("Scenes/" + name + ".gltf")); }
+    std::shared_ptr<Scene> pillars() { return load("Pillars"); }
 };
 
 // Ray counts, not time (deterministic seeds). The design target is fewer than half of Full's
@@ -116,53 +85,124 @@ TEST_F(VisCachePipelineTest, WithoutAVisCachePassReSTIRFallsBackToFullRaysAndSay
     EXPECT_EQ(err.find("needs a VisCache pass in the graph", first + 1), std::string::npos) << "warned more than once:\n" << err;
 }
 
+// ---- Unbiasedness of the whole pipeline ---------------------------------------------------------
 
-TEST_F(VisCachePipelineTest, NoResamplingWithTheCacheKeepsTheExpectation) {
-    auto scene = pillars();
-    auto full = makeGraph(scene, "Full", false, 11);
-    auto cached = makeGraph(scene, "VisCache", true, 12, true);
-    for (int frame = 0; frame < 8; ++frame) renderFrame(*cached); // let the cache fill
-    Moments a, b;
-    for (int frame = 0; frame < 96; ++frame) {
-        accumulate(*full, a);
-        accumulate(*cached, b);
+/// What the cache holds while the pipeline is measured.
+enum class CacheState {
+    Learned,    ///< what rendering put there, still learning from every traced ray
+    Inverted,   ///< every entry's µ replaced by 1 − µ (counts kept)
+    AllVisible, ///< every entry µ = 1 at maxHistory samples: p = pMin, so most rays are skipped
+};
+
+const char* cacheStateName(CacheState s) {
+    switch (s) {
+    case CacheState::Learned: return "LearnedCache";
+    case CacheState::Inverted: return "InvertedCache";
+    case CacheState::AllVisible: return "AllVisibleCache";
     }
-    auto [fraction, meanDiff] = agreement(b, a, 4.5);
-    std::cout << "pixels within 4.5 SE: " << 100.0 * fraction << "%, image means differ by " << 100.0 * meanDiff << "%\n";
-    EXPECT_GE(fraction, 0.99);
-    EXPECT_LT(meanDiff, 0.02);
+    return "?";
 }
 
-TEST_F(VisCachePipelineTest, AnAdversarialCacheStillKeepsTheExpectation) {
-    auto scene = pillars();
-    auto full = makeGraph(scene, "Full", false, 21);
-    auto cached = makeGraph(scene, "VisCache", true, 22);
-    for (int frame = 0; frame < 8; ++frame) renderFrame(*cached);
-    // Invert every prediction: µ -> 1 - µ for every key the cache holds, then freeze the cache
-    // by measuring right away (each frame adds only corrections).
-    auto cachePass = std::static_pointer_cast<VisCache>(cached->getPass("VisCache"));
-    auto table = cachePass->table();
-    auto entries = table->readEntries();
-    size_t inverted = 0;
+/// The adversary's version of every occupied entry (fingerprints kept, so each key the
+/// pipeline has touched still finds its entry, now with a wrong µ); `altered` counts them.
+std::vector<uint64_t> adversarialEntries(std::vector<uint64_t> entries, CacheState state, uint32_t maxHistory, size_t& altered) {
+    altered = 0;
     for (auto& e : entries) {
         if (!e) continue;
         uint32_t total = shader::entryTotal(e), visible = shader::entryVisible(e);
-        e = shader::packEntry(shader::entryFingerprint(e), total - visible, total);
-        ++inverted;
+        if (state == CacheState::Inverted) e = shader::packEntry(shader::entryFingerprint(e), total - visible, total);
+        else e = shader::packEntry(shader::entryFingerprint(e), maxHistory, maxHistory);
+        ++altered;
     }
-    table->writeEntries(entries);
-    ASSERT_GT(inverted, 100u);
-    Moments a, b;
-    for (int frame = 0; frame < 96; ++frame) {
-        accumulate(*full, a);
-        accumulate(*cached, b);
-    }
-    auto [fraction, meanDiff] = agreement(b, a, 4.5);
-    std::cout << inverted << " inverted entries; pixels within 4.5 SE: " << 100.0 * fraction << "%, image means differ by "
-              << 100.0 * meanDiff << "%\n";
-    EXPECT_GE(fraction, 0.99);
-    EXPECT_LT(meanDiff, 0.02);
+    return entries;
 }
+
+struct PipelineCase {
+    std::string scene;
+    bool cacheSelection = false;
+    CacheState state = CacheState::Learned;
+};
+
+/// The test name's suffix, e.g. "Pillars_WithCacheSelection_InvertedCache".
+std::string caseName(const PipelineCase& c) {
+    return c.scene + (c.cacheSelection ? "_WithCacheSelection_" : "_WithoutCacheSelection_") + cacheStateName(c.state);
+}
+void PrintTo(const PipelineCase& c, std::ostream* os) { *os << caseName(c); }
+
+/// Every scene x cacheSelection x cache state, but one AllVisible case per scene: with every
+/// µ = 1 each candidate's selection weight max(µ, muMin) is 1, so cacheSelection selects exactly
+/// as without it (both rendered the same image to the last pixel).
+std::vector<PipelineCase> pipelineCases() {
+    std::vector<PipelineCase> cases;
+    for (const char* scene : {"CornellLights", "Pillars", "Blinds"})
+        for (bool cacheSelection : {false, true})
+            for (CacheState state : {CacheState::Learned, CacheState::Inverted, CacheState::AllVisible})
+                if (!(cacheSelection && state == CacheState::AllVisible)) cases.push_back({scene, cacheSelection, state});
+    return cases;
+}
+
+// Bounds and reference of the ReSTIR DI convergence tests (Support/Convergence.h): 32x32, the
+// 1024-spp DirectLighting reference, per-pixel and image-mean agreement within 4.5 SE, at least
+// 99% of the pixels. Those tests measure 128 frames; these measure 1024, because a wrong or
+// confident µ makes rare large samples (µ + (V − µ)/p with p = pMin = 0.05 is 20x the
+// contribution): at 128 frames a pixel sees a handful of them, its mean is skewed toward the
+// common value and its sample SE too small: up to 33 of 1024 pixels fell outside 4.5 SE, each
+// inspected one on the side of the common value; at 512 frames up to 10, at 1024 at most 3.
+//
+// The cache carries state from frame to frame, so the frames are not independent; but given
+// the cache a frame sees, its estimate is unbiased (µ + (V − µ)/p has expectation E[V] for any
+// µ, and selection by max(µ, muMin) is unbiased RIS for any µ), so each frame's error has zero
+// mean given the earlier frames. Such errors are uncorrelated, which is all the standard errors
+// need. The adversarial states are written back before every measured frame: the frame's
+// traced rays would otherwise correct them, and this way every frame sees the same wrong cache
+// (the frames are then independent and identically distributed).
+class VisCachePipelineUnbiasedTest : public VisCachePipelineTest, public testing::WithParamInterface<PipelineCase> {
+protected:
+    static constexpr uvec2 kConvergenceDims{32, 32};
+    static constexpr uint32_t kFillFrames = 16, kMeasuredFrames = 1024;
+};
+
+TEST_P(VisCachePipelineUnbiasedTest, NoResamplingConvergesToTheReference) {
+    const auto& [sceneName, cacheSelection, state] = GetParam();
+    auto t0 = std::chrono::steady_clock::now();
+    auto scene = load(sceneName);
+    Moments ref = directLightingReference(device, *ctx, scene, kConvergenceDims);
+    auto g = makeGraph(scene, "VisCache", true, 7, cacheSelection, kConvergenceDims);
+    for (uint32_t frame = 0; frame < kFillFrames; ++frame) renderFrame(*g);
+
+    auto cachePass = std::static_pointer_cast<VisCache>(g->getPass("VisCache"));
+    auto table = cachePass->table();
+    std::vector<uint64_t> adversary;
+    size_t altered = 0;
+    if (state != CacheState::Learned) {
+        adversary = adversarialEntries(table->readEntries(), state, cachePass->config().maxHistory, altered);
+        ASSERT_GT(altered, 100u) << "the fill frames left too few entries to alter";
+    }
+    Moments m;
+    double traced = 0, skipped = 0;
+    for (uint32_t frame = 0; frame < kMeasuredFrames; ++frame) {
+        if (!adversary.empty()) table->writeEntries(adversary);
+        renderFrame(*g);
+        m.add(g->getOutput("ReSTIRDI.color")->readRGBA());
+        auto stats = g->getStatistics().at("VisCache");
+        traced += stats.at("traced");
+        skipped += stats.at("skipped");
+    }
+    const std::string label = sceneName + " NoResampling + VisCache" + (cacheSelection ? " + cacheSelection" : "") + ", " +
+                              cacheStateName(state) + " (" + std::to_string(kMeasuredFrames) + " frames)";
+    expectUnbiased(label, m, ref);
+    const double skippedFraction = skipped / std::max(traced + skipped, 1.0);
+    std::cout << "  " << altered << " entries altered; " << 100.0 * skippedFraction << "% of final rays skipped; "
+              << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s\n";
+    // The adversary reached the lookups: µ = 1 everywhere traces only with p = pMin (~95% skipped
+    // where keys hit; measured 90-95%).
+    if (state == CacheState::AllVisible) {
+        EXPECT_GT(skippedFraction, 0.8);
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, VisCachePipelineUnbiasedTest, testing::ValuesIn(pipelineCases()),
+                         [](const testing::TestParamInfo<PipelineCase>& info) { return caseName(info.param); });
 
 } // namespace
 } // namespace viscache::test
