@@ -51,6 +51,13 @@ VC_FUNC VisCacheLookupResult visCacheLookup(VC_TABLE_PARAM VisCacheQuery q, vec3
         r.visible = entryVisible(e);
         r.total = entryTotal(e);
         r.level = int(level);
+        // Below a smooth level, gated records stop writing (visCacheRecord): a finer entry
+        // there holds only bootstrap samples and goes stale, and probing it costs a bucket scan.
+        if ((p.flags & kFlagVarianceGatedWrites) != 0u) {
+            VC_PRECISE float mu = float(r.visible) / float(r.total);
+            VC_PRECISE float variance = mu * (1.0f - mu);
+            if (variance < p.refineVariance) break;
+        }
     }
     if (r.level >= 0) stats.counters[kStatHitsLevel0 + uint(r.level)] += 1u;
     else stats.counters[kStatMisses] += 1u;

@@ -145,11 +145,12 @@ TEST(VisCacheRecord, WithoutVarianceGatingEveryRecordWritesEveryLevel) {
 }
 
 TEST(VisCacheRecord, LookupReturnsTheFinestTrustedLevelOfAnUnbrokenChain) {
-    // Levels 0 and 1 trusted, level 2 one sample short, level 3 trusted: the walk stops at the
-    // first untrusted level (a finer entry below an untrusted one is not used).
+    // Levels 0 and 1 trusted (and mixed, so the walk goes on), level 2 one sample short, level 3
+    // trusted: the walk stops at the first untrusted level (a finer entry below an untrusted one
+    // is not used).
     Cache c;
     VisCacheQuery q = surfaceQuery(c.p);
-    c.put(q, 0, 0, kTrust);
+    c.put(q, 0, 2, kTrust);
     c.put(q, 1, 1, kTrust);
     c.put(q, 2, 2, kTrust - 1);
     c.put(q, 3, 3, kTrust);
@@ -167,6 +168,18 @@ TEST(VisCacheRecord, LookupReturnsTheFinestTrustedLevelOfAnUnbrokenChain) {
     EXPECT_EQ(c.lookup(q, 0xffffffffu).level, 3) << "nor does the largest, as 'no limit'";
 }
 
+TEST(VisCacheRecord, LookupStopsAtASmoothLevelWhoseFinerEntriesGatedRecordsNoLongerWrite) {
+    Cache c;
+    VisCacheQuery q = surfaceQuery(c.p);
+    c.put(q, 0, kTrust, kTrust);     // µ = 1: variance 0 < refineVariance
+    c.put(q, 1, 0, kTrust);          // a stale bootstrap entry below it
+    EXPECT_EQ(c.lookup(q).level, 0) << "the smooth level answers";
+    Cache ungated(kDefaultFlags & ~kFlagVarianceGatedWrites);
+    ungated.put(q, 0, kTrust, kTrust);
+    ungated.put(q, 1, 0, kTrust);
+    EXPECT_EQ(ungated.lookup(q).level, 1) << "ungated records write every level, so every level is current";
+}
+
 TEST(VisCacheRecord, LookupOfAnUnknownOrUntrustedQueryMisses) {
     Cache c;
     VisCacheQuery q = surfaceQuery(c.p);
@@ -179,14 +192,18 @@ TEST(VisCacheRecord, LookupOfAnUnknownOrUntrustedQueryMisses) {
 }
 
 TEST(VisCacheRecord, RecordsThenLookupsAgree) {
-    // After bootstrap in a smooth region every level holds the same trusted µ.
-    Cache c;
-    VisCacheQuery q = surfaceQuery(c.p);
-    for (uint i = 0; i < kTrust; ++i) c.record(q, false, 0.5f * q.distance);
-    VisCacheLookupResult r = c.lookup(q);
-    EXPECT_EQ(r.level, int(kLevels) - 1);
-    EXPECT_EQ(r.visible, 0u);
-    EXPECT_EQ(r.total, kTrust);
+    // After bootstrap in a smooth region every level holds the same trusted µ; the walk stops
+    // at the coarsest (smooth), and without gating it reaches the finest.
+    for (uint flags : {kDefaultFlags, kDefaultFlags & ~kFlagVarianceGatedWrites}) {
+        Cache c(flags);
+        VisCacheQuery q = surfaceQuery(c.p);
+        for (uint i = 0; i < kTrust; ++i) c.record(q, false, 0.5f * q.distance);
+        VisCacheLookupResult r = c.lookup(q);
+        EXPECT_EQ(r.level, flags == kDefaultFlags ? 0 : int(kLevels) - 1);
+        EXPECT_EQ(r.visible, 0u);
+        EXPECT_EQ(r.total, kTrust);
+        for (uint level = 0; level < kLevels; ++level) EXPECT_EQ(c.counts(q, level), uvec2(0u, kTrust)) << "level " << level;
+    }
 }
 
 TEST(VisCacheRecord, AnOccludedRayMarksFartherBinsOccluded) {
