@@ -22,8 +22,10 @@ ORBIT_COMMAND = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/orb
 # View -> caption (what a reader sees in it); the order is the order of the figure grid.
 DEBUG_CAPTIONS = {
     "frame": "the rendered frame (tone mapped, accumulated)",
-    "shadow_tests": "final shadow tests per pixel per frame (traced channel, mean over the frames): the cache "
-                    "cells show as patches of one trace rate",
+    "shadow_tests": "final shadow tests per pixel per frame (traced channel, mean over the frames). Pixels "
+                    "answered by one entry share its trace rate, so cells show as patches where few lights "
+                    "matter (Blinds' walls); under Pillars' 384 lights every pixel mixes many entries and the "
+                    "map shows where visibility is uncertain (penumbrae between the pillars)",
     "expected_shadow_tests": "the same in expectation: the trace probability p averaged over the frames",
     "shadow_rays_total": "all shadow rays per pixel per frame (candidate visibility, reuse and final)",
     "miss": "fraction of the frames in which the pixel found no trusted entry (a miss traces)",
