@@ -352,6 +352,8 @@ def main():
     parser.add_argument("--ref-spp-per-frame", type=int, default=64)
     parser.add_argument("--epsilon", type=float, default=0.01, help="relMSE epsilon (default 0.01)")
     parser.add_argument("--output-dir", default=os.path.join(ROOT, "results"))
+    parser.add_argument("--references-dir", default=make_references.DEFAULT_OUTPUT,
+                        help="where the held-time references are cached (default results/references)")
     parser.add_argument("--figure", default=os.path.join(ROOT, "docs", "images", "debug", "orbit_recovery.png"),
                         help="PNG of the recovery curves (default docs/images/debug/orbit_recovery.png)")
     args = parser.parse_args()
@@ -375,8 +377,7 @@ def main():
         t = time.monotonic()
         exr, sidecar = make_references.make_reference(scene, args.size, args.size, args.ref_spp,
                                                       min(args.ref_spp_per_frame, args.ref_spp), 1000,
-                                                      make_references.DEFAULT_OUTPUT, quiet=True,
-                                                      scene_time=scene_time)
+                                                      args.references_dir, quiet=True, scene_time=scene_time)
         references[pose], sidecars[pose] = exr, sidecar
         print(f"reference {pose} = {scene_time:g} s: {os.path.relpath(exr, ROOT)} ({time.monotonic() - t:.1f} s)",
               flush=True)
