@@ -15,7 +15,7 @@ from mogwai_test_support import SOURCE_DIR
 
 RUN = os.path.join(SOURCE_DIR, "scripts", "bench", "run.py")
 REPORT = os.path.join(SOURCE_DIR, "scripts", "bench", "report.py")
-PLOTS = ["relmse_vs_time", "relmse_vs_rays", "ray_savings", "image_grid", "scaling", "capacity"]
+PLOTS = ["relmse_vs_time", "relmse_vs_rays", "ray_savings", "ablations", "image_grid", "scaling", "capacity"]
 
 
 def run(*args, timeout=900):

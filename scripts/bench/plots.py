@@ -129,6 +129,39 @@ def ray_savings(res, path):
     return path
 
 
+def ablations(res, path):
+    """Every configuration's equal-time relMSE ratio against Full, per scene (below 1: better
+    than Full for the same render time), and its shadow rays per pixel relative to Full."""
+    import numpy as np
+    scenes = res.settings["scenes"]
+    configs = [c for c in res.config_names if c != "Full"]
+    fig, axes = plt.subplots(1, 2, figsize=(12.5, 0.42 * len(configs) * len(scenes) / 2 + 2.2), sharey=True)
+    height = 0.8 / len(scenes)
+    colors = plt.get_cmap("tab10")
+    for ax, metric, label in [(axes[0], "time", "equal-time relMSE ratio vs Full (log; < 1 is better)"),
+                              (axes[1], "rays", "shadow rays per pixel / Full's")]:
+        for j, scene in enumerate(scenes):
+            values = [res.equal_time_ratio(scene, c) if metric == "time" else res.rays(scene, c) / res.rays(scene, "Full")
+                      for c in configs]
+            ys = np.arange(len(configs)) + (j - (len(scenes) - 1) / 2) * height
+            # relMSE bars start at 1 (parity with Full), so their direction says better or worse.
+            base = 1.0 if metric == "time" else 0.0
+            ax.barh(ys, [v - base for v in values], height, left=base, color=colors(j), label=scene)
+        ax.axvline(1.0, color="black", linewidth=1)
+        ax.set_xlabel(label)
+        ax.grid(True, axis="x", alpha=0.3)
+    axes[0].set_xscale("log")
+    _plain_log_axes(axes[0])
+    axes[0].set_yticks(range(len(configs)), configs)
+    axes[0].invert_yaxis()
+    axes[1].set_xlim(0.0, 1.1)
+    fig.legend(*axes[1].get_legend_handles_labels(), loc="upper center", ncol=len(scenes), fontsize=9, frameon=False)
+    fig.tight_layout(rect=(0, 0, 1, 0.95))
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
+
+
 def _display(rgb):
     """Radiance to display: clamp to [0, 1] and gamma 2.2 (exposure 0, the graphs' ToneMapper setting)."""
     import numpy as np
@@ -247,6 +280,7 @@ def plot_all(res, directory, read_rgb, root):
         "relmse_vs_time": relmse_curves(res, os.path.join(directory, "relmse_vs_time.png"), "time"),
         "relmse_vs_rays": relmse_curves(res, os.path.join(directory, "relmse_vs_rays.png"), "rays"),
         "ray_savings": ray_savings(res, os.path.join(directory, "ray_savings.png")),
+        "ablations": ablations(res, os.path.join(directory, "ablations.png")),
     }
     if res.data["grid"]:
         out["image_grid"] = image_grid(res, os.path.join(directory, "image_grid.png"), read_rgb, root)

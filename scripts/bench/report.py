@@ -32,7 +32,10 @@ def f(value, digits=2):
 
 
 def signed_pct(mean, ci):
-    return f"{100 * mean:+.2f} ± {100 * ci:.2f} %" if math.isfinite(ci) else "–"
+    if not math.isfinite(ci):
+        return "–"
+    digits = 2 if 100 * ci >= 0.01 else 4  # paired differences can be far below 0.01 %
+    return f"{100 * mean:+.{digits}f} ± {100 * ci:.{digits}f} %"
 
 
 def dynamic_sections():
@@ -188,6 +191,8 @@ def render(res, data, pngs, doc_dir):
     img("relmse_vs_time", "relMSE against accumulated render time per scene and configuration")
     img("relmse_vs_rays", "relMSE against accumulated shadow rays per pixel")
     img("ray_savings", "shadow-ray savings against Full per scene")
+
+    img("ablations", "equal-time relMSE ratio and shadow rays of every configuration relative to Full")
 
     # Per configuration.
     checkpoints = [n for n in (1, 4, 16, 64, 256) if n < last] + [last]
