@@ -90,8 +90,9 @@ def relmse_curves(res, path, x_kind):
                 curve = {res.frames: curve[res.frames]}
             color, line, width = style(config)
             xs = [n * per_frame for n in curve]
-            ax.plot(xs, list(curve.values()), color=color, linestyle=line, linewidth=width,
-                    marker="o" if len(xs) == 1 else None, label=config if config in STYLE else "ablation presets")
+            main = config in STYLE
+            ax.plot(xs, list(curve.values()), color=color, linestyle=line, linewidth=width, zorder=3 if main else 1,
+                    marker="o" if len(xs) == 1 else None, label=config if main else "ablation presets")
         ax.set_xscale("log")
         ax.set_yscale("log")
         _plain_log_axes(ax)
