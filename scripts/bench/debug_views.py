@@ -209,11 +209,8 @@ def plot_views(scene, views, summary, args, image_dir):
             im = ax.imshow(numpy.ma.masked_invalid(data), cmap=cmap, vmin=vmin, vmax=vmax, interpolation="nearest")
             fig.colorbar(im, ax=ax, shrink=0.9).set_label(unit)
         ax.set_title(f"{scene}: {title}", fontsize=9)
-        ax.set_xlabel("x (pixels)")
+        ax.set_xlabel("x (pixels)" if view == "frame" else "x (pixels); grey: no final evaluation")
         ax.set_ylabel("y (pixels)")
-        if view not in ("frame",):
-            ax.text(0.01, 0.01, "grey: no final evaluation", transform=ax.transAxes, fontsize=7, color="white",
-                    va="bottom")
         path = os.path.join(image_dir, f"{scene.lower()}_{view}.png")
         fig.savefig(path, dpi=100)
         plt.close(fig)
