@@ -170,8 +170,8 @@ def _display(rgb):
 
 
 def image_grid(res, path, read_rgb, root):
-    """Per scene: reference, Full, VisCache, None after the same render time, a centre crop
-    (half the width and height, shown with nearest-neighbour pixels)."""
+    """Per scene: reference, Full, VisCache, None after the same render time (an animated scene:
+    the same frames), a centre crop (half the width and height, nearest-neighbour pixels)."""
     grid = res.data["grid"]
     scenes = [s for s in res.settings["scenes"] if any(g["scene"] == s for g in grid)]
     columns = ["reference", "Full", "VisCache", "None"]
@@ -182,7 +182,7 @@ def image_grid(res, path, read_rgb, root):
         images = {"reference": (read_rgb(os.path.join(root, any_entry["reference"])), "reference")}
         for config, g in entries.items():
             images[config] = (read_rgb(os.path.join(root, g["image"])),
-                              f"{config}: {g['frames']} frames\nrelMSE {g['relMSE']:.3f}")
+                              f"{config}: {g['frames']} frame{'s' if g['frames'] != 1 else ''}\nrelMSE {g['relMSE']:.3f}")
         for col, name in enumerate(columns):
             ax = axes[row][col]
             ax.set_xticks([])
@@ -196,7 +196,9 @@ def image_grid(res, path, read_rgb, root):
             ax.imshow(_display(crop), interpolation="nearest")
             ax.set_title(caption, fontsize=9)
             if col == 0:
-                ax.set_ylabel(f"{scene}\n{any_entry['budgetMs'] / 1000.0:.2f} s budget", fontsize=9)
+                budget = (f"{any_entry['budgetMs'] / 1000.0:.2f} s budget" if any_entry.get("equalTime", True)
+                          else "equal frames (animated)")
+                ax.set_ylabel(f"{scene}\n{budget}", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=DPI)
     plt.close(fig)

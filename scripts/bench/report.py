@@ -231,8 +231,11 @@ def render(res, data, pngs, doc_dir):
     if data["grid"]:
         w("## Equal-time images")
         w("")
+        animated = (f" {', '.join(sorted(res.animated))} is animated and its reference covers exactly {last} clock "
+                    f"frames, so there every configuration renders {last} frames (equal frames, not equal time)."
+                    if res.animated else "")
         w(f"Each configuration accumulated for the time `Full` needs for {s['gridFrames']} frames, at each "
-          f"configuration's measured ms/frame (seed 0); centre crops, clamped radiance with gamma 2.2. "
+          f"configuration's measured ms/frame (seed 0); centre crops, clamped radiance with gamma 2.2.{animated} "
           f"Rows of `{csv['grid']}`:")
         w("")
         w("| scene | config | budget (ms) | ms/frame | frames | relMSE |")

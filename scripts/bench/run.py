@@ -334,9 +334,9 @@ def equal_time_grid(falcor, graphs, scene, configs, reference, args, progress, o
     np.save(reference_npy, read_rgb(falcor, ref_abs))
     for name in names:
         ms = mean_ms(out["frames"], scene, name)
-        frames = max(1, round(budget / ms))
-        if reference["animated"]:
-            frames = min(frames, args.frames)  # the reference covers those clock frames only
+        # An animated scene's reference is the mean of exactly --frames clock frames: there the
+        # grid compares equal frame counts instead.
+        frames = args.frames if reference["animated"] else max(1, round(budget / ms))
         r = Runner(falcor, graphs, scene_path(scene), args.size, by_name[name], 0, ref_abs, args.epsilon)
         for _ in range(args.warmup):
             r.render(pixels)
@@ -350,7 +350,9 @@ def equal_time_grid(falcor, graphs, scene, configs, reference, args, progress, o
             raise RuntimeError(f"{scene} grid {name}: expected one AccumulatePass.output EXR, got {files}")
         # Plain arrays beside the EXRs, so the plots need numpy only (not the falcor module).
         np.save(os.path.join(captures, f"grid.{name}.npy"), read_rgb(falcor, image[0]))
-        out["grid"].append({"scene": scene, "config": name, "budgetMs": budget, "msPerFrame": ms, "frames": frames,
+        out["grid"].append({"scene": scene, "config": name, "equalTime": not reference["animated"],
+                            "budgetMs": budget if not reference["animated"] else frames * ms, "msPerFrame": ms,
+                            "frames": frames,
                             "relMSE": row["relMSE"], "exr": os.path.relpath(image[0], ROOT),
                             "image": os.path.relpath(os.path.join(captures, f"grid.{name}.npy"), ROOT),
                             "reference": os.path.relpath(reference_npy, ROOT), "referenceExr": reference["path"]})
