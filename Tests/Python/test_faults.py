@@ -246,5 +246,91 @@ class MissingPlugin(unittest.TestCase):
                       result.stderr)
 
 
+class BadCommandLine(unittest.TestCase):
+    """Every bad flag is one line naming the flag and what it expected, then the usage; exit 2."""
+
+    def test_each_bad_flag_names_itself_and_what_it_expected(self):
+        cases = [
+            (["--bogus"], "mogwai: unknown argument '--bogus'"),
+            (["--width", "abc"], "mogwai: --width: expected an integer in 1..16384, got 'abc'"),
+            (["--width", "0"], "mogwai: --width: expected an integer in 1..16384, got '0'"),
+            (["--frames", "-1"], "mogwai: --frames: expected an integer in 0..1073741824, got '-1'"),
+            (["-s"], "mogwai: -s: missing value"),
+            (["-v", "7"], "mogwai: -v: expected an integer in 0..3, got '7'"),
+            (["--headless=yes"], "mogwai: --headless: takes no value"),
+            (["--output-dir="], "mogwai: --output-dir: empty directory name"),
+        ]
+        for args, message in cases:
+            with self.subTest(args=args):
+                result = run_mogwai(*args)
+                self.assertEqual(result.returncode, 2, describe(result))
+                lines = result.stderr.splitlines()
+                self.assertEqual(lines[0], message)
+                self.assertTrue(lines[1].startswith("usage: mogwai"), describe(result))
+
+    def test_bad_paths_are_one_error_line_and_exit_1(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            cases = [
+                (["-s", "/nonexistent/graph.py"], "error: script '/nonexistent/graph.py': cannot open the file"),
+                (["-s", tmp], f"error: script '{tmp}': is a directory; expected a Python file"),
+                (["--frames", "1"], "error: no render graph: give a script (-s) that calls m.addGraph(g)"),
+                (["-S", "/nonexistent/scene.gltf", "-s", DIRECT_LIGHTING],
+                 "error: /nonexistent/scene.gltf: cannot open the file; expected a readable .gltf or .glb file"),
+            ]
+            for args, message in cases:
+                with self.subTest(args=args):
+                    result = run_mogwai("--headless", *args)
+                    self.assertEqual(result.returncode, 1, describe(result))
+                    self.assertEqual(result.stderr.strip(), message)
+
+
+class BadGraphInput(unittest.TestCase):
+    """Graph-building mistakes from a script: a FalcorError (or the script's own ValueError)
+    naming the graph, the pass, the property and what was expected."""
+
+    def error_of(self, action, exception=falcor.FalcorError):
+        with self.assertRaises(exception) as caught:
+            action()
+        return str(caught.exception)
+
+    def test_property_values_the_pass_cannot_use(self):
+        g = falcor.RenderGraph("Bad")
+        cases = [
+            (lambda: g.create_pass("A", "AccumulatePass", {"enabled": 3}),
+             "RenderGraph 'Bad': cannot create pass 'A' of type 'AccumulatePass': property 'enabled': expected a "
+             "boolean, got 3"),
+            (lambda: g.create_pass("V", "VisCache", {"levels": 9}),
+             "RenderGraph 'Bad': cannot create pass 'V' of type 'VisCache': VisCache: 'levels' must be in [1, 8], got 9"),
+            (lambda: g.create_pass("V", "VisCache", {"keyMode": "Foo"}),
+             "RenderGraph 'Bad': cannot create pass 'V' of type 'VisCache': VisCache: property 'keyMode' must be "
+             "\"PosNormDirDist\" or \"PosPos\", got \"Foo\""),
+            (lambda: g.create_pass("R", "ReSTIRDI", {"mode": "Foo"}),
+             "RenderGraph 'Bad': cannot create pass 'R' of type 'ReSTIRDI': ReSTIRDI: property 'mode' must be one of "
+             "\"NoResampling\", \"Temporal\", \"Spatial\", \"Spatiotemporal\", got \"Foo\""),
+            (lambda: g.create_pass("E", "ErrorMeasure", {"referenceImagePath": "/nonexistent/ref.exr"}),
+             "RenderGraph 'Bad': cannot create pass 'E' of type 'ErrorMeasure': readExr: cannot read "
+             "'/nonexistent/ref.exr': Cannot read image file \"/nonexistent/ref.exr\". No such file or directory."),
+        ]
+        for action, message in cases:
+            with self.subTest(message=message):
+                self.assertEqual(self.error_of(action), message)
+
+    def test_unknown_preset_of_the_graph_script_lists_the_known_ones(self):
+        path = os.path.join(SOURCE_DIR, "scripts", "graphs", "ReSTIRDI_VisCache.py")
+        graph = runpy.run_path(path)["render_graph_ReSTIRDI_VisCache"]
+        message = self.error_of(lambda: graph("nope"), ValueError)
+        self.assertRegex(message, r"^unknown VisCache preset 'nope'; known: ([a-z_]+, )+[a-z_]+$")
+        self.assertIn("default", message)
+
+    def test_runner_calls_with_names_or_sizes_it_does_not_have(self):
+        m = falcor.Mogwai(width=8, height=8)
+        self.assertEqual(self.error_of(lambda: m.set_active_graph("Nope")),
+                         "setActiveGraph: no graph named 'Nope' was added")
+        self.assertEqual(self.error_of(lambda: m.resize_frame_buffer(0, 10)),
+                         "resizeFrameBuffer: frame size 0x10 is outside 1..16384")
+        self.assertEqual(self.error_of(lambda: setattr(m.frameCapture, "baseFilename", "a/b")),
+                         "frameCapture.baseFilename: expected a file-name prefix without '/', got 'a/b'")
+
+
 if __name__ == "__main__":
     unittest.main()
