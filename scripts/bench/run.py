@@ -127,6 +127,8 @@ class Progress:
         print(text, file=sys.stderr, flush=True)
 
     def finish(self):
+        # The equal-time frame counts are only known while running: the total was an estimate.
+        self.step("done", self.total - self.done)
         if self.tty:
             sys.stderr.write("\n")
 
@@ -340,6 +342,7 @@ def equal_time_grid(falcor, graphs, scene, configs, reference, args, progress, o
         r = Runner(falcor, graphs, scene_path(scene), args.size, by_name[name], 0, ref_abs, args.epsilon)
         for _ in range(args.warmup):
             r.render(pixels)
+            progress.step(f"{scene} equal-time {name} warm-up")
         r.restart()
         for i in range(frames):
             row = r.render(pixels)
@@ -512,7 +515,7 @@ def main(argv):
     load_before = load_average()
     git = git_info()  # recorded before rendering: the tree may move on while a long run goes
     sweeps = SCALING.get(args.scaling) if args.scaling else None
-    per_scene = args.seeds * len(configs) * (args.warmup + args.frames) + 3 * args.grid_frames
+    per_scene = args.seeds * len(configs) * (args.warmup + args.frames) + 3 * (args.warmup + args.grid_frames)
     progress = Progress(len(args.scenes) * per_scene + (scaling_frames(sweeps) if sweeps else 0))
     out = {"frames": [], "tiles": [], "grid": [], "scaling": []}
     references, phase_seconds = {}, {}
