@@ -199,7 +199,8 @@ def render(res, data, pngs, doc_dir):
     w("## Every configuration")
     w("")
     w("relMSE@n: after n measured frames. Bias: relative image-mean error ± 95 % (absolute, against the reference; "
-      "its own error included) and the test of the paired difference to Full. VisCache columns: per frame over the "
+      "its own error included; `Full`'s is ReSTIR DI's own with biasCorrection Basic and candidate visibility, "
+      "docs/USAGE.md) and the test of the paired difference to Full. VisCache columns: per frame over the "
       "whole image — traced / skipped: cache-path visibility evaluations that did / did not trace a ray; misses: "
       "no trusted entry (traced unconditionally); occupancy: live entries / capacity after the last frame.")
     w("")
