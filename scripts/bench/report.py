@@ -202,7 +202,8 @@ def render(res, data, pngs, doc_dir):
       "its own error included; `Full`'s is ReSTIR DI's own with biasCorrection Basic and candidate visibility, "
       "docs/USAGE.md) and the test of the paired difference to Full. VisCache columns: per frame over the "
       "whole image — traced / skipped: cache-path visibility evaluations that did / did not trace a ray; misses: "
-      "no trusted entry (traced unconditionally); occupancy: live entries / capacity after the last frame.")
+      "lookups without a trusted entry (for final visibility: traced unconditionally; with cacheSelection its "
+      "level-0 lookups in the RIS target count too, hence the larger numbers); occupancy: live entries / capacity after the last frame.")
     w("")
     for scene in scenes:
         w(f"### {scene}")
