@@ -172,8 +172,9 @@ class DeviceFeatures(unittest.TestCase):
                 self.assertEqual(lines[0], "error: no Vulkan device supports what VisCache needs (ray queries, "
                                            "acceleration structures, buffer device address, 64-bit integers and "
                                            "buffer atomics):", describe(result))
-                self.assertRegex(lines[1], rf"^  .+: missing {name}$")
-                self.assertEqual(len(lines), 2, describe(result))
+                # One line per device; lavapipe lacks nothing else, so its line names just this one.
+                self.assertTrue(all(re.match(r"^  .+: missing( \S+)+$", line) for line in lines[1:]), describe(result))
+                self.assertTrue(any(line.endswith(f": missing {name}") for line in lines[1:]), describe(result))
 
     def test_misspelt_feature_name_is_refused_listing_the_known_ones(self):
         result = run_mogwai("--headless", "-S", CORNELL_BOX, "-s", DIRECT_LIGHTING,
