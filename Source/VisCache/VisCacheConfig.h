@@ -11,7 +11,7 @@ struct VisCacheConfig {
     uint32_t levels = 4;               ///< 1..8 levels, level 0 the coarsest (cells double per coarser level)
     float cellPixels = 16.0f;          ///< finest cell size in pixel footprints, (0, 4096]
     float varThreshold = 0.2f;         ///< µ(1-µ) at which p reaches 1, (0, 0.25]
-    float pMin = 0.05f;                ///< lowest trace probability, (0, 1]
+    float pMin = 0.2f;                 ///< lowest trace probability, (0, 1]; 1/pMin bounds the weight of a traced ray
     float fireflyBudget = 0.0f;        ///< bound on C·|V-µ|/p in the contribution's units; 0 = off
     float muMin = 0.05f;               ///< RIS selection floor max(µ, muMin), (0, 1]
     uint32_t trustThreshold = 4;       ///< samples before µ is used, 1..65535

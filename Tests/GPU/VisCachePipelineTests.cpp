@@ -22,10 +22,12 @@ class VisCachePipelineTest : public GpuTest {
 protected:
     /// GBufferRT -> [VisCache ->] ReSTIRDI(NoResampling); `visibility` is ReSTIRDI's property.
     std::shared_ptr<RenderGraph> makeGraph(const std::shared_ptr<Scene>& scene, const std::string& visibility, bool withCache,
-                                           uint32_t seed, bool cacheSelection = false, uvec2 dims = kDims) {
+                                           uint32_t seed, bool cacheSelection = false, uvec2 dims = kDims,
+                                           Properties::json cacheProperties = Properties::json::object()) {
         auto g = RenderGraph::create(device, "VisCachePipeline");
         g->createPass("GBufferRT", "GBufferRT");
-        if (withCache) g->createPass("VisCache", "VisCache", Properties(Properties::json{{"seed", seed}}));
+        cacheProperties["seed"] = seed;
+        if (withCache) g->createPass("VisCache", "VisCache", Properties(cacheProperties));
         g->createPass("ReSTIRDI", "ReSTIRDI",
                       Properties(Properties::json{{"mode", "NoResampling"}, {"candidateVisibility", false}, {"seed", seed},
                                                   {"visibility", visibility}, {"cacheSelection", cacheSelection}}));
@@ -47,13 +49,15 @@ protected:
     std::shared_ptr<Scene> pillars() { return load("Pillars"); }
 };
 
-// Ray counts, not time (deterministic seeds). The design target is fewer than half of Full's
-// final rays; at 48x48 after 48 frames the default cache saves 44.5%, so this guards the
-// savings measured today (at least a third fewer) rather than the target.
-TEST_F(VisCachePipelineTest, TracesAtLeastAThirdFewerFinalRaysThanFullOnPillarsAfterWarmUp) {
+// Ray counts, not time (deterministic seeds). At 192x192 after 48 frames the default cache
+// (pMin 0.2) traces about 40 % of Full's final rays on Pillars (docs/DESIGN.md); the bound is
+// the design target, fewer than half. Smaller frames see fewer samples per cell and save less
+// (47 % at 128x128).
+TEST_F(VisCachePipelineTest, TracesFewerThanHalfOfFullsFinalRaysOnPillarsAfterWarmUp) {
+    constexpr uvec2 kRayCountDims{192, 192};
     auto scene = pillars();
-    auto full = makeGraph(scene, "Full", false, 1);
-    auto cached = makeGraph(scene, "VisCache", true, 1);
+    auto full = makeGraph(scene, "Full", false, 1, false, kRayCountDims);
+    auto cached = makeGraph(scene, "VisCache", true, 1, false, kRayCountDims);
     double fullRays = 0, cachedRays = 0;
     for (int frame = 0; frame < 48; ++frame) {
         fullRays = renderFrame(*full);
@@ -61,11 +65,12 @@ TEST_F(VisCachePipelineTest, TracesAtLeastAThirdFewerFinalRaysThanFullOnPillarsA
     }
     std::cout << "final-visibility rays in frame 48: Full " << fullRays << ", VisCache " << cachedRays << " ("
               << 100.0 * (1.0 - cachedRays / fullRays) << "% fewer)\n";
-    EXPECT_GT(fullRays, 0.5 * kDims.x * kDims.y);
-    EXPECT_LT(cachedRays, (2.0 / 3.0) * fullRays);
+    EXPECT_GT(fullRays, 0.5 * kRayCountDims.x * kRayCountDims.y);
+    EXPECT_LT(cachedRays, 0.5 * fullRays);
     auto stats = cached->getStatistics().at("VisCache");
-    EXPECT_EQ(stats.at("traced") + stats.at("skipped"), cachedRays + stats.at("skipped"));
     EXPECT_EQ(stats.at("traced"), cachedRays) << "every traced final ray is counted by the cache";
+    EXPECT_EQ(stats.at("traced") + stats.at("skipped"), stats.at("lookups")) << "every lookup is traced or skipped";
+    EXPECT_EQ(stats.at("lookups"), fullRays) << "one final-visibility query per pixel Full traces";
 }
 
 TEST_F(VisCachePipelineTest, WithoutAVisCachePassReSTIRFallsBackToFullRaysAndSaysSoOnce) {
@@ -160,6 +165,7 @@ class VisCachePipelineUnbiasedTest : public VisCachePipelineTest, public testing
 protected:
     static constexpr uvec2 kConvergenceDims{32, 32};
     static constexpr uint32_t kFillFrames = 16, kMeasuredFrames = 1024;
+    static constexpr float kStressPMin = 0.05f;
 };
 
 TEST_P(VisCachePipelineUnbiasedTest, NoResamplingConvergesToTheReference) {
@@ -167,7 +173,8 @@ TEST_P(VisCachePipelineUnbiasedTest, NoResamplingConvergesToTheReference) {
     auto t0 = std::chrono::steady_clock::now();
     auto scene = load(sceneName);
     Moments ref = directLightingReference(device, *ctx, scene, kConvergenceDims);
-    auto g = makeGraph(scene, "VisCache", true, 7, cacheSelection, kConvergenceDims);
+    // pMin 0.05, below the default 0.2: the hard case, skipped rays are 20x-weighted when traced.
+    auto g = makeGraph(scene, "VisCache", true, 7, cacheSelection, kConvergenceDims, {{"pMin", kStressPMin}});
     for (uint32_t frame = 0; frame < kFillFrames; ++frame) renderFrame(*g);
 
     auto cachePass = std::static_pointer_cast<VisCache>(g->getPass("VisCache"));

@@ -22,6 +22,7 @@ PRESETS = {
     "no_eviction": {"eviction": False},
     "monotonicity": {"distanceMonotonicity": True},
     "fixed_probability": {"fixedProbability": True, "pMin": 0.25},
+    "max_savings": {"pMin": 0.05},
     "jitter": {"jitter": True},
     "decay": {"decayPeriod": 16},
     "pospos": {"keyMode": "PosPos"},
