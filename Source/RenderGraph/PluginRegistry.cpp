@@ -116,11 +116,12 @@ void PluginRegistry::registerFromLibrary(void* handle, const std::string& librar
     dlerror(); // clear a stale error so the one read below belongs to this dlsym
     auto entry = reinterpret_cast<RegisterPluginFunction>(dlsym(handle, "registerPlugin"));
     if (!entry) {
-        const char* error = dlerror();
+        // Copied before dlclose(): glibc frees the dlerror() string at the next dl* call.
+        const char* dlError = dlerror();
+        const std::string error = dlError ? concat(": ", dlError) : std::string();
         dlclose(handle);
         throwError("plugin library ", path, " does not export registerPlugin (declare it as "
-                   "VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry&))",
-                   error ? concat(": ", error) : std::string());
+                   "VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry&))", error);
     }
     // From here on the library stays loaded for the life of the process: the factories it
     // registers, and the passes they create, run its code. It counts as loaded even if its
