@@ -6,6 +6,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 
 from summary import fit_exponent, sweep  # noqa: E402
 
@@ -262,10 +263,12 @@ def capacity(res, path):
     for ax, points, label, fmt in [(axes[0], occupancy, "occupancy (live entries / capacity)", "%"),
                                    (axes[1], probes, "bucket slots probed per lookup", ""),
                                    (axes[2], rays, "shadow rays per pixel", "")]:
+        ax.set_xscale("log", base=2)
         if points:
             xs, ys = zip(*points)
             ax.plot(xs, [100 * y for y in ys] if fmt else ys, color=style("VisCache")[0], marker="o")
-        ax.set_xscale("log", base=2)
+            _plain_log_axes(ax, xs)
+            ax.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())  # a linear axis
         ax.grid(True, which="both", alpha=0.3)
         ax.set_xlabel("table capacity (entries, 8 bytes each)")
         ax.set_ylabel(label + (" (%)" if fmt else ""))

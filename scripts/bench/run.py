@@ -515,7 +515,8 @@ def main(argv):
     load_before = load_average()
     git = git_info()  # recorded before rendering: the tree may move on while a long run goes
     sweeps = SCALING.get(args.scaling) if args.scaling else None
-    per_scene = args.seeds * len(configs) * (args.warmup + args.frames) + 3 * (args.warmup + args.grid_frames)
+    # The equal-time frame counts come from the measured ms: guess high (the bar ends at 100 % anyway).
+    per_scene = args.seeds * len(configs) * (args.warmup + args.frames) + 3 * (args.warmup + 2 * args.grid_frames)
     progress = Progress(len(args.scenes) * per_scene + (scaling_frames(sweeps) if sweeps else 0))
     out = {"frames": [], "tiles": [], "grid": [], "scaling": []}
     references, phase_seconds = {}, {}
