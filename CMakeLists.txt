@@ -71,4 +71,9 @@ endif()
 if(VISCACHE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(Tests)
+  if(VISCACHE_SANITIZE AND TARGET GPUTests)
+    # The GPU tests call into pass classes whose typeinfo lives in the plugin libraries, which
+    # the tests load at run time and do not link: the vptr check could not link against it.
+    target_compile_options(GPUTests PRIVATE -fno-sanitize=vptr)
+  endif()
 endif()

@@ -12,6 +12,17 @@ target_compile_definitions(VisCacheTestSupport PUBLIC
 
 # Every test runs with the Khronos validation layer on; the GPU fixtures fail on any message.
 set(VISCACHE_TEST_ENV "VISCACHE_VALIDATION=1" "VISCACHE_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/shader-cache")
+if(VISCACHE_SANITIZE)
+  # python3 is not instrumented, and the sanitizer runtimes must be the first libraries of a
+  # process for the falcor module to load under them: the Python tests preload them.
+  foreach(runtime libasan.so libubsan.so)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${runtime} OUTPUT_VARIABLE path
+      OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND VISCACHE_SANITIZER_RUNTIMES ${path})
+  endforeach()
+  string(REPLACE ";" ":" VISCACHE_SANITIZER_PRELOAD "${VISCACHE_SANITIZER_RUNTIMES}")
+  list(APPEND VISCACHE_TEST_ENV "LD_PRELOAD=${VISCACHE_SANITIZER_PRELOAD}")
+endif()
 
 # One executable per suite folder; every *Tests.cpp / *Test.cpp in it joins that suite.
 function(add_test_suite SUITE)

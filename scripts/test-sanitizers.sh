@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# The sanitizer configuration: configures the `asan` preset (gcc, AddressSanitizer with leak
+# checking + UndefinedBehaviorSanitizer, -O1, asserts on) into build/asan, builds it, and runs
+# the CTest suite under it:  scripts/test-sanitizers.sh [extra ctest arguments]
+#
+# What runs: the whole CTest suite. Every CPU test (Unit.*, Graph.*), every GPU test on
+# lavapipe (all of them: the 114 take about 260 s at -j2 on 2 cores under the sanitizers, which
+# the CI budget affords; the slowest are the ReSTIR DI convergence tests at about 20 s each),
+# and the Python and image tests (python3 is not
+# instrumented; Tests/CMakeLists.txt preloads the sanitizer runtimes into them) except
+# Python.soak_short: its criterion is resident-memory growth after warm-up, which under ASan
+# measures the quarantine of freed blocks (+625 MiB over 270 frames), not the program; the
+# leak check at exit stands in for it here.
+# Any report fails the test that produced it: UB aborts (-fno-sanitize-recover), ASan stops at
+# the first error, and LeakSanitizer fails the process at exit. Tests/Sanitizers/lsan.supp
+# suppresses leaks of third-party code only (Mesa, LLVM, Python, numpy, kiwisolver,
+# pybind11's registry); a leak allocated by our code is reported.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD_DIR="${VISCACHE_ASAN_BUILD_DIR:-$ROOT/build/asan}"
+
+start=$(date +%s)
+bash "$ROOT/scripts/install-deps.sh"
+if [ ! -f "$BUILD_DIR/build.ninja" ]; then
+  cmake --preset asan -S "$ROOT" -B "$BUILD_DIR"
+fi
+cmake --build "$BUILD_DIR" -- -j "${VISCACHE_JOBS:-$(nproc)}"
+built=$(date +%s)
+
+SYMBOLIZER="$(command -v llvm-symbolizer || command -v llvm-symbolizer-14 || true)"
+# detect_leaks: LeakSanitizer at every process exit; strict_init_order: static initialisers
+# that read another library's globals before it is initialised are reported.
+export ASAN_OPTIONS="detect_leaks=1:strict_init_order=1:symbolize=1${SYMBOLIZER:+:external_symbolizer_path=$SYMBOLIZER}"
+export LSAN_OPTIONS="suppressions=$ROOT/Tests/Sanitizers/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+CTEST=(ctest --test-dir "$BUILD_DIR" --output-on-failure -j "${VISCACHE_TEST_JOBS:-2}")
+PYTHON_TESTS='^(Python|Image)\.'
+# Native executables first, with full allocation stacks.
+"${CTEST[@]}" -E "$PYTHON_TESTS" "$@"
+# Then everything that runs in python3 (and the runners it starts): stacks 3 frames deep, so
+# that the suppressions for the interpreter's own leaks cannot hide ours (lsan.supp says why).
+ASAN_OPTIONS="$ASAN_OPTIONS:malloc_context_size=3" "${CTEST[@]}" -R "$PYTHON_TESTS" -E '^Python\.soak_short$' "$@"
+end=$(date +%s)
+echo "test-sanitizers: build $((built - start))s, tests $((end - built))s, total $((end - start))s"
