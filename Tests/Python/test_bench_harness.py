@@ -1,6 +1,7 @@
-"""The speed-against-error harness itself: `scripts/bench/run.py --quick` then
-`scripts/bench/report.py` into a temporary folder must produce every result file, finite
-values, every plot and a RESULTS.md that names them. It judges no speed (a shared machine)."""
+"""The speed-against-error harness itself: `scripts/bench/run.py --quick` (with a second ReSTIR
+mode) then `scripts/bench/report.py` into a temporary folder must produce every result file,
+finite values, every plot and a RESULTS.md that names them, with the ReSTIR-modes section made
+from the same run. It judges no speed (a shared machine)."""
 import csv
 import json
 import math
@@ -15,6 +16,8 @@ from mogwai_test_support import SOURCE_DIR
 
 RUN = os.path.join(SOURCE_DIR, "scripts", "bench", "run.py")
 REPORT = os.path.join(SOURCE_DIR, "scripts", "bench", "report.py")
+# The first mode is the one the headline, the grid and the scaling study measure.
+MODES = ["Spatiotemporal", "NoResampling"]
 PLOTS = ["relmse_vs_time", "relmse_vs_rays", "ray_savings", "ablations", "image_grid", "scaling", "capacity"]
 
 
@@ -27,11 +30,12 @@ class QuickBenchmark(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory(prefix="viscache-bench-")
         cls.results = os.path.join(cls.tmp.name, "results")
-        cls.bench = run(RUN, "--quick", "--output-dir", cls.results, "--references-dir", os.path.join(cls.tmp.name, "refs"))
+        cls.bench = run(RUN, "--quick", "--modes", *MODES, "--output-dir", cls.results,
+                        "--references-dir", os.path.join(cls.tmp.name, "refs"))
         cls.report = None
         if cls.bench.returncode == 0:
-            cls.report = run(REPORT, "--results", cls.results, "-o", os.path.join(cls.tmp.name, "RESULTS.md"),
-                             "--no-dynamic")
+            cls.report = run(REPORT, "--results", cls.results, "--modes-results", cls.results,
+                             "-o", os.path.join(cls.tmp.name, "RESULTS.md"), "--no-dynamic")
 
     @classmethod
     def tearDownClass(cls):
@@ -51,8 +55,19 @@ class QuickBenchmark(unittest.TestCase):
         self.assertIn("Full", configs)
         self.assertIn("fixed_probability", configs)
         frames = self.rows("frames")
-        self.assertEqual(len(frames), len(configs) * data["settings"]["frames"] * data["settings"]["seeds"])
+        self.assertEqual(data["settings"]["modes"], MODES)
+        self.assertEqual(len(frames), len(MODES) * len(configs) * data["settings"]["frames"] * data["settings"]["seeds"])
         self.assertEqual(len(data["frames"]), len(frames))
+        for mode in MODES:
+            self.assertEqual(sum(r["mode"] == mode for r in frames), len(frames) // len(MODES), mode)
+        self.assertEqual({r["mode"] for r in self.rows("tiles")}, set(MODES))
+        self.assertEqual({r["mode"] for r in self.rows("grid")}, {MODES[0]})
+        # The properties in effect come from the plugins the run loaded, per configuration and mode.
+        by_name = {c["name"]: c["effectiveProperties"] for c in data["settings"]["configs"]}
+        for mode in MODES:
+            self.assertEqual(by_name["VisCache"][mode]["ReSTIRDI"]["mode"], mode)
+            self.assertEqual(by_name["fixed_probability"][mode]["VisCache"]["pMin"], 0.25)
+            self.assertNotIn("VisCache", by_name["Full"][mode])
         for table in ("frames", "tiles", "grid", "scaling"):
             rows = self.rows(table)
             self.assertTrue(rows, f"{table}.csv has no rows")
@@ -79,6 +94,13 @@ class QuickBenchmark(unittest.TestCase):
             text = f.read()
         self.assertIn("## Headline: Full vs VisCache", text)
         self.assertIn("| Pillars | VisCache |", text)
+        self.assertIn("final-ray savings", text)
+        self.assertIn("## ReSTIR modes at 48×48", text)
+        for mode in MODES:
+            self.assertIn(f"| Pillars | {mode} | VisCache |", text)
+        for target in ("fewer final-visibility rays than Full: met in", "of Full at equal frames: met in",
+                       "lower relMSE than Full at equal time: met in"):
+            self.assertIn(target, text)
         self.assertIsNone(re.search(r"\bnan\b", text, re.I), "a NaN reached RESULTS.md")
         for name in PLOTS:
             path = os.path.join(self.tmp.name, "images", name + ".png")
@@ -96,6 +118,10 @@ class BadInput(unittest.TestCase):
         r = run(RUN, "--configs", "Full", "NoSuchConfig")
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("NoSuchConfig", r.stderr)
+        r = run(RUN, "--modes", "Spatiotemporal", "NoSuchMode")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("NoSuchMode", r.stderr)
+        self.assertIn("NoResampling", r.stderr)
 
     def test_report_without_results_names_the_file(self):
         with tempfile.TemporaryDirectory() as tmp:

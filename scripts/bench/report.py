@@ -2,11 +2,13 @@
 """Writes docs/RESULTS.md and its plots (docs/images/*.png) from the results of
 scripts/bench/run.py; nothing in either is typed by hand: rerun both to change them.
 
-    /usr/bin/python3 scripts/bench/report.py [--results results/bench] [-o docs/RESULTS.md] [--images docs/images]
+    /usr/bin/python3 scripts/bench/report.py [--results results/bench] [--modes-results results/bench-modes256]
+                                             [-o docs/RESULTS.md] [--images docs/images]
 
 Every number is a value or a stated mean of rows of the run's CSV files (summary.py holds the
-rules); the sections of scripts/bench/report_dynamic.py (debug views, Orbit recovery) follow
-when that file exists.
+rules); the section "ReSTIR modes at 256x256" comes from the run.py --suite modes256 results when
+they exist, and the sections of scripts/bench/report_dynamic.py (debug views, Orbit recovery)
+follow when that file exists.
 """
 import argparse
 import importlib.util
@@ -14,11 +16,18 @@ import json
 import math
 import os
 import sys
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, HERE)
-from summary import Results, fit_exponent, sweep  # noqa: E402
+from summary import Results, fit_exponent, run_modes, sweep  # noqa: E402
+
+MODES_COMMAND = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite modes256"
+REPORT_COMMAND = "/usr/bin/python3 scripts/bench/report.py"
+# The targets of the ReSTIR-modes benchmark: final-visibility ray savings, equal-frame relMSE
+# ratio and equal-time relMSE ratio against Full.
+TARGET_SAVINGS, TARGET_EQUAL_FRAME = 80.0, 1.10
 
 
 def pct(a, b):
@@ -38,6 +47,167 @@ def signed_pct(mean, ci):
     return f"{100 * mean:+.{digits}f} ± {100 * ci:.{digits}f} %"
 
 
+def ray_cells(res, scene, config, stage=""):
+    """Full's and the cache's rays/px of a stage ("" = all) and the savings, as three cells."""
+    full, cache = res.rays(scene, "Full", stage), res.rays(scene, config, stage)
+    return f"{f(full, 3)} | {f(cache, 3)} | {f(pct(cache, full), 1)} %"
+
+
+def case_name(scene, mode, config):
+    return f"{scene} {mode} {config}"
+
+
+def cache_statistics(res, scene, config):
+    """Where the cache's final rays come from, per frame over the image: the share of final
+    evaluations traced, the share that were misses (no trusted entry: traced unconditionally; only
+    separable without cacheSelection, whose RIS-target lookups count as misses too), the mean trace
+    probability of the trusted ones and the mean level of the lookups that hit."""
+    traced, skipped = res.mean(scene, config, "vc.traced"), res.mean(scene, config, "vc.skipped")
+    evaluations = traced + skipped
+    selection = res.rows(scene, config)[0]["preset"] == "default"
+    misses = float("nan") if selection else res.mean(scene, config, "vc.misses")
+    hits = [res.mean(scene, config, f"vc.hitsLevel{i}") for i in range(8)]
+    hits = [h if math.isfinite(h) else 0.0 for h in hits]
+    return {"traced": traced / evaluations if evaluations else float("nan"),
+            "misses": misses / evaluations if evaluations else float("nan"),
+            "trustedP": (traced - misses) / (evaluations - misses) if evaluations > misses else float("nan"),
+            "meanLevel": sum(i * h for i, h in enumerate(hits)) / sum(hits) if sum(hits) else float("nan")}
+
+
+def effective(data, config, mode, pass_name, key):
+    c = next((c for c in data["settings"]["configs"] if c["name"] == config), {})
+    return c.get("effectiveProperties", {}).get(mode, {}).get(pass_name, {}).get(key, "")
+
+
+def modes_section(data):
+    """"ReSTIR modes at 256x256": final-visibility ray savings, equal-frame and equal-time relMSE
+    ratios per scene and ReSTIR mode, the three targets judged from them and, where one is
+    missed, the statistics that say why."""
+    size = f"{data['settings']['width']}×{data['settings']['height']}" if data else "256×256"
+    out = [f"## ReSTIR modes at {size}", ""]
+    w = out.append
+    if data is None:
+        w(f"Not measured yet: `{MODES_COMMAND}` writes `results/bench-modes256/run.json`, then `{REPORT_COMMAND}`.")
+        w("")
+        return out
+    s = data["settings"]
+    modes, last = run_modes(data), s["frames"]
+    by_mode = {mode: Results(data, mode) for mode in modes}
+    configs = [c for c in ("VisCache", "VisCache+sel") if c in by_mode[modes[0]].config_names]
+    refs = "; ".join(f"{scene} {ref['sidecar']['samplesPerPixel']} spp" for scene, ref in data["references"].items())
+    w(f"`--suite {s['suite']}`: {', '.join(s['scenes'])} at {size}, ReSTIR modes "
+      f"{' and '.join(modes)}, configurations {', '.join(c['name'] for c in s['configs'])}; {s['warmup']} warm-up "
+      f"frames, restart, {last} measured frames, {s['seeds']} seed(s). The configurations of one scene and mode "
+      f"render round-robin and every ratio pairs them within that scene and mode. References (the relMSE floor): "
+      f"{refs}. Final rays: `shadowRays.final` per pixel; all rays: every stage (NoResampling has candidate and "
+      f"final rays only). ms/frame ratio = cache / Full; the other columns as in the headline table "
+      f"(`{data['csv']['frames']}`, column `mode`).")
+    w("")
+    w("| scene | mode | cache config | final rays/px Full | final rays/px cache | final-ray savings | "
+      "all-ray savings | equal-frame relMSE ratio | ms/frame ratio | equal-time relMSE ratio | bias vs Full | "
+      "bias test |")
+    w("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+    cases = []
+    for scene in s["scenes"]:
+        for mode in modes:
+            res = by_mode[mode]
+            for config in configs:
+                if not res.has(scene, config):
+                    continue
+                full_final, cache_final = res.rays(scene, "Full", "final"), res.rays(scene, config, "final")
+                case = {"name": case_name(scene, mode, config), "scene": scene, "mode": mode, "config": config,
+                        "savings": pct(cache_final, full_final),
+                        "allSavings": pct(res.rays(scene, config), res.rays(scene, "Full")),
+                        "frameRatio": res.equal_frame_ratio(scene, config),
+                        "msRatio": res.ms(scene, config) / res.ms(scene, "Full"),
+                        "timeRatio": res.equal_time_ratio(scene, config),
+                        "noneFrameRatio": res.equal_frame_ratio(scene, "None") if res.has(scene, "None") else
+                        float("nan"),
+                        "stats": cache_statistics(res, scene, config),
+                        "pMin": effective(data, config, mode, "VisCache", "pMin")}
+                cases.append(case)
+                d, ci, _ = res.bias(scene, config, "Full")
+                w(f"| {scene} | {mode} | {config} | {f(full_final, 3)} | {f(cache_final, 3)} | "
+                  f"{f(case['savings'], 1)} % | {f(case['allSavings'], 1)} % | {f(case['frameRatio'], 3)} | "
+                  f"{f(case['msRatio'], 3)} | {f(case['timeRatio'], 3)} | {signed_pct(d, ci)} | "
+                  f"{res.bias_verdict(scene, config)} |")
+    w("")
+    w("Where the final rays come from (VisCache statistics, per frame over the image): traced = share of final "
+      "visibility evaluations that traced a ray; misses = share without a trusted entry (traced unconditionally; "
+      "with cacheSelection not separable, its RIS-target lookups count as misses too); p of trusted = the mean trace "
+      "probability of the others, (traced − misses) / (evaluations − misses); mean level = mean LOD level of the "
+      "lookups that hit (0 = coarsest).")
+    w("")
+    w("| scene | mode | cache config | traced | misses | p of trusted | pMin | mean level | None's equal-frame ratio |")
+    w("|---|---|---|---:|---:|---:|---:|---:|---:|")
+    for c in cases:
+        st = c["stats"]
+        w(f"| {c['scene']} | {c['mode']} | {c['config']} | {pct_cell(st['traced'])} | "
+          f"{pct_cell(st['misses'])} | {f(st['trustedP'], 3)} | {f(c['pMin'], 2)} | {f(st['meanLevel'], 2)} | "
+          f"{f(c['noneFrameRatio'], 3)} |")
+    w("")
+    w("Targets (judged for every row above):")
+    w("")
+    for line in target_lines(cases):
+        w(f"- {line}")
+    w("")
+    for mode in modes:
+        same = [c for c in cases if c["mode"] == mode]
+        if same and all(abs(c["frameRatio"] - 1.0) < 1e-6 for c in same) and \
+                all(effective(data, c["config"], mode, "ReSTIRDI", "candidateVisibility") is True for c in same):
+            w(f"In {mode} every cache configuration's relMSE after {last} frames equals Full's (ratio 1 to within "
+              f"10⁻⁶): with `candidateVisibility` the candidate stage has already traced the selected sample's "
+              f"shadow ray and zeroed it when occluded, so every final-visibility ray finds V = 1, the cache "
+              f"learns µ = 1 and its estimate µ + (V − µ)/p is exactly 1 whether it traces or not: the final ray "
+              f"it saves was redundant, and only its ms/frame and miss rate differ from Full's.")
+            w("")
+    return out
+
+
+def pct_cell(share):
+    return f"{100 * share:.1f} %" if math.isfinite(share) else "–"
+
+
+def target_lines(cases):
+    """One computed sentence per target: met in how many cases, which fall short and, from the
+    statistics, why."""
+    def verdict(title, ok, why):
+        met = [c for c in cases if ok(c)]
+        missed = [c for c in cases if not ok(c)]
+        text = f"{title}: met in {len(met)} of {len(cases)} cases"
+        if met and missed:
+            text += f" ({', '.join(c['name'] for c in met)})"
+        if missed:
+            text += ". Short: " + "; ".join(f"{c['name']}: {why(c)}" for c in missed)
+        return text + "."
+
+    def savings_why(c):
+        st = c["stats"]
+        bound = (f"; pMin {c['pMin']:.2f} alone bounds the savings at {100 * (1 - c['pMin']):.0f} %"
+                 if isinstance(c["pMin"], float) else "")
+        misses = f", misses {100 * st['misses']:.1f} %" if math.isfinite(st["misses"]) else ""
+        return (f"{f(c['savings'], 1)} % (traced {100 * st['traced']:.1f} % of final evaluations{misses}, "
+                f"trusted entries traced with mean p {f(st['trustedP'], 3)}{bound})")
+
+    def frame_why(c):
+        st = c["stats"]
+        return (f"ratio {f(c['frameRatio'], 3)} (the skipped rays' 1/p-weighted corrections add variance: mean p of "
+                f"trusted {f(st['trustedP'], 3)}; None, with no final ray at all, is at {f(c['noneFrameRatio'], 3)})")
+
+    def time_why(c):
+        if c["msRatio"] >= 1.0:
+            return (f"ratio {f(c['timeRatio'], 3)}: a frame costs {f(c['msRatio'], 3)}× Full's (the cache's "
+                    f"lookups and updates cost more than the {f(c['savings'], 0)} % final rays they save)")
+        return (f"ratio {f(c['timeRatio'], 3)}: {f(100 * (1 - c['msRatio']), 0)} % faster per frame, less than "
+                f"the equal-frame relMSE ratio {f(c['frameRatio'], 3)} loses")
+
+    return [verdict(f"≥ {TARGET_SAVINGS:.0f} % fewer final-visibility rays than Full",
+                    lambda c: c["savings"] >= TARGET_SAVINGS, savings_why),
+            verdict(f"relMSE within {100 * (TARGET_EQUAL_FRAME - 1):.0f} % of Full at equal frames",
+                    lambda c: c["frameRatio"] <= TARGET_EQUAL_FRAME, frame_why),
+            verdict("lower relMSE than Full at equal time", lambda c: c["timeRatio"] < 1.0, time_why)]
+
+
 def dynamic_sections():
     path = os.path.join(HERE, "report_dynamic.py")
     if not os.path.exists(path):
@@ -50,15 +220,8 @@ def dynamic_sections():
     return module.markdown_sections(ROOT)
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--results", default=os.path.join(ROOT, "results", "bench"),
-                        help="run.py's --output-dir (default results/bench)")
-    parser.add_argument("-o", "--output", default=os.path.join(ROOT, "docs", "RESULTS.md"))
-    parser.add_argument("--images", default=None, help="plot folder (default: images/ beside the output)")
-    parser.add_argument("--no-dynamic", action="store_true", help="leave out report_dynamic.py's sections")
-    args = parser.parse_args()
-    json_path = os.path.join(args.results, "run.json")
+def load_run(json_path):
+    """run.py's run.json, or exit naming what is wrong with it."""
     try:
         with open(json_path) as fh:
             data = json.load(fh)
@@ -67,13 +230,33 @@ def main():
     for key in ("settings", "frames", "tiles", "grid", "scaling", "csv", "machine", "git"):
         if key not in data:
             sys.exit(f"error: {json_path}: no '{key}' (not a scripts/bench/run.py result)")
+    return data
+
+
+def main():
+    start = time.monotonic()
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--results", default=os.path.join(ROOT, "results", "bench"),
+                        help="run.py's --output-dir (default results/bench)")
+    parser.add_argument("--modes-results", default=os.path.join(ROOT, "results", "bench-modes256"),
+                        help="run.py --suite modes256's --output-dir (default results/bench-modes256; "
+                             "without a run.json there the section names the command that makes it)")
+    parser.add_argument("-o", "--output", default=os.path.join(ROOT, "docs", "RESULTS.md"))
+    parser.add_argument("--images", default=None, help="plot folder (default: images/ beside the output)")
+    parser.add_argument("--no-dynamic", action="store_true", help="leave out report_dynamic.py's sections")
+    args = parser.parse_args()
+    data = load_run(os.path.join(args.results, "run.json"))
+    modes_json = os.path.join(args.modes_results, "run.json")
+    modes_data = load_run(modes_json) if os.path.exists(modes_json) else None
     images = os.path.abspath(args.images or os.path.join(os.path.dirname(os.path.abspath(args.output)), "images"))
 
     import numpy as np
     import plots
     res = Results(data)
     pngs = plots.plot_all(res, images, np.load, ROOT)
-    text = render(res, data, pngs, os.path.dirname(os.path.abspath(args.output)))
+    # The plots are nearly all of this script's time: measured up to here, it is what RESULTS.md states.
+    text = render(res, data, modes_data, pngs, os.path.dirname(os.path.abspath(args.output)),
+                  time.monotonic() - start)
     dynamic = None if args.no_dynamic else dynamic_sections()
     if dynamic:
         text += "\n" + dynamic.rstrip("\n") + "\n"
@@ -84,7 +267,29 @@ def main():
     print(f"wrote {os.path.relpath(args.output, ROOT)} and {len(pngs)} plots in {os.path.relpath(images, ROOT)}")
 
 
-def render(res, data, pngs, doc_dir):
+def run_time_line(label, data):
+    """How long a run took, per phase, under which load; and the reference render time it did
+    not pay because the references were cached (a fresh clone pays it)."""
+    load = data.get("loadAverage", {})
+    load_text = ""
+    if load.get("before") and load.get("after"):
+        load_text = (f"; load average (1/5/15 min) {'/'.join(f'{x:.2f}' for x in load['before'])} at the start, "
+                     f"{'/'.join(f'{x:.2f}' for x in load['after'])} at the end")
+    phases = ", ".join(f"{k} {v:.0f} s" for k, v in data.get("phaseSeconds", {}).items())
+    cached = cached_reference_seconds(data)
+    cached_text = (f"; its references were cached (rendering them from scratch took {cached:.0f} s more)"
+                   if cached else "")
+    return (f"- {label}: {data['seconds']:.0f} s ({data['seconds'] / 60:.1f} min: {phases}){load_text}"
+            f"{cached_text}.")
+
+
+def cached_reference_seconds(data):
+    """Render seconds of the references this run found in the cache instead of rendering."""
+    return sum(ref["sidecar"]["seconds"] for ref in data["references"].values()
+               if ref["secondsThisRun"] < 0.5 * ref["sidecar"]["seconds"])
+
+
+def render(res, data, modes_data, pngs, doc_dir, report_seconds):
     s, m, g = data["settings"], data["machine"], data["git"]
     csv = data["csv"]
     scenes, last = s["scenes"], s["frames"]
@@ -93,19 +298,23 @@ def render(res, data, pngs, doc_dir):
     w("# Speed against error: measured results")
     w("")
     w("Generated by `scripts/bench/report.py` from the files `scripts/bench/run.py` writes under "
-      "`results/bench/`; do not edit by hand, rerun both instead:")
+      "`results/bench/` and `results/bench-modes256/`; do not edit by hand, rerun these instead:")
     w("")
     w("```")
-    w(data["command"] + " && /usr/bin/python3 scripts/bench/report.py")
+    w(data["command"])
+    w(modes_data["command"] if modes_data else MODES_COMMAND)
+    w(REPORT_COMMAND)
     w("```")
     w("")
-    load = data.get("loadAverage", {})
-    load_text = ""
-    if load.get("before") and load.get("after"):
-        load_text = (f"; load average (1/5/15 min) {'/'.join(f'{x:.2f}' for x in load['before'])} at the start, "
-                     f"{'/'.join(f'{x:.2f}' for x in load['after'])} at the end")
-    phases = ", ".join(f"{k} {v:.0f} s" for k, v in data.get("phaseSeconds", {}).items())
-    w(f"- Run time: {data['seconds']:.0f} s ({data['seconds'] / 60:.1f} min: {phases}){load_text}.")
+    w(run_time_line(f"Run time of `--suite {s['suite']}`", data))
+    if modes_data:
+        w(run_time_line(f"Run time of `--suite {modes_data['settings']['suite']}`", modes_data))
+        total = data["seconds"] + modes_data["seconds"] + report_seconds
+        fresh = total + cached_reference_seconds(data) + cached_reference_seconds(modes_data)
+        w(f"- `report.py`: {report_seconds:.0f} s (plots and text). All three: {total:.0f} s ({total / 60:.1f} min); "
+          f"with every reference rendered from scratch {fresh:.0f} s ({fresh / 60:.1f} min).")
+    else:
+        w(f"- The section \"ReSTIR modes at 256×256\" needs `{MODES_COMMAND}` (not run yet).")
     w(f"- Machine: {m['cpu']}, Vulkan device {m['device']}, Mesa {m['mesa']}, Linux {m['kernel']}, "
       f"Python {m['python']}. The machine is shared: absolute ms move with its load, ratios much less "
       f"(configurations render round-robin).")
@@ -120,8 +329,9 @@ def render(res, data, pngs, doc_dir):
       f"and {last} measured frames; seeds: {s['seeds']} (ReSTIRDI and VisCache `seed` 0…{s['seeds'] - 1}).")
     w("- Each configuration is its own runner (`falcor.Mogwai`: scene, clock, render context); all configurations "
       "of a scene and seed render round-robin, one frame each in turn, so load changes hit them alike. "
-      "The pipeline is `scripts/graphs/ReSTIRDI_VisCache.py` (ReSTIR DI Spatiotemporal, biasCorrection Basic, "
-      "candidate visibility on) with an ErrorMeasure pass on `AccumulatePass.output`.")
+      "The pipeline is `scripts/graphs/ReSTIRDI_VisCache.py` (ReSTIR DI "
+      f"{', '.join(run_modes(data))}, biasCorrection Basic, candidate visibility on) with an ErrorMeasure pass on "
+      "`AccumulatePass.output`.")
     w("- Configurations (final-shading visibility; preset = the graph script's `PRESETS` / `RESTIR_PRESETS`):")
     for c in s["configs"]:
         props = ", ".join(f"`{k}: {json.dumps(v)}`" for k, v in c["properties"].items())
@@ -170,21 +380,22 @@ def render(res, data, pngs, doc_dir):
     # Headline.
     w("## Headline: Full vs VisCache")
     w("")
-    w(f"Per scene, the cache configurations against `Full`. Savings = 1 − cache / Full (all shadow rays); "
-      f"equal-frame ratio = relMSE(cache) / relMSE(Full) after {last} frames; equal-time ratio as defined above "
+    w(f"Per scene, the cache configurations against `Full`. Final rays: the final-visibility shadow rays (the ones "
+      f"the cache decides; `shadowRays.final`); all rays: every stage, candidates included (those the cache "
+      f"leaves alone, so they dilute the savings). Savings = 1 − cache / Full; equal-frame ratio = relMSE(cache) / relMSE(Full) after {last} frames; equal-time ratio as defined above "
       f"(< 1: the cache wins at equal time). Bias vs Full: the paired difference of the relative image-mean error.")
     w("")
-    w("| scene | cache config | rays/px Full | rays/px cache | ms/frame Full | ms/frame cache | ray savings | "
-      "equal-frame relMSE ratio | equal-time relMSE ratio | bias vs Full | bias test |")
-    w("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+    w("| scene | cache config | final rays/px Full | final rays/px cache | final-ray savings | all rays/px Full | "
+      "all rays/px cache | all-ray savings | ms/frame Full | ms/frame cache | equal-frame relMSE ratio | "
+      "equal-time relMSE ratio | bias vs Full | bias test |")
+    w("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
     for scene in scenes:
         for config in ("VisCache", "VisCache+sel"):
             if not res.has(scene, config):
                 continue
             d, ci, _ = res.bias(scene, config, "Full")
-            w(f"| {scene} | {config} | {f(res.rays(scene, 'Full'), 3)} | {f(res.rays(scene, config), 3)} | "
+            w(f"| {scene} | {config} | {ray_cells(res, scene, config, 'final')} | {ray_cells(res, scene, config)} | "
               f"{f(res.ms(scene, 'Full'), 1)} | {f(res.ms(scene, config), 1)} | "
-              f"{f(pct(res.rays(scene, config), res.rays(scene, 'Full')), 1)} % | "
               f"{f(res.equal_frame_ratio(scene, config), 3)} | {f(res.equal_time_ratio(scene, config), 3)} | "
               f"{signed_pct(d, ci)} | {res.bias_verdict(scene, config)} |")
     w("")
@@ -193,6 +404,8 @@ def render(res, data, pngs, doc_dir):
     img("ray_savings", "shadow-ray savings against Full per scene")
 
     img("ablations", "equal-time relMSE ratio and shadow rays of every configuration relative to Full")
+
+    out.extend(modes_section(modes_data))
 
     # Per configuration.
     checkpoints = [n for n in (1, 4, 16, 64, 256) if n < last] + [last]

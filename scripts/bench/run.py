@@ -5,14 +5,16 @@ scripts/graphs/ReSTIRDI_VisCache.py, per scene, against converged references; th
 study (resolution, light count, triangle count, table size).
 
     PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite default   # docs/RESULTS.md's run
+    PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite modes256  # ReSTIR modes at 256x256
     PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --quick           # smoke run, about a minute
     PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --scenes Pillars --size 64 --no-scaling
     /usr/bin/python3 scripts/bench/report.py                                             # -> docs/RESULTS.md + plots
 
-Writes into --output-dir (default results/bench/, not committed):
-  frames.csv   one row per scene x configuration x seed x measured frame: ms, GPU ms per timer,
+Writes into --output-dir (default results/bench/, for --suite modes256 results/bench-modes256/; not
+committed):
+  frames.csv   one row per scene x ReSTIR mode x configuration x seed x measured frame: ms, GPU ms per timer,
                shadow rays per pixel per stage, relMSE, bias, VisCache statistics
-  tiles.csv    the signed relative error of the accumulated image per tile, per scene x
+  tiles.csv    the signed relative error of the accumulated image per tile, per scene x mode x
                configuration x seed (the bias test's samples)
   grid.csv     equal-time renders (reference / Full / VisCache / None) and their relMSE
   scaling.csv  one row per scaling point: ms/frame, rays/px, cache bytes, occupancy, probe length
@@ -21,7 +23,8 @@ Writes into --output-dir (default results/bench/, not committed):
 
 Method. Each configuration is its own runner (falcor.Mogwai: own scene, clock and render
 context) and all configurations of a scene and seed render round-robin, one frame each in
-turn, so a change in machine load hits them alike and ratios stay fair; an animated scene
+turn, so a change in machine load hits them alike and ratios stay fair (every ReSTIR mode of
+--modes is such a round of its own: ratios pair configurations of the same scene and mode); an animated scene
 (Orbit) advances in each runner exactly as in a run of its own. Each runner renders --warmup
 frames first (lavapipe JIT-compiles a pipeline at its first dispatch), then loads the scene
 again and rewinds its clock (history, cache, accumulation and error measurement restart) and
@@ -45,6 +48,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import make_references  # noqa: E402  (reused: the reference graph and its cache by scene hash)
 
+RESULTS = os.path.join(ROOT, "results")
 ANIMATED_SCENES = {"Orbit"}
 REFERENCE_SEED = 1000
 VISCACHE_LEVELS = 8
@@ -55,12 +59,20 @@ VISCACHE_STATS = ["lookups", "traced", "skipped", "misses", "inserts", "claims",
     [f"hitsLevel{i}" for i in range(VISCACHE_LEVELS)]
 ERROR_STATS = ["relMSE", "mse", "mae", "nonFinite", "biasMean", "biasWithinSigma"]
 # Suites: what --suite selects (command-line options override single settings).
+# grid_frames 0: no equal-time image grid.
 SUITES = {
-    "default": {"scenes": ["Pillars", "Blinds", "City", "Orbit"], "size": 128, "frames": 32, "warmup": 2,
-                "seeds": 2, "ref_spp": 1024, "configs": None, "grid_frames": 16, "scaling": "default"},
-    "quick": {"scenes": ["Pillars"], "size": 48, "frames": 6, "warmup": 2, "seeds": 1, "ref_spp": 128,
-              "configs": ["Full", "None", "VisCache", "VisCache+sel", "fixed_probability"], "grid_frames": 4,
-              "scaling": "quick"},
+    "default": {"scenes": ["Pillars", "Blinds", "City", "Orbit"], "modes": ["Spatiotemporal"], "size": 128,
+                "frames": 32, "warmup": 2, "seeds": 2, "ref_spp": 1024, "configs": None, "grid_frames": 16,
+                "scaling": "default", "output_dir": os.path.join(RESULTS, "bench")},
+    "quick": {"scenes": ["Pillars"], "modes": ["Spatiotemporal"], "size": 48, "frames": 6, "warmup": 2, "seeds": 1,
+              "ref_spp": 128, "configs": ["Full", "None", "VisCache", "VisCache+sel", "fixed_probability"],
+              "grid_frames": 4, "scaling": "quick", "output_dir": os.path.join(RESULTS, "bench")},
+    # The ray-savings target at 256x256 with and without resampling: the cache is what decides
+    # the final shadow rays in both, but Spatiotemporal reuse also changes which lights reach it.
+    "modes256": {"scenes": ["Pillars", "Blinds", "City"], "modes": ["NoResampling", "Spatiotemporal"], "size": 256,
+                 "frames": 32, "warmup": 2, "seeds": 1, "ref_spp": 1024,
+                 "configs": ["Full", "None", "VisCache", "VisCache+sel"], "grid_frames": 0, "scaling": None,
+                 "output_dir": os.path.join(RESULTS, "bench-modes256")},
 }
 # Scaling sweeps per suite: resolution on Pillars, light count on Pillars variants, City facade
 # detail (triangle count), table capacity (entries) on Pillars at the suite's size.
@@ -180,19 +192,27 @@ def read_rgb(falcor, path):
 class Runner:
     """One configuration of one scene and seed: its own Mogwai, scene and graph."""
 
-    def __init__(self, falcor, graphs, scene_path, size, config, seed, reference=None, epsilon=0.01, cache=None):
+    def __init__(self, falcor, graphs, scene_path, size, config, seed, mode, reference=None, epsilon=0.01,
+                 cache=None):
         self.name, self.visibility, self.preset = config
-        self.scene_path = scene_path
+        self.scene_path, self.mode = scene_path, mode
         self.m = falcor.Mogwai(width=size, height=size)
         self.m.load_scene(scene_path)
-        graph_name = f"{self.name}.s{seed}".replace("+", "_")
-        g = graphs.render_graph_ReSTIRDI_VisCache(self.preset, self.visibility, seed, graph_name, cache)
+        graph_name = f"{self.name}.{mode}.s{seed}".replace("+", "_")
+        g = graphs.render_graph_ReSTIRDI_VisCache(self.preset, self.visibility, seed, graph_name, cache, mode)
         if reference:
             g.create_pass("ErrorMeasure", "ErrorMeasure", {"referenceImagePath": reference, "epsilon": epsilon})
             g.add_edge("AccumulatePass.output", "ErrorMeasure.source")
             # Marked so the pass is never culled: its statistics and the bias image are what we read.
             g.mark_output("ErrorMeasure.bias")
         self.m.add_graph(g)
+        self.graph = g
+
+    def properties(self):
+        """The ReSTIRDI and VisCache properties in effect, defaults included (what a preset did
+        not set comes from the C++ defaults of the plugins this run loaded)."""
+        g = self.graph
+        return {p: g.get_pass(p).properties for p in ("ReSTIRDI", "VisCache") if p in g.passes}
 
     def restart(self):
         """History, cache, accumulation and error measurement restart; an animation rewinds."""
@@ -272,8 +292,8 @@ def reference_for(scene, path, size, args, progress):
             "secondsThisRun": round(time.monotonic() - t, 3)}
 
 
-def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out):
-    """Warm-up, restart, round-robin measured frames for every configuration and seed."""
+def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out, properties):
+    """Warm-up, restart, round-robin measured frames for every configuration, per mode and seed."""
     import numpy as np
     path = scene_path(scene)
     pixels = args.size * args.size
@@ -283,63 +303,67 @@ def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out
     captures = os.path.join(args.output_dir, "captures", scene)
     os.makedirs(captures, exist_ok=True)
     tile = max(8, args.size // 4)
-    for seed in range(args.seeds):
-        runners = [Runner(falcor, graphs, path, args.size, c, seed, ref_abs, args.epsilon) for c in configs]
+    for mode, seed in [(mode, seed) for mode in args.modes for seed in range(args.seeds)]:
+        runners = [Runner(falcor, graphs, path, args.size, c, seed, mode, ref_abs, args.epsilon) for c in configs]
+        for r in runners:
+            properties.setdefault(r.name, {}).setdefault(mode, r.properties())
         for _ in range(args.warmup):
             for r in runners:
                 r.render(pixels)
-                progress.step(f"{scene} s{seed} warm-up {r.name}")
+                progress.step(f"{scene} {mode} s{seed} warm-up {r.name}")
         for r in runners:
             r.restart()
         for frame in range(1, args.frames + 1):
             for r in runners:
-                row = {"scene": scene, "config": r.name, "visibility": r.visibility, "preset": r.preset,
-                       "seed": seed, "frame": frame}
+                row = {"scene": scene, "mode": mode, "config": r.name, "visibility": r.visibility,
+                       "preset": r.preset, "seed": seed, "frame": frame}
                 row.update(r.render(pixels))
                 # ErrorMeasure's mean signed error of the accumulated image, relative to the reference.
                 row["biasRel"] = row["biasMean"] / reference_mean
                 if row["accumulatedFrames"] != frame:
-                    raise RuntimeError(f"{scene} {r.name}: AccumulatePass holds {row['accumulatedFrames']} frames at "
+                    raise RuntimeError(f"{scene} {mode} {r.name}: AccumulatePass holds {row['accumulatedFrames']} frames at "
                                        f"measured frame {frame}; the restart after warm-up did not happen")
                 out["frames"].append(row)
-                progress.step(f"{scene} s{seed} frame {frame}/{args.frames}")
+                progress.step(f"{scene} {mode} s{seed} frame {frame}/{args.frames}")
         for r in runners:
-            files = r.capture(captures, f"{r.name}.s{seed}".replace("+", "_"))
+            files = r.capture(captures, f"{r.name}.{mode}.s{seed}".replace("+", "_"))
             bias = [p for p in files if ".ErrorMeasure.bias." in p and p.endswith(".exr")]
             if len(bias) != 1:
-                raise RuntimeError(f"{scene} {r.name}: expected one ErrorMeasure.bias EXR capture, got {files}")
+                raise RuntimeError(f"{scene} {mode} {r.name}: expected one ErrorMeasure.bias EXR capture, got {files}")
             for i, value in enumerate(tile_bias(falcor, bias[0], reference_mean, tile)):
-                out["tiles"].append({"scene": scene, "config": r.name, "seed": seed, "tile": i, "tilePixels": tile,
-                                     "biasRel": value})
+                out["tiles"].append({"scene": scene, "mode": mode, "config": r.name, "seed": seed, "tile": i,
+                                     "tilePixels": tile, "biasRel": value})
         del runners
 
 
-def mean_ms(rows, scene, config):
+def mean_ms(rows, scene, mode, config):
     """Mean frameMs of seed 0's measured frames from frame 2 on (frame 1 follows the restart's
     scene load, which rebuilds pipelines) -- report.py's timing rule too."""
-    rows = [r for r in rows if r["scene"] == scene and r["config"] == config and r["seed"] == 0]
+    rows = [r for r in rows if r["scene"] == scene and r["mode"] == mode and r["config"] == config and r["seed"] == 0]
     timed = [r["frameMs"] for r in rows if r["frame"] >= 2] or [r["frameMs"] for r in rows]
     return sum(timed) / len(timed)
 
 
 def equal_time_grid(falcor, graphs, scene, configs, reference, args, progress, out):
     """Full, VisCache and None accumulated for the same time budget: grid_frames frames of Full
-    at Full's measured ms/frame; the others get budget / their own ms/frame frames."""
+    at Full's measured ms/frame; the others get budget / their own ms/frame frames. The first
+    ReSTIR mode of --modes only."""
     import numpy as np
     by_name = {c[0]: c for c in configs}
     names = [n for n in ("Full", "VisCache", "None") if n in by_name]
     pixels = args.size * args.size
+    mode = args.modes[0]
     ref_abs = os.path.join(ROOT, reference["path"])
-    budget = args.grid_frames * mean_ms(out["frames"], scene, "Full")
+    budget = args.grid_frames * mean_ms(out["frames"], scene, mode, "Full")
     captures = os.path.join(args.output_dir, "captures", scene)
     reference_npy = os.path.join(captures, "grid.reference.npy")
     np.save(reference_npy, read_rgb(falcor, ref_abs))
     for name in names:
-        ms = mean_ms(out["frames"], scene, name)
+        ms = mean_ms(out["frames"], scene, mode, name)
         # An animated scene's reference is the mean of exactly --frames clock frames: there the
         # grid compares equal frame counts instead.
         frames = args.frames if reference["animated"] else max(1, round(budget / ms))
-        r = Runner(falcor, graphs, scene_path(scene), args.size, by_name[name], 0, ref_abs, args.epsilon)
+        r = Runner(falcor, graphs, scene_path(scene), args.size, by_name[name], 0, mode, ref_abs, args.epsilon)
         for _ in range(args.warmup):
             r.render(pixels)
             progress.step(f"{scene} equal-time {name} warm-up")
@@ -353,7 +377,7 @@ def equal_time_grid(falcor, graphs, scene, configs, reference, args, progress, o
             raise RuntimeError(f"{scene} grid {name}: expected one AccumulatePass.output EXR, got {files}")
         # Plain arrays beside the EXRs, so the plots need numpy only (not the falcor module).
         np.save(os.path.join(captures, f"grid.{name}.npy"), read_rgb(falcor, image[0]))
-        out["grid"].append({"scene": scene, "config": name, "equalTime": not reference["animated"],
+        out["grid"].append({"scene": scene, "mode": mode, "config": name, "equalTime": not reference["animated"],
                             "budgetMs": budget if not reference["animated"] else frames * ms, "msPerFrame": ms,
                             "frames": frames,
                             "relMSE": row["relMSE"], "exr": os.path.relpath(image[0], ROOT),
@@ -380,7 +404,8 @@ def generate_variant(kind, value, directory):
 def scaling_study(falcor, graphs, sweeps, args, progress, out):
     """Frame time, rays and cache memory against resolution, lights, triangles; occupancy and
     probe length against table capacity. One runner per configuration and sweep: a resize or a
-    scene load keeps its pipelines where it can, so most points pay no compile."""
+    scene load keeps its pipelines where it can, so most points pay no compile. The first ReSTIR
+    mode of --modes."""
     configs = [c for c in all_configs(graphs) if c[0] in SCALING_CONFIGS]
     variants = os.path.join(args.output_dir, "scenes")
 
@@ -409,7 +434,7 @@ def scaling_study(falcor, graphs, sweeps, args, progress, out):
 
     pillars = scene_path("Pillars")
     for config in configs:
-        runner = Runner(falcor, graphs, pillars, sweeps["sizes"][0], config, 0)
+        runner = Runner(falcor, graphs, pillars, sweeps["sizes"][0], config, 0, args.modes[0])
         for size in sweeps["sizes"]:
             runner.m.resize_frame_buffer(size, size)
             runner.restart()
@@ -426,7 +451,8 @@ def scaling_study(falcor, graphs, sweeps, args, progress, out):
         del runner
     by_name = {c[0]: c for c in all_configs(graphs)}
     for capacity in sweeps["capacities"]:
-        runner = Runner(falcor, graphs, pillars, args.size, by_name["VisCache"], 0, cache={"capacity": capacity})
+        runner = Runner(falcor, graphs, pillars, args.size, by_name["VisCache"], 0, args.modes[0],
+                        cache={"capacity": capacity})
         runner.restart()
         measure(runner, "capacity", capacity, args.size)
         del runner
@@ -462,6 +488,8 @@ def parse_args(argv):
     parser.add_argument("--quick", action="store_true", help="same as --suite quick: Pillars, 48x48, 5 configurations, "
                         "6 frames, a tiny scaling study (the harness's own test)")
     parser.add_argument("--scenes", nargs="+", help="scene names in Scenes/")
+    parser.add_argument("--modes", nargs="+", help="ReSTIR DI modes, each measured as a round of its own "
+                        "(NoResampling, Temporal, Spatial, Spatiotemporal; default Spatiotemporal)")
     parser.add_argument("--configs", nargs="+", help="configuration names (default: all; see --list-configs)")
     parser.add_argument("--list-configs", action="store_true", help="print the configurations and exit")
     parser.add_argument("--size", type=int, help="width = height in pixels")
@@ -469,10 +497,10 @@ def parse_args(argv):
     parser.add_argument("--warmup", type=int, help="frames per configuration before measuring")
     parser.add_argument("--seeds", type=int, help="independent runs (ReSTIRDI and VisCache seeds 0..S-1)")
     parser.add_argument("--ref-spp", type=int, help="reference light samples per pixel")
-    parser.add_argument("--grid-frames", type=int, help="Full's frames in the equal-time image grid")
+    parser.add_argument("--grid-frames", type=int, help="Full's frames in the equal-time image grid (0: no grid)")
     parser.add_argument("--epsilon", type=float, default=0.01, help="relMSE epsilon (default 0.01)")
     parser.add_argument("--no-scaling", action="store_true", help="skip the scaling study")
-    parser.add_argument("--output-dir", default=os.path.join(ROOT, "results", "bench"))
+    parser.add_argument("--output-dir", help="default results/bench (--suite modes256: results/bench-modes256)")
     parser.add_argument("--references-dir", default=make_references.DEFAULT_OUTPUT,
                         help="reference cache (default results/references, shared with make_references.py)")
     args = parser.parse_args(argv)
@@ -483,9 +511,13 @@ def parse_args(argv):
             setattr(args, key, value)
     if args.no_scaling:
         args.scaling = None
-    for key in ("size", "frames", "warmup", "seeds", "ref_spp", "grid_frames"):
+    for key in ("size", "frames", "warmup", "seeds", "ref_spp"):
         if getattr(args, key) < 1:
             parser.error(f"--{key.replace('_', '-')} must be at least 1, got {getattr(args, key)}")
+    if args.grid_frames < 0:
+        parser.error(f"--grid-frames must be at least 0 (0: no image grid), got {args.grid_frames}")
+    if len(set(args.modes)) != len(args.modes):
+        parser.error(f"--modes: a mode named twice in {' '.join(args.modes)}")
     for scene in args.scenes:
         if not os.path.exists(scene_path(scene)):
             parser.error(f"--scenes: no scene '{scene}' (expected a name of Scenes/*.gltf)")
@@ -508,6 +540,9 @@ def main(argv):
     configs = [c for c in known if args.configs is None or c[0] in args.configs]
     if "Full" not in [c[0] for c in configs]:
         parser.error("--configs must include Full (every ratio is against it)")
+    unknown = [m for m in args.modes if m not in graphs.RESTIR_MODES]
+    if unknown:
+        parser.error(f"--modes: unknown ReSTIR mode '{unknown[0]}'; expected one of {', '.join(graphs.RESTIR_MODES)}")
 
     import falcor
     start = time.monotonic()
@@ -516,18 +551,20 @@ def main(argv):
     git = git_info()  # recorded before rendering: the tree may move on while a long run goes
     sweeps = SCALING.get(args.scaling) if args.scaling else None
     # The equal-time frame counts come from the measured ms: guess high (the bar ends at 100 % anyway).
-    per_scene = args.seeds * len(configs) * (args.warmup + args.frames) + 3 * (args.warmup + 2 * args.grid_frames)
+    per_scene = len(args.modes) * args.seeds * len(configs) * (args.warmup + args.frames) + \
+        (3 * (args.warmup + 2 * args.grid_frames) if args.grid_frames else 0)
     progress = Progress(len(args.scenes) * per_scene + (scaling_frames(sweeps) if sweeps else 0))
     out = {"frames": [], "tiles": [], "grid": [], "scaling": []}
-    references, phase_seconds = {}, {}
+    references, phase_seconds, properties = {}, {}, {}
     for scene in args.scenes:
         references[scene] = reference_for(scene, scene_path(scene), args.size, args, progress)
     phase_seconds["references"] = round(time.monotonic() - start, 1)
     progress.restart_clock()
     for scene in args.scenes:
         t = time.monotonic()
-        measure_scene(falcor, graphs, scene, configs, references[scene], args, progress, out)
-        equal_time_grid(falcor, graphs, scene, configs, references[scene], args, progress, out)
+        measure_scene(falcor, graphs, scene, configs, references[scene], args, progress, out, properties)
+        if args.grid_frames:
+            equal_time_grid(falcor, graphs, scene, configs, references[scene], args, progress, out)
         phase_seconds[scene] = round(time.monotonic() - t, 1)
     if sweeps:
         t = time.monotonic()
@@ -552,12 +589,13 @@ def main(argv):
         "command": command.strip(), "started": started, "seconds": round(seconds, 1), "phaseSeconds": phase_seconds,
         "loadAverage": {"before": load_before, "after": load_average()},
         "machine": machine_info(falcor.device().name), "git": git,
-        "settings": {"suite": args.suite, "scenes": args.scenes, "width": args.size, "height": args.size,
+        "settings": {"suite": args.suite, "scenes": args.scenes, "modes": args.modes, "width": args.size, "height": args.size,
                      "frames": args.frames, "warmup": args.warmup, "seeds": args.seeds, "epsilon": args.epsilon,
                      "refSpp": args.ref_spp, "gridFrames": args.grid_frames, "referenceSeed": REFERENCE_SEED,
                      "animatedScenes": sorted(ANIMATED_SCENES & set(args.scenes)),
                      "configs": [{"name": n, "visibility": v, "preset": p,
-                                  "properties": graphs.PRESETS.get(p, graphs.RESTIR_PRESETS.get(p, {}))}
+                                  "properties": graphs.PRESETS.get(p, graphs.RESTIR_PRESETS.get(p, {})),
+                                  "effectiveProperties": properties.get(n, {})}
                                  for n, v, p in configs],
                      "scaling": sweeps},
         "references": references,

@@ -3,7 +3,8 @@ definition, so a table and a plot of the same quantity cannot disagree).
 
 Rules: ms means skip each run's first measured frame (it follows the restart's scene load,
 which rebuilds pipelines) and average the rest over seeds; ray counts average every measured
-frame; relMSE after n frames is the mean over seeds of the rows with frame = n.
+frame; relMSE after n frames is the mean over seeds of the rows with frame = n. A Results holds
+one ReSTIR mode of a run, so every ratio pairs configurations of the same scene and mode.
 """
 import math
 import statistics
@@ -16,19 +17,29 @@ def fmean(values):
     return statistics.fmean(values) if values else float("nan")
 
 
+def run_modes(data):
+    """The ReSTIR modes a run measured (a run without the mode column measured Spatiotemporal)."""
+    return data["settings"].get("modes", ["Spatiotemporal"])
+
+
 class Results:
-    def __init__(self, data):
+    def __init__(self, data, mode=None):
         self.data = data
         self.settings = data["settings"]
+        self.mode = mode or run_modes(data)[0]
         self.frames = self.settings["frames"]
         self.time_from = 2 if self.frames > 1 else 1
         self.animated = set(self.settings.get("animatedScenes", []))
         self.config_names = [c["name"] for c in self.settings["configs"]]
         self._rows = {}
         for r in data["frames"]:
+            if r.get("mode", self.mode) != self.mode:
+                continue
             self._rows.setdefault((r["scene"], r["config"]), []).append(r)
         self._tiles = {}
         for t in data["tiles"]:
+            if t.get("mode", self.mode) != self.mode:
+                continue
             self._tiles.setdefault((t["scene"], t["config"]), {})[(t["seed"], t["tile"])] = float(t["biasRel"])
 
     def rows(self, scene, config):

@@ -30,17 +30,22 @@ PRESETS = {
 RESTIR_PRESETS = {
     "no_cache_selection": {"cacheSelection": False},
 }
+RESTIR_MODES = ("NoResampling", "Temporal", "Spatial", "Spatiotemporal")
 
 
-def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, name="ReSTIRDI_VisCache", cache=None):
+def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, name="ReSTIRDI_VisCache", cache=None,
+                                   mode="Spatiotemporal"):
     """visibility "Full" or "None" builds the same pipeline without the cache (the baselines the
     presets are measured against); seed goes to ReSTIRDI and VisCache (independent runs); cache
-    holds further VisCache properties, applied over the preset's (e.g. a table capacity)."""
+    holds further VisCache properties, applied over the preset's (e.g. a table capacity); mode is
+    ReSTIRDI's resampling mode."""
     preset = preset or os.environ.get("VISCACHE_PRESET", "default")
     if preset not in PRESETS and preset not in RESTIR_PRESETS:
         raise ValueError(f"unknown VisCache preset '{preset}'; known: {', '.join(sorted([*PRESETS, *RESTIR_PRESETS]))}")
     if visibility not in ("VisCache", "Full", "None"):
         raise ValueError(f"visibility '{visibility}': expected VisCache, Full or None")
+    if mode not in RESTIR_MODES:
+        raise ValueError(f"ReSTIR mode '{mode}': expected one of {', '.join(RESTIR_MODES)}")
     cached = visibility == "VisCache"
     if not cached and (preset != "default" or cache):
         raise ValueError(f"preset '{preset}' and cache properties configure the cache; visibility '{visibility}' has none")
@@ -48,7 +53,7 @@ def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, n
     g.create_pass("GBufferRT", "GBufferRT", {})
     if cached:
         g.create_pass("VisCache", "VisCache", {"seed": seed, **PRESETS.get(preset, {}), **(cache or {})})
-    restir = {"mode": "Spatiotemporal", "biasCorrection": "Basic", "visibility": visibility, "cacheSelection": cached,
+    restir = {"mode": mode, "biasCorrection": "Basic", "visibility": visibility, "cacheSelection": cached,
               "seed": seed}
     restir.update(RESTIR_PRESETS.get(preset, {}))
     g.create_pass("ReSTIRDI", "ReSTIRDI", restir)
