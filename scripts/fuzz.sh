@@ -24,12 +24,8 @@ fi
 cmake --build "$BUILD_DIR" -- -j "${VISCACHE_JOBS:-$(nproc)}"
 built=$(date +%s)
 
-# Symbolized stack traces in every report; a leak or UB report is a failure like a crash. The
-# leak suppressions name only Mesa/LLVM (lavapipe, loaded by FuzzRenderGraph), never our code.
-SYMBOLIZER="$(command -v llvm-symbolizer || command -v llvm-symbolizer-14 || true)"
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:symbolize=1${SYMBOLIZER:+:external_symbolizer_path=$SYMBOLIZER}"
-export LSAN_OPTIONS="suppressions=$ROOT/Tests/Sanitizers/lsan.supp:print_suppressions=0"
-export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# abort_on_error: libFuzzer records a sanitizer report as a crash and keeps the input.
+source "$ROOT/scripts/sanitizer-env.sh" abort_on_error=1
 LIMITS=(-timeout=10 -rss_limit_mb=2048)
 rm -rf "$BUILD_DIR/artifacts"
 WORK="$(mktemp -d)"

@@ -27,12 +27,9 @@ fi
 cmake --build "$BUILD_DIR" -- -j "${VISCACHE_JOBS:-$(nproc)}"
 built=$(date +%s)
 
-SYMBOLIZER="$(command -v llvm-symbolizer || command -v llvm-symbolizer-14 || true)"
-# detect_leaks: LeakSanitizer at every process exit; strict_init_order: static initialisers
-# that read another library's globals before it is initialised are reported.
-export ASAN_OPTIONS="detect_leaks=1:strict_init_order=1:symbolize=1${SYMBOLIZER:+:external_symbolizer_path=$SYMBOLIZER}"
-export LSAN_OPTIONS="suppressions=$ROOT/Tests/Sanitizers/lsan.supp:print_suppressions=0"
-export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# strict_init_order: static initialisers that read another library's globals before it is
+# initialised are reported.
+source "$ROOT/scripts/sanitizer-env.sh" strict_init_order=1
 CTEST=(ctest --test-dir "$BUILD_DIR" --output-on-failure -j "${VISCACHE_TEST_JOBS:-2}")
 PYTHON_TESTS='^(Python|Image)\.'
 # Native executables first, with full allocation stacks.
