@@ -1,5 +1,6 @@
 # libFuzzer targets, built as their own small CMake project with clang so that nothing but
-# the code under test (and no Vulkan) has to compile with sanitizers:
+# the code under test has to compile with sanitizers (Vulkan, glslang and the driver stay the
+# system's libraries):
 #   cmake -G Ninja -S Tests/Fuzz -B build/fuzz -DCMAKE_CXX_COMPILER=clang++
 # scripts/fuzz.sh does this and runs the targets for a bounded time.
 cmake_minimum_required(VERSION 3.25)
