@@ -98,8 +98,8 @@ class QuickBenchmark(unittest.TestCase):
         self.assertIn("## ReSTIR modes at 48×48", text)
         for mode in MODES:
             self.assertIn(f"| Pillars | {mode} | VisCache |", text)
-        for target in ("fewer final-visibility rays than Full: met in", "of Full at equal frames: met in",
-                       "lower relMSE than Full at equal time: met in"):
+        for target in ("fewer final-visibility rays than Full: met in", "of Full at equal frames (ratio ≤ 1.10): met in",
+                       "lower relMSE than Full at equal time (ratio < 1): met in"):
             self.assertIn(target, text)
         self.assertIsNone(re.search(r"\bnan\b", text, re.I), "a NaN reached RESULTS.md")
         for name in PLOTS:

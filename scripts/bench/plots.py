@@ -45,7 +45,7 @@ def _plain_log_axes(ax, xticks=None):
     for axis, (lo, hi) in axes:
         axis.set_major_formatter(label)
         span = hi / lo if lo > 0 else float("inf")
-        digits = "123456789" if span < 3 else "235" if span < 15 else ""
+        digits = "123456789" if span < 3 else "2357" if span < 15 else ""
         axis.set_minor_formatter(FuncFormatter(lambda v, _, d=digits: _short(v) if f"{v:.1e}"[0] in d else "")
                                  if digits else NullFormatter())
 

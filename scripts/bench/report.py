@@ -79,7 +79,7 @@ def effective(data, config, mode, pass_name, key):
     return c.get("effectiveProperties", {}).get(mode, {}).get(pass_name, {}).get(key, "")
 
 
-def modes_section(data):
+def modes_section(data, main_res=None):
     """"ReSTIR modes at 256x256": final-visibility ray savings, equal-frame and equal-time relMSE
     ratios per scene and ReSTIR mode, the three targets judged from them and, where one is
     missed, the statistics that say why."""
@@ -148,7 +148,7 @@ def modes_section(data):
     w("")
     w("Targets (judged for every row above):")
     w("")
-    for line in target_lines(cases):
+    for line in target_lines(cases, main_res):
         w(f"- {line}")
     w("")
     for mode in modes:
@@ -168,44 +168,80 @@ def pct_cell(share):
     return f"{100 * share:.1f} %" if math.isfinite(share) else "–"
 
 
-def target_lines(cases):
+def target_lines(cases, main_res):
     """One computed sentence per target: met in how many cases, which fall short and, from the
     statistics, why."""
-    def verdict(title, ok, why):
+    def verdict(title, ok, why, reason=None):
         met = [c for c in cases if ok(c)]
         missed = [c for c in cases if not ok(c)]
         text = f"{title}: met in {len(met)} of {len(cases)} cases"
         if met and missed:
             text += f" ({', '.join(c['name'] for c in met)})"
         if missed:
-            text += ". Short: " + "; ".join(f"{c['name']}: {why(c)}" for c in missed)
+            text += ". Short: " + "; ".join(f"{c['name']} {why(c)}" for c in missed)
+            if reason:
+                text += ". " + reason(missed)
         return text + "."
 
     def savings_why(c):
         st = c["stats"]
-        bound = (f"; pMin {c['pMin']:.2f} alone bounds the savings at {100 * (1 - c['pMin']):.0f} %"
-                 if isinstance(c["pMin"], float) else "")
-        misses = f", misses {100 * st['misses']:.1f} %" if math.isfinite(st["misses"]) else ""
-        return (f"{f(c['savings'], 1)} % (traced {100 * st['traced']:.1f} % of final evaluations{misses}, "
-                f"trusted entries traced with mean p {f(st['trustedP'], 3)}{bound})")
+        parts = [f"traced {pct_cell(st['traced'])}"]
+        if math.isfinite(st["misses"]):
+            parts.append(f"misses {pct_cell(st['misses'])}, mean p of trusted {f(st['trustedP'], 3)}")
+        return f"{f(c['savings'], 1)} % ({', '.join(parts)})"
+
+    def savings_reason(missed):
+        floors = sorted({c["pMin"] for c in missed if isinstance(c["pMin"], float)})
+        text = ""
+        if floors:
+            text = (f"Why: a trusted entry traces with p ≥ pMin ({', '.join(f'{p:.2f}' for p in floors)}), so the "
+                    f"final-ray savings cannot exceed {100 * (1 - floors[0]):.0f} % even without misses; misses "
+                    f"(traced unconditionally) take more")
+        high = [c for c in missed if math.isfinite(c["stats"]["trustedP"]) and
+                isinstance(c["pMin"], float) and c["stats"]["trustedP"] > c["pMin"] + 0.05]
+        if high:
+            text += (f"; where the mean p of trusted entries is well above pMin ({', '.join(c['name'] for c in high)}), "
+                     f"µ(1 − µ) / varThreshold exceeds pMin for many entries (partly visible cells), so the variance "
+                     f"rule traces them more often")
+        return text + max_savings_note(main_res)
 
     def frame_why(c):
-        st = c["stats"]
-        return (f"ratio {f(c['frameRatio'], 3)} (the skipped rays' 1/p-weighted corrections add variance: mean p of "
-                f"trusted {f(st['trustedP'], 3)}; None, with no final ray at all, is at {f(c['noneFrameRatio'], 3)})")
+        return f"{f(c['frameRatio'], 3)}"
 
     def time_why(c):
-        if c["msRatio"] >= 1.0:
-            return (f"ratio {f(c['timeRatio'], 3)}: a frame costs {f(c['msRatio'], 3)}× Full's (the cache's "
-                    f"lookups and updates cost more than the {f(c['savings'], 0)} % final rays they save)")
-        return (f"ratio {f(c['timeRatio'], 3)}: {f(100 * (1 - c['msRatio']), 0)} % faster per frame, less than "
-                f"the equal-frame relMSE ratio {f(c['frameRatio'], 3)} loses")
+        return f"{f(c['timeRatio'], 3)} (ms/frame ratio {f(c['msRatio'], 3)})"
+
+    def time_reason(missed):
+        slower = [c for c in missed if c["msRatio"] >= 1.0]
+        if len(slower) == len(missed):
+            return ("Why: in each of them a frame costs more than Full's: the cache's lookups and updates cost more "
+                    "on this device than the final rays they save")
+        return (f"Why: {len(slower)} of them cost more per frame than Full; the others are faster per frame by less "
+                f"than their equal-frame relMSE ratio loses")
 
     return [verdict(f"≥ {TARGET_SAVINGS:.0f} % fewer final-visibility rays than Full",
-                    lambda c: c["savings"] >= TARGET_SAVINGS, savings_why),
-            verdict(f"relMSE within {100 * (TARGET_EQUAL_FRAME - 1):.0f} % of Full at equal frames",
-                    lambda c: c["frameRatio"] <= TARGET_EQUAL_FRAME, frame_why),
-            verdict("lower relMSE than Full at equal time", lambda c: c["timeRatio"] < 1.0, time_why)]
+                    lambda c: c["savings"] >= TARGET_SAVINGS, savings_why, savings_reason),
+            verdict(f"relMSE within {100 * (TARGET_EQUAL_FRAME - 1):.0f} % of Full at equal frames (ratio ≤ "
+                    f"{TARGET_EQUAL_FRAME:.2f})", lambda c: c["frameRatio"] <= TARGET_EQUAL_FRAME, frame_why),
+            verdict("lower relMSE than Full at equal time (ratio < 1)", lambda c: c["timeRatio"] < 1.0, time_why,
+                    time_reason)]
+
+
+def max_savings_note(res):
+    """The default suite's max_savings preset (a lower pMin) as the measured other side of the
+    savings bound, when that run has it."""
+    if res is None or "max_savings" not in res.config_names:
+        return ""
+    scenes = [sc for sc in res.settings["scenes"] if res.has(sc, "max_savings")]
+    savings = [pct(res.rays(sc, "max_savings", "final"), res.rays(sc, "Full", "final")) for sc in scenes]
+    ratios = [res.equal_frame_ratio(sc, "max_savings") for sc in scenes]
+    if not scenes:
+        return ""
+    p_min = effective(res.data, "max_savings", res.mode, "VisCache", "pMin")
+    return (f". The default suite's `max_savings` preset (pMin {f(p_min, 2)}, {res.mode}, "
+            f"{res.settings['width']}×{res.settings['height']}) saves {f(min(savings), 1)}–{f(max(savings), 1)} % of "
+            f"the final rays on {', '.join(scenes)} at equal-frame relMSE ratios {f(min(ratios), 3)}–"
+            f"{f(max(ratios), 3)}")
 
 
 def dynamic_sections():
@@ -276,17 +312,20 @@ def run_time_line(label, data):
         load_text = (f"; load average (1/5/15 min) {'/'.join(f'{x:.2f}' for x in load['before'])} at the start, "
                      f"{'/'.join(f'{x:.2f}' for x in load['after'])} at the end")
     phases = ", ".join(f"{k} {v:.0f} s" for k, v in data.get("phaseSeconds", {}).items())
-    cached = cached_reference_seconds(data)
-    cached_text = (f"; its references were cached (rendering them from scratch took {cached:.0f} s more)"
-                   if cached else "")
+    cached = [ref for ref in data["references"].values() if reference_was_cached(ref)]
+    cached_text = (f"; {len(cached)} of its {len(data['references'])} references came from the cache (rendering "
+                   f"them from scratch takes {cached_reference_seconds(data):.0f} s more)" if cached else "")
     return (f"- {label}: {data['seconds']:.0f} s ({data['seconds'] / 60:.1f} min: {phases}){load_text}"
-            f"{cached_text}.")
+            f"{cached_text}; commit `{data['git']['commit'][:12]}`.")
+
+
+def reference_was_cached(ref):
+    return ref["secondsThisRun"] < 0.5 * ref["sidecar"]["seconds"]
 
 
 def cached_reference_seconds(data):
     """Render seconds of the references this run found in the cache instead of rendering."""
-    return sum(ref["sidecar"]["seconds"] for ref in data["references"].values()
-               if ref["secondsThisRun"] < 0.5 * ref["sidecar"]["seconds"])
+    return sum(ref["sidecar"]["seconds"] for ref in data["references"].values() if reference_was_cached(ref))
 
 
 def render(res, data, modes_data, pngs, doc_dir, report_seconds):
@@ -405,7 +444,7 @@ def render(res, data, modes_data, pngs, doc_dir, report_seconds):
 
     img("ablations", "equal-time relMSE ratio and shadow rays of every configuration relative to Full")
 
-    out.extend(modes_section(modes_data))
+    out.extend(modes_section(modes_data, res))
 
     # Per configuration.
     checkpoints = [n for n in (1, 4, 16, 64, 256) if n < last] + [last]
