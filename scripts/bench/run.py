@@ -424,7 +424,7 @@ def scaling_study(falcor, graphs, sweeps, args, progress, out):
             values = [r[key] for r in rows if r[key] != ""]
             return sum(values) / len(values) if values else ""
         out["scaling"].append({
-            "sweep": sweep, "x": x, "config": runner.name, "scene": os.path.relpath(runner.scene_path, ROOT),
+            "sweep": sweep, "x": x, "mode": runner.mode, "config": runner.name, "scene": os.path.relpath(runner.scene_path, ROOT),
             "width": size, "height": size, "triangles": m.scene_triangle_count, "lights": m.scene_light_count,
             "frames": len(rows), "frameMs": avg("frameMs"), "gpuMs.lighting": avg("gpuMs.lighting"),
             "shadowRaysPerPixel": avg("shadowRaysPerPixel"), "vc.tableBytes": rows[-1]["vc.tableBytes"],

@@ -9,7 +9,8 @@
 # Ablations: VISCACHE_PRESET=<name> in the environment, or render_graph_ReSTIRDI_VisCache(preset)
 # from a script; the presets are the PRESETS table below (each overrides VisCache properties).
 # render_graph_ReSTIRDI_VisCache(visibility="Full" | "None") is the same pipeline without the
-# cache, the baseline scripts/bench/run.py measures the presets against.
+# cache, the baseline scripts/bench/run.py measures the presets against; mode="NoResampling" (or
+# Temporal, Spatial; default Spatiotemporal) picks ReSTIRDI's resampling mode.
 import os
 
 from falcor import *
