@@ -26,6 +26,17 @@ METRICS = ("mse", "rmse", "relmse", "mae")
 REQUIRED_KEYS = ("graph", "scene", "width", "height", "frames", "outputs")
 
 
+def scratch_directory():
+    """A fresh temporary directory under $IMAGE_TEST_SCRATCH (ctest sets it to a folder of the
+    build tree; created here, since the tests run in parallel in any order), else under the
+    system's temporary directory. The caller cleans it up (a TemporaryDirectory)."""
+    import tempfile
+    scratch = os.environ.get("IMAGE_TEST_SCRATCH")
+    if scratch:
+        os.makedirs(scratch, exist_ok=True)
+    return tempfile.TemporaryDirectory(dir=scratch)
+
+
 class ImageTestError(Exception):
     """A test definition or a render that cannot be used (not a metric failure)."""
 

@@ -5,7 +5,6 @@ against the converged reference committed in Tests/Data/references/."""
 import json
 import os
 import sys
-import tempfile
 import unittest
 
 import numpy
@@ -16,6 +15,7 @@ SOURCE_DIR = os.environ.get("VISCACHE_SOURCE_DIR",
                             os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
 sys.path.insert(0, os.path.join(SOURCE_DIR, "scripts"))
 import make_references  # noqa: E402
+from image_test_support import scratch_directory  # noqa: E402
 
 SCENE = os.path.join(SOURCE_DIR, "Scenes", "CornellBox.gltf")
 REFERENCE_SPP = 4096
@@ -75,7 +75,7 @@ class ErrorMeasureInAGraph(unittest.TestCase):
 
     def capture(self):
         """{"Pass.field": float64 RGB array} of the last frame's marked outputs."""
-        with tempfile.TemporaryDirectory(dir=os.environ.get("IMAGE_TEST_SCRATCH")) as out:
+        with scratch_directory() as out:
             MOGWAI.frame_capture.output_dir = out
             images = {}
             for path in MOGWAI.frame_capture.capture():

@@ -4,7 +4,6 @@ import os
 import re
 import subprocess
 import sys
-import tempfile
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -21,10 +20,7 @@ def run_driver(test_path, output_dir):
 @unittest.skipUnless(os.environ.get("MOGWAI") and os.environ.get("IMAGECOMPARE"), "run through ctest")
 class ImageTestDriver(unittest.TestCase):
     def setUp(self):
-        scratch = os.environ.get("IMAGE_TEST_SCRATCH")
-        if scratch:
-            os.makedirs(scratch, exist_ok=True)
-        self.dir = tempfile.TemporaryDirectory(dir=scratch)
+        self.dir = support.scratch_directory()
 
     def tearDown(self):
         self.dir.cleanup()

@@ -2,13 +2,13 @@
 it or NaN/Inf, 2 usage or file error) and what it says."""
 import os
 import subprocess
-import tempfile
 import unittest
 
 import numpy
 
 import falcor
 from exr_file import write_exr
+from image_test_support import scratch_directory
 
 IMAGECOMPARE = os.environ.get("IMAGECOMPARE")
 EPSILON = 1e-2  # relmse's guard, as documented in docs/USAGE.md
@@ -34,8 +34,7 @@ def numpy_metric(metric, a, b):
 @unittest.skipUnless(IMAGECOMPARE, "IMAGECOMPARE is not set: run through ctest")
 class ImageCompareTest(unittest.TestCase):
     def setUp(self):
-        self.dir = tempfile.TemporaryDirectory(dir=os.environ.get("IMAGE_TEST_SCRATCH"))
-        os.makedirs(self.dir.name, exist_ok=True)
+        self.dir = scratch_directory()
         rng = numpy.random.default_rng(7)
         self.a = rng.uniform(0.0, 2.0, (12, 17, 4)).astype(numpy.float32)
         self.b = rng.uniform(0.0, 2.0, (12, 17, 4)).astype(numpy.float32)

@@ -5,7 +5,6 @@ import json
 import os
 import shutil
 import sys
-import tempfile
 import unittest
 
 import numpy
@@ -16,6 +15,7 @@ SOURCE_DIR = os.environ.get("VISCACHE_SOURCE_DIR",
                             os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
 sys.path.insert(0, os.path.join(SOURCE_DIR, "scripts"))
 import make_references  # noqa: E402
+from image_test_support import scratch_directory  # noqa: E402
 
 CORNELL_BOX = os.path.join(SOURCE_DIR, "Scenes", "CornellBox.gltf")
 
@@ -27,10 +27,7 @@ def read_exr(path):
 
 class MakeReferences(unittest.TestCase):
     def setUp(self):
-        scratch = os.environ.get("IMAGE_TEST_SCRATCH")
-        if scratch:
-            os.makedirs(scratch, exist_ok=True)
-        self.dir = tempfile.TemporaryDirectory(dir=scratch)
+        self.dir = scratch_directory()
         self.scene = os.path.join(self.dir.name, "Box.gltf")
         shutil.copyfile(CORNELL_BOX, self.scene)  # a copy the test may edit
 
