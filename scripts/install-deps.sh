@@ -4,7 +4,11 @@
 # ray queries. The backports source is derived from the machine's own Debian source entry,
 # so no package host is named here. clang, its sanitizer and libFuzzer runtimes
 # (libclang-rt-14-dev) and llvm-symbolizer (llvm-14) build and run scripts/fuzz.sh.
+# Node.js and npm (Debian's nodejs and npm, unless the machine already has a node and npm on
+# PATH) run the Khronos glTF validator that the scene tests use; scripts/install-node-tools.sh
+# installs that into build/node. Any of these that cannot be had stops here, naming it.
 set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config git
@@ -65,16 +69,30 @@ add_backports_source() {
   printf '%s\n' "$stanza" | $SUDO tee "$out" >/dev/null
 }
 
-if have_all_packages && mesa_is_new_enough; then
-  exit 0
+have_node() { command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1; }
+
+# A machine that already has a Node.js (Debian's or another vendor's package, which bundles npm)
+# keeps it: Debian's npm package would conflict with a vendor nodejs.
+NODE_PACKAGES=()
+if ! have_node; then NODE_PACKAGES=(nodejs npm); fi
+
+if ! have_all_packages || ! mesa_is_new_enough || [ ${#NODE_PACKAGES[@]} -gt 0 ]; then
+  export DEBIAN_FRONTEND=noninteractive
+  add_backports_source
+  $SUDO apt-get update -q
+  $SUDO apt-get install -y -q --no-install-recommends "${PACKAGES[@]}" "${NODE_PACKAGES[@]}"
+  $SUDO apt-get install -y -q --no-install-recommends -t bookworm-backports mesa-vulkan-drivers
+  if ! mesa_is_new_enough; then
+    echo "install-deps: mesa-vulkan-drivers >= ${MESA_MIN_MAJOR} is required (lavapipe with ray queries); got $(dpkg-query -W -f='${Version}' mesa-vulkan-drivers 2>/dev/null || echo none)" >&2
+    exit 1
+  fi
+  for tool in node npm; do
+    command -v "$tool" >/dev/null 2>&1 ||
+      { echo "install-deps: '$tool' is still not on PATH after installing Debian's nodejs and npm" >&2; exit 1; }
+  done
 fi
 
-export DEBIAN_FRONTEND=noninteractive
-add_backports_source
-$SUDO apt-get update -q
-$SUDO apt-get install -y -q --no-install-recommends "${PACKAGES[@]}"
-$SUDO apt-get install -y -q --no-install-recommends -t bookworm-backports mesa-vulkan-drivers
-if ! mesa_is_new_enough; then
-  echo "install-deps: mesa-vulkan-drivers >= ${MESA_MIN_MAJOR} is required (lavapipe with ray queries); got $(dpkg-query -W -f='${Version}' mesa-vulkan-drivers 2>/dev/null || echo none)" >&2
+if ! bash "$ROOT/scripts/install-node-tools.sh"; then
+  echo "install-deps: the glTF validator (npm package gltf-validator, scripts/install-node-tools.sh) could not be installed; the scene tests need it" >&2
   exit 1
 fi

@@ -14,7 +14,11 @@ WIDTH="${WIDTH:-256}"
 HEIGHT="${HEIGHT:-256}"
 OUT_DIR="${OUT_DIR:-$ROOT/out}"
 
-bash "$ROOT/scripts/setup.sh" > "$BUILD_DIR.setup.log" 2>&1 || { cat "$BUILD_DIR.setup.log" >&2; exit 1; }
+# The set-up log lies beside the build folder, which need not exist yet (a fresh clone, or a
+# VISCACHE_BUILD_DIR in a folder still to be made).
+mkdir -p "$(dirname "$BUILD_DIR")"
+SETUP_LOG="$BUILD_DIR.setup.log"
+bash "$ROOT/scripts/setup.sh" > "$SETUP_LOG" 2>&1 || { cat "$SETUP_LOG" >&2; echo "render.sh: set-up failed (log: $SETUP_LOG)" >&2; exit 1; }
 
 name="$(basename "${SCENE%.*}").$(basename "${GRAPH%.py}")"
 capture_dir="$(mktemp -d "${TMPDIR:-/tmp}/viscache-render.XXXXXX")"

@@ -5,12 +5,9 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD_DIR="${VISCACHE_BUILD_DIR:-$ROOT/build/release}"
 
+# Debian packages, Node.js and the glTF validator the scene tests run: a tool that cannot be
+# installed stops set-up here, naming it, rather than failing a test later.
 bash "$ROOT/scripts/install-deps.sh"
-# The scene validator is a test tool: without Node.js the build still works, and the scene
-# validation test fails saying how to install it.
-if ! bash "$ROOT/scripts/install-node-tools.sh"; then
-  echo "setup: warning: the Node.js test tools are not installed; Python.test_scene_suite will fail" >&2
-fi
 
 if [ ! -f "$BUILD_DIR/build.ninja" ]; then
   cmake -G Ninja -S "$ROOT" -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3

@@ -44,8 +44,26 @@ void flushPythonStreams() {
     }
 }
 
+/// The exit status python3 gives for SystemExit(code) with an int code: the code as a C long
+/// (-1 where it does not fit), truncated to an int and by the OS to its low 8 bits. A code the
+/// status does not show as it is gets a line on stderr saying what became of it.
+int exitStatusOfCode(py::handle code, const std::string& path) {
+    int overflow = 0;
+    const long long value = PyLong_AsLongLongAndOverflow(code.ptr(), &overflow);
+    const int status = overflow ? 255 : static_cast<int>(static_cast<unsigned>(static_cast<int>(value)) & 0xffu);
+    if (overflow || value != status) {
+        std::string text = py::str(code).cast<std::string>();
+        if (text.size() > 40) text = concat(text.substr(0, 20), "...(", text.size(), " digits)");
+        std::cerr << "mogwai: script '" << path << "' exited with code " << text << ", outside the exit statuses 0..255"
+                  << (overflow ? " and beyond a 64-bit integer" : "") << "; the exit status is " << status
+                  << ", as python3 gives for the same script" << std::endl;
+    }
+    return status;
+}
+
 /// Runs the script in __main__ with `m` defined. Python errors print their traceback and
-/// become exit code 1; SystemExit ends the run with its code (Falcor scripts end with exit()).
+/// become exit code 1; SystemExit ends the run with the status python3 would give (Falcor
+/// scripts end with exit()).
 ScriptResult runScript(const std::string& path, const std::shared_ptr<Mogwai>& mogwai) {
     ScriptResult result;
     try {
@@ -64,7 +82,7 @@ ScriptResult runScript(const std::string& path, const std::shared_ptr<Mogwai>& m
         } else if (e.matches(PyExc_SystemExit)) {
             py::object code = e.value().attr("code");
             if (code.is_none()) result.exitCode = 0;
-            else if (py::isinstance<py::int_>(code)) result.exitCode = code.cast<int>();
+            else if (py::isinstance<py::int_>(code)) result.exitCode = exitStatusOfCode(code, path);
             else {
                 std::cerr << py::str(code).cast<std::string>() << std::endl;
                 result.exitCode = 1;

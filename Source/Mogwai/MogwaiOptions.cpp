@@ -21,16 +21,20 @@ const char* const kMogwaiUsage =
 
 namespace {
 
+/// Plain decimal digits only: strtoull alone would also take a sign ("+64", "-1" wraps), leading
+/// white space and, with base 0, hex or octal.
 uint64_t parseNumber(const std::string& flag, const std::string& text, uint64_t min, uint64_t max) {
     size_t used = 0;
     unsigned long long value = 0;
+    const bool digitsOnly = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
     try {
-        if (!text.empty() && text[0] != '-') value = std::stoull(text, &used, 10);
+        if (digitsOnly) value = std::stoull(text, &used, 10);
     } catch (const std::exception&) {
         used = 0;
     }
-    if (text.empty() || used != text.size() || value < min || value > max)
-        throw UsageError{concat(flag, ": expected an integer in ", min, "..", max, ", got '", text, "'")};
+    if (!digitsOnly || used != text.size() || value < min || value > max)
+        throw UsageError{concat(flag, ": expected an integer in ", min, "..", max,
+                                digitsOnly ? "" : " in plain decimal digits (no sign, space or prefix)", ", got '", text, "'")};
     return value;
 }
 
@@ -76,7 +80,18 @@ void checkScriptFile(const std::string& path) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec))
         throwError("script '", path, "': is a directory; expected a Python file");
-    if (!std::ifstream(path)) throwError("script '", path, "': cannot open the file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throwError("script '", path, "': cannot open the file");
+    // Python source is text without NUL bytes: python3 3.12 refuses such a file, 3.11 stops
+    // reading at the NUL (a syntax error, or silently dropping the rest of the script).
+    size_t line = 1, column = 1;
+    for (char c; in.get(c);) {
+        if (c == '\0')
+            throwError("script '", path, "': line ", line, ", column ", column,
+                       ": a NUL byte; expected Python source text, which cannot contain NUL bytes");
+        if (c == '\n') ++line, column = 1;
+        else ++column;
+    }
 }
 
 } // namespace viscache

@@ -652,6 +652,9 @@ private:
     std::vector<std::pair<int, std::string>> selectRootNodes(const std::vector<int>& parents) const {
         std::vector<std::pair<int, std::string>> roots;
         int sceneIndex = mModel.defaultScene;
+        if (sceneIndex >= 0 && mModel.scenes.empty())
+            fail("scene", sceneIndex, "; the file has no scenes (no \"scenes\" array), so there is no scene to "
+                 "select; expected \"scene\" only beside a non-empty \"scenes\" array (§3.5.1)");
         if (sceneIndex >= 0 && static_cast<size_t>(sceneIndex) >= mModel.scenes.size())
             fail("scene", sceneIndex, "; expected a scene index < ", mModel.scenes.size());
         if (sceneIndex < 0 && !mModel.scenes.empty()) sceneIndex = 0;

@@ -292,6 +292,11 @@ def hostile():
     error("node_cycle.gltf", g.gltf_text(), "nodes[1]", "is its own ancestor (through nodes[2])", "expected a tree")
 
     g = Gltf().triangle_scene()
+    del g.doc["scenes"]
+    error("scene_without_scenes.gltf", g.gltf_text(), "scene: 0", "the file has no scenes",
+          "expected \"scene\" only beside a non-empty \"scenes\" array")
+
+    g = Gltf().triangle_scene()
     g.doc["nodes"][0]["children"] = [g.node(mesh=0)]
     g.doc["scenes"][0]["nodes"] = [0, 1]
     error("scene_lists_child_node.gltf", g.gltf_text(), "scenes[0].nodes[1]", "nodes[1] is a child of nodes[0]",

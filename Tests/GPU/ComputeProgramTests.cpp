@@ -2,6 +2,7 @@
 #include "Core/ComputeProgram.h"
 #include "Core/RenderContext.h"
 #include "Support/GpuTest.h"
+#include "Support/ScratchDirectory.h"
 #include <filesystem>
 #include <fstream>
 #include <unistd.h>
@@ -78,7 +79,8 @@ TEST_F(ComputeProgramTest, CompileErrorNamesFileAndLineAndQuotesTheSource) {
 
 TEST_F(ComputeProgramTest, ErrorInAnIncludedFileNamesThatFile) {
     namespace fs = std::filesystem;
-    fs::path dir = fs::temp_directory_path() / ("viscache-include-test-" + std::to_string(::getpid()));
+    ScratchDirectory scratch;
+    const fs::path& dir = scratch.path();
     fs::create_directories(dir / "Lib");
     std::ofstream(dir / "Lib" / "Bad.glsl") << "float helper() {\n  return missingSymbol;\n}\n";
     std::ofstream(dir / "Main.comp") << "#version 460\n#include \"Lib/Bad.glsl\"\nlayout(local_size_x = 1) in;\nvoid main() {}\n";
@@ -91,13 +93,12 @@ TEST_F(ComputeProgramTest, ErrorInAnIncludedFileNamesThatFile) {
         EXPECT_NE(msg.find("Lib/Bad.glsl:2: error:"), std::string::npos) << msg;
         EXPECT_NE(msg.find("return missingSymbol;"), std::string::npos) << msg;
     }
-    fs::remove_all(dir);
 }
 
 TEST_F(ComputeProgramTest, SpirvCacheIsHitForSameSourceAndMissedWhenADefineChanges) {
     namespace fs = std::filesystem;
-    fs::path cache = fs::temp_directory_path() / ("viscache-cache-test-" + std::to_string(::getpid()));
-    fs::remove_all(cache);
+    ScratchDirectory scratch;
+    const fs::path cache = scratch.path() / "spirv-cache";
     ShaderCompiler compiler(device->shaderDir(), cache.string());
     auto first = compiler.compileComputeSource(kFillShader, "FillTest.comp", {{"A", "1"}});
     auto second = compiler.compileComputeSource(kFillShader, "FillTest.comp", {{"A", "1"}});
@@ -108,7 +109,6 @@ TEST_F(ComputeProgramTest, SpirvCacheIsHitForSameSourceAndMissedWhenADefineChang
     EXPECT_EQ(first.spirv, second.spirv);
     ASSERT_NE(second.reflection.findUniform("gScale"), nullptr);
     EXPECT_EQ(second.reflection.findUniform("gScale")->offset, 4u);
-    fs::remove_all(cache);
 }
 
 TEST_F(ComputeProgramTest, DefinesReachTheShader) {

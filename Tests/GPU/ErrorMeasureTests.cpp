@@ -8,6 +8,7 @@
 #include "RenderGraph/PluginRegistry.h"
 #include "RenderPasses/ErrorMeasure/ErrorMeasure.h"
 #include "Support/GpuTest.h"
+#include "Support/ScratchDirectory.h"
 
 #include <cmath>
 #include <filesystem>
@@ -272,12 +273,11 @@ TEST_F(ErrorMeasureTest, ResetResizeAndSetSceneRestartTheAccumulation) {
 class ErrorMeasureReferenceFileTest : public ErrorMeasureTest {
 protected:
     std::string writeReference(const std::string& name, uint32_t w, uint32_t h, const std::vector<float>& pixels) {
-        const std::string dir = test::binaryPath("Tests/ErrorMeasure");
-        std::filesystem::create_directories(dir);
-        const std::string path = dir + "/" + name;
+        const std::string path = scratch.file(name);
         writeExr(path, ImageRGBA{w, h, pixels});
         return path;
     }
+    test::ScratchDirectory scratch;
 };
 
 TEST_F(ErrorMeasureReferenceFileTest, LoadedReferenceMeasuresLikeAConnectedOne) {

@@ -1,6 +1,7 @@
 // How render-pass types are found: registration rules, lazy loading by type name, and error
 // messages that say what was searched and what went wrong (Falcor users' most common ask).
 #include "GraphTest.h"
+#include "Support/ScratchDirectory.h"
 #include <filesystem>
 #include <fstream>
 
@@ -88,8 +89,8 @@ TEST_F(GraphTest, LibraryThatDoesNotRegisterItsTypeIsAnError) {
 
 TEST_F(GraphTest, LibraryThatFailsToLoadReportsTheLoaderError) {
     namespace fs = std::filesystem;
-    const fs::path dir = binaryPath("Tests/tmp/corrupt-plugin");
-    fs::create_directories(dir);
+    const ScratchDirectory scratch;
+    const fs::path& dir = scratch.path();
     std::ofstream(dir / "CorruptPass.so") << "this text is not an ELF shared object, so dlopen must refuse it\n";
     ScopedEnvironment path("VISCACHE_PLUGIN_PATH", dir.string());
     const std::string message = errorOf([&] { graph->createPass("P", "CorruptPass"); });

@@ -9,6 +9,7 @@ import shutil
 import signal
 import struct
 import subprocess
+import sys
 import tempfile
 import time
 import unittest
@@ -253,9 +254,19 @@ class BadCommandLine(unittest.TestCase):
     def test_each_bad_flag_names_itself_and_what_it_expected(self):
         cases = [
             (["--bogus"], "mogwai: unknown argument '--bogus'"),
-            (["--width", "abc"], "mogwai: --width: expected an integer in 1..16384, got 'abc'"),
+            (["--width", "abc"], "mogwai: --width: expected an integer in 1..16384 in plain decimal digits "
+                                 "(no sign, space or prefix), got 'abc'"),
             (["--width", "0"], "mogwai: --width: expected an integer in 1..16384, got '0'"),
-            (["--frames", "-1"], "mogwai: --frames: expected an integer in 0..1073741824, got '-1'"),
+            (["--frames", "-1"], "mogwai: --frames: expected an integer in 0..1073741824 in plain decimal digits "
+                                 "(no sign, space or prefix), got '-1'"),
+            (["--frames", "+64"], "mogwai: --frames: expected an integer in 0..1073741824 in plain decimal digits "
+                                  "(no sign, space or prefix), got '+64'"),
+            (["--frames", " 64"], "mogwai: --frames: expected an integer in 0..1073741824 in plain decimal digits "
+                                  "(no sign, space or prefix), got ' 64'"),
+            (["--width", "0x40"], "mogwai: --width: expected an integer in 1..16384 in plain decimal digits "
+                                  "(no sign, space or prefix), got '0x40'"),
+            (["--width", "99999999999999999999999"],
+             "mogwai: --width: expected an integer in 1..16384, got '99999999999999999999999'"),
             (["-s"], "mogwai: -s: missing value"),
             (["-v", "7"], "mogwai: -v: expected an integer in 0..3, got '7'"),
             (["--headless=yes"], "mogwai: --headless: takes no value"),
@@ -283,6 +294,52 @@ class BadCommandLine(unittest.TestCase):
                     result = run_mogwai("--headless", *args)
                     self.assertEqual(result.returncode, 1, describe(result))
                     self.assertEqual(result.stderr.strip(), message)
+
+    def test_a_nul_byte_in_the_script_names_its_line_and_column(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "nul.py")
+            with open(path, "wb") as f:
+                f.write(b"print(1)\nprint(2)\0print(3)\n")
+            result = run_mogwai("--headless", "-s", path)
+            self.assertEqual(result.returncode, 1, describe(result))
+            self.assertEqual(result.stderr.strip(), f"error: script '{path}': line 2, column 9: a NUL byte; expected "
+                             "Python source text, which cannot contain NUL bytes")
+            self.assertEqual(result.stdout, "", "nothing of the script ran")
+
+
+class ScriptExitStatus(unittest.TestCase):
+    """A script's exit status under the runner is what /usr/bin/python3 gives for the same script,
+    run side by side; a code that the status cannot show as it is gets a line saying what it
+    became."""
+    PYTHON = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+    # (script, whether the status differs from the code, so the runner must say so)
+    CASES = [("exit(3)", False), ("exit(0)", False), ("exit()", False), ("exit(None)", False),
+             ("exit(True)", False), ("exit(255)", False), ("exit(256)", True), ("exit(257)", True),
+             ("exit(-1)", True), ("exit(2**31)", True), ("exit(-2**31 - 1)", True), ("exit(2**63 - 1)", True),
+             ("exit(2**63)", True), ("exit(2**100)", True), ("exit(-2**100)", True),
+             ("import sys; sys.exit(7)", False), ("raise SystemExit(4)", False),
+             ("exit('a message')", False), ("exit(3.5)", False), ("raise SystemExit(2, 3)", False),
+             ("import sys; sys.exit([1])", False), ("raise ValueError('x')", False)]
+
+    def test_exit_status_matches_python3_side_by_side(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            for source, announced in self.CASES:
+                with self.subTest(script=source):
+                    path = os.path.join(tmp, "exits.py")
+                    with open(path, "w") as f:
+                        f.write(source + "\n")
+                    python = subprocess.run([self.PYTHON, path], capture_output=True, text=True, timeout=60)
+                    result = run_mogwai("--headless", "-s", path)
+                    self.assertEqual(result.returncode, python.returncode,
+                                     f"python3 gave {python.returncode}\n{describe(result)}")
+                    self.assertNotIn("Unable to cast", result.stderr)
+                    if announced:
+                        self.assertIn(f"the exit status is {python.returncode}, as python3 gives for the same script",
+                                      result.stderr)
+                        if "100" in source or "2**63)" in source:
+                            self.assertIn("beyond a 64-bit integer", result.stderr)
+                    else:
+                        self.assertNotIn("the exit status is", result.stderr)
 
 
 class BadGraphInput(unittest.TestCase):

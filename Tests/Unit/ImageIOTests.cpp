@@ -2,6 +2,7 @@
 // file, and both writers replace the destination atomically and name the path in every error.
 #include "Core/Error.h"
 #include "Core/ImageIO.h"
+#include "Support/ScratchDirectory.h"
 
 #define STB_IMAGE_IMPLEMENTATION
 #define STB_IMAGE_STATIC
@@ -34,25 +35,15 @@ namespace fs = std::filesystem;
 
 class ImageIOTest : public ::testing::Test {
 protected:
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir = fs::temp_directory_path() / concat("viscache-imageio-", ::getpid(), "-", info->name());
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override {
-        std::error_code ec;
-        fs::permissions(dir, fs::perms::owner_all, ec);
-        fs::remove_all(dir, ec);
-    }
-    std::string file(const std::string& name) const { return (dir / name).string(); }
+    std::string file(const std::string& name) const { return scratch.file(name); }
     std::vector<std::string> directoryEntries() const {
         std::vector<std::string> names;
         for (const auto& entry : fs::directory_iterator(dir)) names.push_back(entry.path().filename().string());
         std::sort(names.begin(), names.end());
         return names;
     }
-    fs::path dir;
+    test::ScratchDirectory scratch;
+    const fs::path& dir = scratch.path();
 };
 
 ImageRGBA makeImage(uint32_t width, uint32_t height) {

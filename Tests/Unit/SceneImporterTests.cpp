@@ -4,6 +4,7 @@
 #include "Scene/SceneImporter.h"
 #include "Scene/NodeAnimator.h"
 #include "Core/Error.h"
+#include "Support/ScratchDirectory.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <memory>
 
 using namespace viscache;
 using nlohmann::json;
@@ -37,14 +39,19 @@ std::string base64(const std::vector<uint8_t>& bytes) {
     return out;
 }
 
-/// A fresh directory per test for the files the test writes.
+/// The running test's own scratch folder for the files it writes (test::ScratchDirectory: unique
+/// per process and test). Made at the first call in a test; the previous test's folder is
+/// removed then, and the last one when the program exits.
 std::filesystem::path testDirectory() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const std::filesystem::path dir =
-        std::filesystem::path(::testing::TempDir()) / "SceneImporterTests" / info->name();
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    return dir;
+    static std::unique_ptr<test::ScratchDirectory> scratch;
+    static std::string owner;
+    const std::string label = test::ScratchDirectory::currentTestLabel();
+    if (!scratch || owner != label) {
+        scratch.reset();
+        scratch = std::make_unique<test::ScratchDirectory>(label);
+        owner = label;
+    }
+    return scratch->path();
 }
 
 /// Builds small glTF documents with one binary buffer, written as a data URI, as a .bin

@@ -214,8 +214,15 @@ def plot_views(scene, views, summary, args, image_dir):
         path = os.path.join(image_dir, f"{scene.lower()}_{view}.png")
         fig.savefig(path, dpi=100)
         plt.close(fig)
-        paths[view] = os.path.relpath(path, ROOT)
+        # Relative to the folder that holds results/ (the repository for the committed run), which
+        # is where report_dynamic.py resolves them, wherever the checkout or the output lies.
+        paths[view] = os.path.relpath(path, results_root(args.output))
     return paths
+
+
+def results_root(output):
+    """The folder that holds results/<output>.json: the root report_dynamic.py reads."""
+    return os.path.dirname(os.path.dirname(os.path.abspath(output)))
 
 
 def main():

@@ -422,7 +422,8 @@ def main():
         "references": {pose: {"path": os.path.relpath(p, ROOT), "sidecar": sidecars[pose]}
                        for pose, p in references.items()},
         "summary": summary, "bias": bias, "csv": os.path.relpath(csv_path, ROOT),
-        "figure": os.path.relpath(os.path.abspath(args.figure), ROOT),
+        # Relative to the folder holding results/, where report_dynamic.py resolves it.
+        "figure": os.path.relpath(os.path.abspath(args.figure), os.path.dirname(os.path.abspath(args.output_dir))),
     }
     json_path = os.path.join(args.output_dir, "orbit_recovery.json")
     write_atomically(json_path, lambda f: (json.dump(result, f, indent=1), f.write("\n")))

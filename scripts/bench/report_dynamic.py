@@ -52,7 +52,8 @@ def frames(value):
 
 
 def image_link(root, relative, alt):
-    """Markdown image relative to docs/ (where RESULTS.md lives), or a note that it is missing."""
+    """Markdown image relative to docs/ (where RESULTS.md lives), or a note that it is missing;
+    `relative` is relative to `root`, the folder holding results/ (the scripts write it so)."""
     path = os.path.join(root, relative)
     if not os.path.exists(path):
         return f"({alt}: `{relative}` is missing)"
