@@ -40,6 +40,13 @@ endfunction()
 add_test_suite(Unit)
 add_test_suite(Graph)
 add_test_suite(GPU)
+# The contention cases again on ONE lavapipe thread: the control for the cases whose retries can
+# only come from workgroups on other threads (they must then retry nothing;
+# Tests/GPU/VisCacheContentionTests.cpp says why).
+add_test(NAME GPU.VisCacheContentionOnOneLavapipeThread
+  COMMAND GPUTests --gtest_filter=VisCache/VisCacheContentionTest.*)
+set_tests_properties(GPU.VisCacheContentionOnOneLavapipeThread PROPERTIES TIMEOUT 600
+  ENVIRONMENT "${VISCACHE_TEST_ENV};LP_NUM_THREADS=1")
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/Python/CMakeLists.txt)
   add_subdirectory(Python)

@@ -1,20 +1,55 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets (clang, ASan + UBSan; Tests/Fuzz/CMakeLists.txt) into
-# build/fuzz and fuzzes each for a share of a bounded time:  scripts/fuzz.sh [seconds]
-# (default 90, split 4:3:2 between the glTF importer, render-graph construction and the
-# runner's command line). Each target first replays its committed corpora once, then fuzzes a
-# copy of its seed corpus, so the repository never grows. Any crash, hang (> 10 s per input),
-# leak, memory blow-up (> 2 GiB RSS) or sanitizer report fails the script; the offending input
-# is kept under build/fuzz/artifacts/<target>/.
+# Builds the libFuzzer targets (clang, ASan + UBSan; Tests/Fuzz/CMakeLists.txt) into build/fuzz
+# and fuzzes the glTF importer, render-graph construction and the runner's command line.
+#
+#   scripts/fuzz.sh                        reproducible run (CI): the same inputs on every run
+#   scripts/fuzz.sh --open-ended [seconds] exploration: a fresh random seed, time-bounded
+#                                          (default 90 s, split 4:3:2 between the targets)
+#
+# Both first replay each target's committed corpora once (a regression on a known input shows
+# up before any fuzzing). The reproducible run then executes a fixed number of inputs per
+# target (-runs) from a fixed -seed, in one process (no -jobs or -workers), and prints the
+# SHA-256 of the corpus it ends with: two runs of one commit execute the same inputs and end
+# with the same hash. What that needs, and why (docs/DESIGN.md, "Fuzzing"):
+#   - address-space randomization off (setarch -R): the comparisons libFuzzer traces to steer
+#     its mutations see pointer values;
+#   - -detect_leaks=0: libFuzzer's per-input leak check re-runs an input whenever the driver's
+#     threads allocated more than they freed during it, which is a matter of timing; leaks are
+#     still found by LeakSanitizer at exit (ASAN_OPTIONS detect_leaks=1), which fails the run;
+#   - fresh, empty Mesa and SPIR-V shader caches, so warm caches take no other code paths;
+#   - -reload=0: nothing is read back from the corpus folder while fuzzing.
+# Any crash, hang (an input over the per-input limit), leak, memory blow-up (> 2 GiB RSS) or
+# sanitizer report fails the script; the offending input is kept under build/fuzz/artifacts/.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-SECONDS_TO_FUZZ="${1:-90}"
 BUILD_DIR="${VISCACHE_FUZZ_BUILD_DIR:-$ROOT/build/fuzz}"
 FUZZ="$ROOT/Tests/Fuzz"
 
-case "$SECONDS_TO_FUZZ" in
-  ''|*[!0-9]*) echo "fuzz: the argument is the fuzzing time in whole seconds, got '$SECONDS_TO_FUZZ'" >&2; exit 2 ;;
+MODE=reproducible
+SECONDS_TO_FUZZ=90
+case "${1:-}" in
+  "") ;;
+  --open-ended)
+    MODE=open-ended
+    SECONDS_TO_FUZZ="${2:-90}"
+    case "$SECONDS_TO_FUZZ" in
+      ''|*[!0-9]*) echo "fuzz: --open-ended takes the fuzzing time in whole seconds, got '$SECONDS_TO_FUZZ'" >&2; exit 2 ;;
+    esac ;;
+  *) echo "fuzz: usage: scripts/fuzz.sh [--open-ended [seconds]]; got '$*'" >&2; exit 2 ;;
 esac
+
+# Per target: committed corpus, -max_len, dictionary, and for the reproducible run the number
+# of inputs and the seed. The run counts give about 30, 20 and 10 s on the 2-core CI machine
+# (docs/USAGE.md has the measured times); the seeds are arbitrary and fixed.
+IMPORTER_RUNS=100000 IMPORTER_SEED=1001
+GRAPH_RUNS=20000 GRAPH_SEED=2002
+COMMAND_LINE_RUNS=200000 COMMAND_LINE_SEED=3003
+# Per-input limit, from times measured under ASan + lavapipe on the 2-core machine: the slowest
+# committed input takes 0.33 s (the importer's 10,000-node chain; a render-graph program whose
+# first execute JIT-compiles its shaders cold takes 0.25 s), and none of the 320,000 inputs of a
+# reproducible run reaches 1 s (-report_slow_units=1 counts those): 10 s is 30 times the
+# slowest, so only a real hang reaches it, even on a loaded machine.
+PER_INPUT_SECONDS=10
 
 start=$(date +%s)
 bash "$ROOT/scripts/install-deps.sh"
@@ -26,42 +61,62 @@ built=$(date +%s)
 
 # abort_on_error: libFuzzer records a sanitizer report as a crash and keeps the input.
 source "$ROOT/scripts/sanitizer-env.sh" abort_on_error=1
-LIMITS=(-timeout=10 -rss_limit_mb=2048)
+LIMITS=(-timeout="$PER_INPUT_SECONDS" -rss_limit_mb=2048)
 rm -rf "$BUILD_DIR/artifacts"
 WORK="$(mktemp -d)"
 trap 'rm -rf "$WORK"' EXIT
-summaries=()
+NO_ASLR=()
+if [ "$MODE" = reproducible ]; then
+  setarch -R true 2>/dev/null ||
+    { echo "fuzz: 'setarch -R' (util-linux) cannot turn off address-space randomization here; a reproducible run needs it" >&2; exit 1; }
+  NO_ASLR=(setarch -R)
+fi
 
-# fuzz_target NAME SECONDS SEED_DIR MAX_LEN DICT [EXTRA_REPLAY_FILES...]
+corpus_hash() { (cd "$1" && sha256sum -- * | sort | sha256sum | cut -c1-16); }
+
+# fuzz_target NAME SEED_DIR MAX_LEN DICT RUNS SEED SECONDS [EXTRA_REPLAY_FILES...]
 fuzz_target() {
-  local name="$1" seconds="$2" seeds="$3" max_len="$4" dict="$5"
-  shift 5
+  local name="$1" seeds="$2" max_len="$3" dict="$4" runs="$5" seed="$6" seconds="$7"
+  shift 7
   local fuzzer="$BUILD_DIR/$name" artifacts="$BUILD_DIR/artifacts/$name"
   local replay_log="$BUILD_DIR/$name.replay.log" fuzz_log="$BUILD_DIR/$name.fuzz.log"
-  mkdir -p "$artifacts"
+  mkdir -p "$artifacts" "$WORK/$name.caches/mesa" "$WORK/$name.caches/spirv"
   local limits=("${LIMITS[@]}" -artifact_prefix="$artifacts/")
 
-  # Every committed file, once: a regression on a known input shows up before any fuzzing.
+  # Every committed file, once.
   if ! "$fuzzer" "${limits[@]}" "$seeds"/* "$@" >"$replay_log" 2>&1; then
     cat "$replay_log" >&2
     echo "fuzz: $name FAILED replaying the committed corpora (log: $replay_log)" >&2
     exit 1
   fi
   local replayed=$(( $(ls "$seeds" | wc -l) + $# ))
+  local slowest_replay
+  slowest_replay=$(sed -n 's/.*Executed .* in \([0-9]*\) ms$/\1/p' "$replay_log" | sort -n | tail -1)
 
   cp -r "$seeds" "$WORK/$name"
   local seed_count=$(ls "$WORK/$name" | wc -l) status=0 target_start=$(date +%s)
-  "$fuzzer" "${limits[@]}" -max_total_time="$seconds" -max_len="$max_len" -print_final_stats=1 \
-    -dict="$dict" "$WORK/$name" >"$fuzz_log" 2>&1 || status=$?
-  local execs rate coverage findings
+  local budget=()
+  if [ "$MODE" = reproducible ]; then
+    budget=(-runs="$runs" -seed="$seed" -reload=0 -detect_leaks=0)
+  else
+    budget=(-max_total_time="$seconds")
+  fi
+  MESA_SHADER_CACHE_DIR="$WORK/$name.caches/mesa" VISCACHE_SHADER_CACHE_DIR="$WORK/$name.caches/spirv" \
+    "${NO_ASLR[@]}" "$fuzzer" "${limits[@]}" "${budget[@]}" -max_len="$max_len" -print_final_stats=1 \
+    -report_slow_units=1 -dict="$dict" "$WORK/$name" >"$fuzz_log" 2>&1 || status=$?
+  local execs rate coverage features findings slow
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$fuzz_log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$fuzz_log" | tail -1)
   coverage=$(grep -o 'cov: [0-9]*' "$fuzz_log" | tail -1 | cut -d' ' -f2 || true)
+  features=$(grep -o 'ft: [0-9]*' "$fuzz_log" | tail -1 | cut -d' ' -f2 || true)
+  slow=$(grep -c 'Slowest unit' "$fuzz_log" || true)
   findings=$(ls "$artifacts" | wc -l)
-  summaries+=("fuzz: $name ${seconds}s: ${execs:-?} execs (${rate:-?}/s), coverage ${coverage:-?},"\
-" corpus ${seed_count} -> $(ls "$WORK/$name" | wc -l) inputs, ${replayed} committed files replayed,"\
-" ${findings} findings, $(( $(date +%s) - target_start ))s")
-  echo "${summaries[-1]}"
+  local seed_used
+  seed_used=$(sed -n 's/^INFO: Seed: //p' "$fuzz_log" | head -1)
+  echo "fuzz: $name ($MODE, seed ${seed_used:-?}): ${execs:-?} inputs (${rate:-?}/s), coverage ${coverage:-?},"\
+" features ${features:-?}, corpus ${seed_count} -> $(ls "$WORK/$name" | wc -l) inputs (sha256 $(corpus_hash "$WORK/$name")),"\
+" ${replayed} committed files replayed (slowest ${slowest_replay:-?} ms), ${slow} inputs over 1 s,"\
+" ${findings} findings, $(( $(date +%s) - target_start ))s"
   if [ "$status" -ne 0 ] || [ "$findings" -ne 0 ]; then
     tail -n 60 "$fuzz_log" >&2
     echo "fuzz: $name FAILED (libFuzzer exit $status); inputs in $artifacts, log $fuzz_log" >&2
@@ -70,16 +125,17 @@ fuzz_target() {
   fi
 }
 
-# 4:3:2: the importer parses the most hostile bytes; the graph target is the slowest per input
-# (it records and submits lavapipe work); the command line is small and saturates quickly.
+# Open-ended: 4:3:2; the importer parses the most hostile bytes; the graph target is the slowest
+# per input (it records and submits lavapipe work); the command line saturates quickly.
 importer_seconds=$(( SECONDS_TO_FUZZ * 4 / 9 ))
 graph_seconds=$(( SECONDS_TO_FUZZ * 3 / 9 ))
 command_line_seconds=$(( SECONDS_TO_FUZZ - importer_seconds - graph_seconds ))
-fuzz_target FuzzSceneImporter "$importer_seconds" "$FUZZ/corpus/scene_importer" 16384 "$FUZZ/gltf.dict" \
-  "$ROOT"/Tests/Data/gltf/hostile/*.gl*
-fuzz_target FuzzRenderGraph "$graph_seconds" "$FUZZ/corpus/render_graph" 4096 "$FUZZ/render_graph.dict"
-fuzz_target FuzzMogwaiCommandLine "$command_line_seconds" "$FUZZ/corpus/mogwai_command_line" 1024 \
-  "$FUZZ/mogwai_command_line.dict"
+fuzz_target FuzzSceneImporter "$FUZZ/corpus/scene_importer" 16384 "$FUZZ/gltf.dict" \
+  "$IMPORTER_RUNS" "$IMPORTER_SEED" "$importer_seconds" "$ROOT"/Tests/Data/gltf/hostile/*.gl*
+fuzz_target FuzzRenderGraph "$FUZZ/corpus/render_graph" 4096 "$FUZZ/render_graph.dict" \
+  "$GRAPH_RUNS" "$GRAPH_SEED" "$graph_seconds"
+fuzz_target FuzzMogwaiCommandLine "$FUZZ/corpus/mogwai_command_line" 1024 "$FUZZ/mogwai_command_line.dict" \
+  "$COMMAND_LINE_RUNS" "$COMMAND_LINE_SEED" "$command_line_seconds"
 
 end=$(date +%s)
-echo "fuzz: all targets clean: build $((built - start))s, total $((end - start))s"
+echo "fuzz: all targets clean ($MODE): build $((built - start))s, total $((end - start))s"

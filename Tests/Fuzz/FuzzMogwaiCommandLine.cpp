@@ -5,7 +5,10 @@
 // spelling; and a script path must be accepted only if it is a readable regular file, else be
 // refused with a viscache::Exception naming it. Script paths resolve inside a fixture directory
 // holding one of each kind of path (file, directory, dangling link, link to a directory), so the
-// fuzzer never opens files elsewhere (a FIFO would block the open).
+// fuzzer never opens files elsewhere (a FIFO would block the open). The check runs with the
+// fixture as the working directory and names its files by relative paths: no byte the code
+// under test compares depends on the fixture's (unique, so varying) location, and a seeded run
+// is reproducible.
 #include "Core/Error.h"
 #include "Mogwai/MogwaiOptions.h"
 
@@ -16,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <fcntl.h>
 #include <unistd.h>
 #include <vector>
 
@@ -25,7 +29,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr size_t kMaxArguments = 64;
-fs::path gFixture;
+fs::path gFixture; ///< absolute, for removal at exit; the checks use paths relative to it (the cwd)
 
 [[noreturn]] void finding(const std::string& what) {
     std::fprintf(stderr, "FuzzMogwaiCommandLine: %s\n", what.c_str());
@@ -72,12 +76,31 @@ void checkOptions(const MogwaiOptions& options) {
     if (!(again == options)) finding("the options changed in a round trip through their canonical spelling");
 }
 
+/// The working directory is the fixture while it lives; libFuzzer's own relative paths (corpus
+/// and artifact files) stay valid outside it.
+class InFixture {
+public:
+    InFixture() : mPrevious(::open(".", O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+        if (mPrevious < 0 || ::chdir(gFixture.c_str()) != 0) finding("cannot enter the fixture " + gFixture.string());
+    }
+    ~InFixture() {
+        if (::fchdir(mPrevious) != 0) std::abort();
+        ::close(mPrevious);
+    }
+    InFixture(const InFixture&) = delete;
+    InFixture& operator=(const InFixture&) = delete;
+
+private:
+    int mPrevious;
+};
+
 /// The script check against the fixture: the verdict must match what the path is.
 void checkScript(const std::string& script) {
+    const InFixture inFixture;
     // Only relative paths without "..": everything the check opens lies in the fixture.
     const fs::path relative(script);
     if (relative.is_absolute() || script.find("..") != std::string::npos) return;
-    const fs::path path = gFixture / relative;
+    const fs::path path = relative;
     std::error_code ec;
     const bool readableFile = fs::is_regular_file(path, ec) && std::ifstream(path).good();
     try {
@@ -93,13 +116,18 @@ void checkScript(const std::string& script) {
 } // namespace
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
-    gFixture = fs::temp_directory_path() / ("viscache-fuzz-cli-" + std::to_string(::getpid()));
+    std::string pattern = (fs::temp_directory_path() / "viscache-fuzz-cli-XXXXXX").string();
+    if (!::mkdtemp(pattern.data())) {
+        std::perror("FuzzMogwaiCommandLine: mkdtemp");
+        std::exit(1);
+    }
+    gFixture = pattern;
     fs::create_directories(gFixture / "graphs");
     std::ofstream(gFixture / "script.py") << "print('a render-graph script')\n";
     std::ofstream(gFixture / "graphs" / "Graph.py") << "\n";
     std::error_code ec;
-    fs::create_symlink(gFixture / "missing.py", gFixture / "dangling.py", ec);
-    fs::create_directory_symlink(gFixture / "graphs", gFixture / "graphs_link", ec);
+    fs::create_symlink("missing.py", gFixture / "dangling.py", ec);      // relative targets: the links
+    fs::create_directory_symlink("graphs", gFixture / "graphs_link", ec); // resolve inside the fixture
     // Removed at exit, however libFuzzer ends (it calls exit() after a run and on a finding).
     std::atexit([] {
         std::error_code ignored;

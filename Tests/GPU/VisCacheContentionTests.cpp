@@ -2,21 +2,50 @@
 // combining: every entry update is one 64-bit CAS on the whole word, so no sample may be lost
 // unaccounted, no entry may tear or appear twice, and where no count saturates the counts
 // must come out exact (ARCHITECTURE.md, "The cache": Entry, Updates).
+//
+// Each case also proves that it raced, from its CAS retry count. Two kinds of conflict make a
+// CAS fail: lanes of ONE subgroup updating one word (they conflict in lockstep, on one thread,
+// without any cross-thread race), and invocations on DIFFERENT threads. lavapipe runs each
+// workgroup to completion on one of its LP_NUM_THREADS threads, its subgroups one after another
+// (Insert.comp has no barrier), so where no two lanes of one subgroup touch the same bucket (or,
+// combined, they make a single CAS), a failed CAS can only come from a workgroup running on
+// another thread at the same time: those cases must see retries when the device runs several
+// threads and none at all on one (ctest runs them again with LP_NUM_THREADS=1 as that control).
 #include "GPU/VisCacheKernels.h"
 #include "Support/GpuTest.h"
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <set>
+#include <thread>
 
 namespace viscache::test {
 namespace {
 
 using namespace shader;
 
+/// Which CAS conflicts a case's design admits (the header says why).
+enum class Race {
+    WithinSubgroup, ///< lanes of one subgroup update one entry: retries on any number of threads
+    AcrossThreads,  ///< no two CASes of one subgroup on one bucket: retries only from other threads
+    NotAsserted,    ///< both kinds (claims of keys sharing a bucket): the count is only reported
+};
+
 struct ContentionCase {
     uint32_t keys;
     bool combine;
+    Race race;
 };
+
+/// How many threads run the device's workgroups at once: lavapipe's LP_NUM_THREADS (0 behaves
+/// as 1), by default one per CPU; a hardware GPU runs many at once.
+uint32_t concurrentWorkgroupThreads(const Device& device) {
+    if (device.name().find("llvmpipe") == std::string::npos) return 1u << 16;
+    if (const char* n = std::getenv("LP_NUM_THREADS")) return std::max(1, std::atoi(n));
+    return std::max(1u, std::thread::hardware_concurrency());
+}
 
 class VisCacheContentionTest : public GpuTest, public ::testing::WithParamInterface<ContentionCase> {};
 
@@ -43,6 +72,15 @@ TEST_P(VisCacheContentionTest, ConcurrentInsertsLoseNoSampleAndTearNoEntry) {
     run.threads = kSamples;
     run.keyCount = c.keys;
     run.salt = 7;
+    if (c.race == Race::AcrossThreads) {
+        // Thread t takes key t % keys, so the 8 lanes of a subgroup update min(keys, 8) distinct
+        // keys, one lane each (with one key and combining on, the 8 make one CAS); only keys in
+        // distinct buckets keep their claims from conflicting too.
+        std::set<uint32_t> buckets;
+        for (uint32_t k = 0; k < c.keys; ++k) buckets.insert(syntheticSlot(k, run.salt, params).bucket);
+        ASSERT_EQ(buckets.size(), size_t(c.keys)) << "two keys share a bucket: their lanes could conflict on one thread";
+        ASSERT_TRUE(c.keys <= 64u && (c.keys > 1u || c.combine));
+    }
 
     // A first small run JIT-compiles the shader (lavapipe compiles at the first dispatch), so
     // the timed run measures inserts only; the table is cleared after it.
@@ -104,17 +142,34 @@ TEST_P(VisCacheContentionTest, ConcurrentInsertsLoseNoSampleAndTearNoEntry) {
         EXPECT_LE(worstMuError, kSaturatedMuTolerance) << "µ strayed from 1/4";
     }
 
-    std::printf("[ contention ] %4u keys, combining %-3s: %.2f M inserts/s (%.2f s), landed %llu + dropped %llu samples, "
+    const uint32_t workgroupThreads = concurrentWorkgroupThreads(*device);
+    const uint64_t retries = counters[kStatCasRetries];
+    if (c.race == Race::WithinSubgroup) {
+        EXPECT_GT(retries, 0u) << "lanes of one subgroup updated one entry, yet no CAS was retried";
+    } else if (c.race == Race::AcrossThreads && workgroupThreads > 1) {
+        EXPECT_GT(retries, 0u) << "no CAS retry with " << workgroupThreads
+                               << " threads running workgroups: the workgroups never raced, so this case proved nothing";
+    } else if (c.race == Race::AcrossThreads) {
+        EXPECT_EQ(retries, 0u) << "on one thread no lane of another workgroup can interleave, yet CASes were retried";
+    }
+
+    std::printf("[ contention ] %u workgroup thread(s), %4u keys, combining %-3s: %.2f M inserts/s (%.2f s), landed %llu + dropped %llu samples, "
                 "%llu CAS retries, %llu combined lanes, worst |mu - 1/4| = %.3g = %.2f/H%s\n",
-                c.keys, c.combine ? "on" : "off", double(kSamples) / seconds * 1e-6, seconds,
+                workgroupThreads, c.keys, c.combine ? "on" : "off", double(kSamples) / seconds * 1e-6, seconds,
                 (unsigned long long)counters[kStatSamplesLanded], (unsigned long long)counters[kStatSamplesDropped],
                 (unsigned long long)counters[kStatCasRetries], (unsigned long long)counters[kStatCombinedLanes], worstMuError,
                 worstMuError * kMaxHistory, perKey <= kMaxHistory ? (exactKeys == c.keys ? ", all counts exact" : ", COUNTS NOT EXACT") : "");
 }
 
 INSTANTIATE_TEST_SUITE_P(VisCache, VisCacheContentionTest,
-                         ::testing::Values(ContentionCase{1, false}, ContentionCase{1, true}, ContentionCase{8, false},
-                                           ContentionCase{8, true}, ContentionCase{4096, false}, ContentionCase{4096, true}),
+                         ::testing::Values(ContentionCase{1, false, Race::WithinSubgroup},
+                                           ContentionCase{1, true, Race::AcrossThreads},
+                                           ContentionCase{8, false, Race::AcrossThreads},
+                                           ContentionCase{8, true, Race::AcrossThreads},
+                                           ContentionCase{64, false, Race::AcrossThreads},
+                                           ContentionCase{64, true, Race::AcrossThreads},
+                                           ContentionCase{4096, false, Race::NotAsserted},
+                                           ContentionCase{4096, true, Race::NotAsserted}),
                          [](const ::testing::TestParamInfo<ContentionCase>& info) {
                              return std::to_string(info.param.keys) + "Keys" + (info.param.combine ? "Combined" : "Uncombined");
                          });

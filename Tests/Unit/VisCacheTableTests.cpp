@@ -134,8 +134,9 @@ TEST(VisCacheTable, ConcurrentInsertsLoseNoSampleAndTearNoEntry) {
     // and no entry is ever torn or duplicated. One key maximizes contention; 4096 keys exercise
     // racing claims of new entries. Whether a race actually happens is up to the scheduler (on a
     // loaded 2-core machine the threads may well run one after another), so rounds repeat, for
-    // up to 3 seconds, until CAS retries have been seen, and the count is reported; the
-    // invariants are asserted in every round.
+    // up to 20 seconds, until CAS retries have been seen; the invariants are asserted in every
+    // round, and a key count that never saw a retry fails: without a race it proved nothing.
+    // (Each thread is a std::thread, so every retry here is a race between two threads.)
     const uint threads = std::max(2u, std::min(4u, std::thread::hardware_concurrency()));
     const uint perThread = 64000 / threads;
     for (uint keyCount : {1u, 8u, 4096u}) {
@@ -164,24 +165,38 @@ TEST(VisCacheTable, ConcurrentInsertsLoseNoSampleAndTearNoEntry) {
             EXPECT_EQ(scan.totalSamples, samples);
             retries += counter(t, kStatCasRetries);
             ++rounds;
-        } while (retries == 0 && std::chrono::steady_clock::now() - start < std::chrono::seconds(3));
+        } while (retries == 0 && std::chrono::steady_clock::now() - start < std::chrono::seconds(20));
         std::printf("[ %u threads, %u keys ] %d round(s), CAS retries observed: %llu\n", threads, keyCount, rounds,
                     (unsigned long long)retries);
+        EXPECT_GT(retries, 0u) << keyCount << " keys: no CAS retry in " << rounds
+                               << " rounds: the threads never raced, so the invariants above were not tested under a race";
     }
 }
 
 TEST(VisCacheTable, ConcurrentInsertsWithOneRetryCountWhatTheyDrop) {
     // With retries cut to 1, lost races give up: the samples are then counted as dropped, and
     // landed + dropped still accounts for every sample (and the table holds exactly the landed).
+    // Rounds repeat (up to 20 s) until some update was dropped: a round without a lost race
+    // never exercises the dropping path this test is about.
     const uint threads = 4, perThread = 16000;
-    VisCacheCpuTable t(16);
-    VisCacheParams p = tableParams(16, kDefaultFlags & ~kFlagEviction, 65535u, 1u);
-    hammer(t, p, threads, perThread, 1);
-    EXPECT_EQ(counter(t, kStatSamplesLanded) + counter(t, kStatSamplesDropped), uint64_t(threads) * perThread);
-    EXPECT_EQ(counter(t, kStatInserts) + counter(t, kStatDroppedUpdates), uint64_t(threads) * perThread);
-    VisCacheTableScan scan = scanTable(t.entries());
-    EXPECT_EQ(scan.totalSamples, counter(t, kStatSamplesLanded));
-    EXPECT_EQ(scan.torn + scan.duplicates, 0u);
+    uint64_t dropped = 0;
+    int rounds = 0;
+    auto start = std::chrono::steady_clock::now();
+    do {
+        VisCacheCpuTable t(16);
+        VisCacheParams p = tableParams(16, kDefaultFlags & ~kFlagEviction, 65535u, 1u);
+        hammer(t, p, threads, perThread, 1);
+        EXPECT_EQ(counter(t, kStatSamplesLanded) + counter(t, kStatSamplesDropped), uint64_t(threads) * perThread);
+        EXPECT_EQ(counter(t, kStatInserts) + counter(t, kStatDroppedUpdates), uint64_t(threads) * perThread);
+        VisCacheTableScan scan = scanTable(t.entries());
+        EXPECT_EQ(scan.totalSamples, counter(t, kStatSamplesLanded));
+        EXPECT_EQ(scan.torn + scan.duplicates, 0u);
+        dropped += counter(t, kStatDroppedUpdates);
+        ++rounds;
+    } while (dropped == 0 && std::chrono::steady_clock::now() - start < std::chrono::seconds(20));
+    std::printf("[ %u threads, 1 key, 1 retry ] %d round(s), dropped updates observed: %llu\n", threads, rounds,
+                (unsigned long long)dropped);
+    EXPECT_GT(dropped, 0u) << "no update was dropped in " << rounds << " rounds: the threads never raced";
 }
 
 TEST(VisCacheTable, AFullBucketWithEvictionOffDropsTheNewcomer) {
