@@ -16,6 +16,15 @@ layout(std430) readonly buffer SceneMaterials { MaterialData gMaterials[]; };
 layout(std430) readonly buffer SceneLights { LightData gLights[]; };
 uniform accelerationStructureEXT gScene;
 
+#ifdef SCENE_PREVIOUS_FRAME
+// The scene as the previous frame saw it (Scene::previousTlas(), previousLightBuffer()): where a
+// pass re-evaluates last frame's samples at last frame's shading points, as ReSTIR's temporal
+// MIS weights must, the occluders and lights must be those of last frame too. Both are the
+// current ones when nothing moved in the latest Scene::update().
+layout(std430) readonly buffer ScenePrevLights { LightData gPrevLights[]; };
+uniform accelerationStructureEXT gScenePrev;
+#endif
+
 struct Ray {
     vec3 origin;
     vec3 dir;
@@ -68,14 +77,22 @@ bool traceClosestHit(Ray ray, out HitInfo hit) {
     return true;
 }
 
-/// True if nothing blocks the segment origin + t·dir, t in (0, tMax). Any hit ends the query:
-/// binary visibility needs no closest hit.
-bool traceVisibility(vec3 origin, vec3 dir, float tMax) {
+/// True if nothing in `scene` blocks the segment origin + t·dir, t in (0, tMax). Any hit ends
+/// the query: binary visibility needs no closest hit.
+bool traceVisibilityIn(accelerationStructureEXT scene, vec3 origin, vec3 dir, float tMax) {
     rayQueryEXT q;
-    rayQueryInitializeEXT(q, gScene, gl_RayFlagsOpaqueEXT | gl_RayFlagsTerminateOnFirstHitEXT, 0xff, origin, 0.0, dir, tMax);
+    rayQueryInitializeEXT(q, scene, gl_RayFlagsOpaqueEXT | gl_RayFlagsTerminateOnFirstHitEXT, 0xff, origin, 0.0, dir, tMax);
     while (rayQueryProceedEXT(q)) {}
     return rayQueryGetIntersectionTypeEXT(q, true) == gl_RayQueryCommittedIntersectionNoneEXT;
 }
+
+/// Visibility in this frame's scene.
+bool traceVisibility(vec3 origin, vec3 dir, float tMax) { return traceVisibilityIn(gScene, origin, dir, tMax); }
+
+#ifdef SCENE_PREVIOUS_FRAME
+/// Visibility in the previous frame's scene.
+bool traceVisibilityPrev(vec3 origin, vec3 dir, float tMax) { return traceVisibilityIn(gScenePrev, origin, dir, tMax); }
+#endif
 
 /// Like traceVisibility, but tells where: the distance of the (any) hit that ended the query,
 /// or -1 when nothing blocks the segment. A cache uses it for distance monotonicity: whatever

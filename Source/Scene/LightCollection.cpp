@@ -117,7 +117,16 @@ void LightCollection::updateTransforms(const SceneData& data, const std::vector<
         throwError("LightCollection::updateTransforms: ", instanceTransforms.size(), " transforms for ",
                    data.instances.size(), " instances");
     build(data, instanceTransforms, false);
-    if (mDevice) upload(mDevice);
+    if (!mDevice) return;
+    // The first change of a frame keeps the frame's starting lights as the previous ones: the
+    // current buffer becomes the previous one and the spare (same size: the light list does not
+    // change) receives the new lights. Later changes in the same frame only overwrite.
+    if (mPreviousIsCurrent) {
+        if (!mPreviousLightBuffer) mPreviousLightBuffer = Buffer::create(mDevice, mLightBuffer->size());
+        std::swap(mLightBuffer, mPreviousLightBuffer);
+        mPreviousIsCurrent = false;
+    }
+    upload(mDevice);
 }
 
 void LightCollection::updateTransforms(const SceneData& data) { updateTransforms(data, placedTransforms(data)); }
@@ -234,6 +243,7 @@ void LightCollection::bindShaderData(ComputeVars& vars) const {
     if (!mLightBuffer) throwError("LightCollection::bindShaderData: upload() was not called");
     if (vars.hasVariable("SceneLights")) vars.setBuffer("SceneLights", mLightBuffer);
     if (vars.hasVariable("SceneLightSampling")) vars.setBuffer("SceneLightSampling", mSamplingBuffer);
+    if (vars.hasVariable("ScenePrevLights")) vars.setBuffer("ScenePrevLights", previousLightBuffer());
 }
 
 } // namespace viscache

@@ -91,9 +91,16 @@ public:
 
     /// Creates (first call) or refreshes the GPU buffers SceneLights and SceneLightSampling.
     void upload(std::shared_ptr<Device> device);
-    /// Binds those of the two blocks the program uses (upload() first).
+    /// Binds those of the blocks the program uses (upload() first): SceneLights,
+    /// SceneLightSampling and ScenePrevLights (previousLightBuffer()).
     void bindShaderData(ComputeVars& vars) const;
     std::shared_ptr<Buffer> lightBuffer() const { return mLightBuffer; }
+    /// The light array as it was before the latest updateTransforms() since beginFrame(): what
+    /// the previous frame's shaders saw. It is lightBuffer() itself when nothing changed.
+    std::shared_ptr<Buffer> previousLightBuffer() const { return mPreviousIsCurrent ? mLightBuffer : mPreviousLightBuffer; }
+    /// A new frame starts: the lights it begins with are the previous frame's. (Scene::update()
+    /// calls it before moving anything.)
+    void beginFrame() { mPreviousIsCurrent = true; }
     std::shared_ptr<Buffer> samplingBuffer() const { return mSamplingBuffer; }
 
 private:
@@ -112,6 +119,10 @@ private:
     std::shared_ptr<Device> mDevice;
     std::shared_ptr<Buffer> mLightBuffer;
     std::shared_ptr<Buffer> mSamplingBuffer;
+    /// The other of two light buffers: after a change within a frame it holds the light array
+    /// the frame began with (the buffers swap instead of copying).
+    std::shared_ptr<Buffer> mPreviousLightBuffer;
+    bool mPreviousIsCurrent = true;
 };
 
 } // namespace viscache

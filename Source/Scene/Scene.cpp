@@ -227,6 +227,9 @@ void Scene::setCamera(const std::string& name) {
 }
 
 SceneUpdateFlags Scene::update(double timeSeconds) {
+    // A new frame: until something moves below, the previous frame's scene is the current one.
+    mPreviousTlasIsCurrent = true;
+    mLights->beginFrame();
     mLastUpdateFlags = advanceTo(timeSeconds);
     return mLastUpdateFlags;
 }
@@ -241,8 +244,12 @@ SceneUpdateFlags Scene::advanceTo(double timeSeconds) {
     const SceneUpdateFlags moved = applyNodeTransforms(movedInstances);
     if (moved.geometryMoved) {
         updateInstances();
-        // Instances move, their meshes do not: the BLASes stay and only the TLAS is rebuilt.
-        mTlas->rebuild(accelInstances());
+        // Instances move, their meshes do not: the BLASes stay and only the TLAS is rebuilt,
+        // into the spare, so that the pose before the move stays traceable as the previous one.
+        if (!mSpareTlas) mSpareTlas = TopLevelAS::build(mDevice, accelInstances());
+        else mSpareTlas->rebuild(accelInstances());
+        std::swap(mTlas, mSpareTlas);
+        mPreviousTlasIsCurrent = false;
         updateEmissiveTriangles(movedInstances);
     }
     bool punctualMoved = false;
@@ -327,6 +334,7 @@ void Scene::bindShaderData(ComputeVars& vars) const {
         if (vars.hasVariable(name)) vars.setBuffer(name, buffer);
     mLights->bindShaderData(vars); // SceneLights, SceneLightSampling
     if (vars.hasVariable("gScene")) vars.setAccelerationStructure("gScene", mTlas);
+    if (vars.hasVariable("gScenePrev")) vars.setAccelerationStructure("gScenePrev", previousTlas());
 }
 
 DefineList Scene::getDefines() const {

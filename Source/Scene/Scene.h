@@ -46,7 +46,9 @@ public:
     /// returns what changed since the previous update: instance transforms and the TLAS
     /// (geometryMoved), punctual lights and emissive triangles (lightsChanged), the active
     /// camera (cameraMoved). A static scene, or an unchanged pose, returns no flags and does
-    /// no GPU work.
+    /// no GPU work. Each call starts a frame: what the scene was before it stays available as
+    /// the previous frame (previousTlas(), LightCollection::previousLightBuffer()), so a frame
+    /// loop calls it once per frame (the runner does).
     SceneUpdateFlags update(double timeSeconds);
     /// What the latest update() returned (passes executed after the runner's update read it).
     const SceneUpdateFlags& lastUpdateFlags() const { return mLastUpdateFlags; }
@@ -61,6 +63,9 @@ public:
     DefineList getDefines() const;
 
     std::shared_ptr<TopLevelAS> tlas() const { return mTlas; }
+    /// The TLAS as it was before the latest update(): the previous frame's occluders (bound as
+    /// gScenePrev). It is tlas() itself when that update moved nothing.
+    std::shared_ptr<TopLevelAS> previousTlas() const { return mPreviousTlasIsCurrent ? mTlas : mSpareTlas; }
     uint64_t triangleCount() const { return mTriangleCount; }
     double loadMs() const { return mLoadMs; }
     double blasBuildMs() const { return mBlasBuildMs; }
@@ -98,6 +103,10 @@ private:
     NodeAnimator mAnimator;
     std::vector<std::shared_ptr<BottomLevelAS>> mBlas;
     std::shared_ptr<TopLevelAS> mTlas;
+    /// The other of two TLASes: after a move it holds the pose before it (they swap; the BLASes
+    /// are shared). Built at the first move.
+    std::shared_ptr<TopLevelAS> mSpareTlas;
+    bool mPreviousTlasIsCurrent = true;
     std::shared_ptr<Buffer> mVertexBuffer;   ///< vec4 position
     std::shared_ptr<Buffer> mNormalBuffer;   ///< vec4 normal
     std::shared_ptr<Buffer> mIndexBuffer;    ///< uint, presorted per mesh

@@ -76,6 +76,24 @@ protected:
         return m;
     }
 
+    /// Independent runs on an animated scene: each run restarts the reservoirs and renders frame
+    /// f at scene time times[f] (Scene::update once per frame, as the runner does), keeping the
+    /// last frame. The scene is left at the last time, where the reference must be taken.
+    Moments independentRunsInMotion(const std::shared_ptr<Scene>& scene, const json& props, uint32_t runs,
+                                    const std::vector<double>& times) {
+        auto g = makeGraph("ReSTIRDI", props, scene);
+        Moments m;
+        for (uint32_t r = 0; r < runs; ++r) {
+            g->setScene(*ctx, scene);
+            for (double t : times) {
+                scene->update(t);
+                render(*g);
+            }
+            m.add(g->getOutput("ReSTIRDI.color")->readRGBA());
+        }
+        return m;
+    }
+
     static double secondsSince(std::chrono::steady_clock::time_point t0) {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
@@ -133,6 +151,23 @@ TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalRayTracedMatchesTheReferenceOnPill
     Moments ref = reference(scene);
     expectUnbiased("Pillars", "Spatiotemporal RayTraced (64 runs x 4 frames)",
                    independentRuns(scene, spatiotemporal("RayTraced"), kRuns, kFramesPerRun), ref);
+    std::cout << "  " << secondsSince(t0) << " s\n";
+}
+
+// Under motion: Orbit's plate turns, its block jumps (at t = 1 s, inside the run) and its camera
+// flies, 0.1 s per frame (the plate moves 0.4 of its 1.4 width a frame). The history's MIS weight
+// must use the previous frame's target (its occluders, for the ray, and its lights). The test
+// has the power to see the difference: with this frame's acceleration structure and lights bound
+// as the previous frame's, it measured the image mean -2.00% +- 0.14% (14 standard errors) and
+// 12 pixels outside 4.5 SE, and failed; as shipped +0.02% +- 0.22%, every pixel inside
+// (docs/DESIGN.md, "ReSTIR DI under motion").
+TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalRayTracedMatchesTheReferenceUnderMotionOnOrbit) {
+    auto t0 = std::chrono::steady_clock::now();
+    auto scene = load("Orbit");
+    const std::vector<double> times = {0.75, 0.85, 0.95, 1.05};
+    Moments estimate = independentRunsInMotion(scene, spatiotemporal("RayTraced"), kRuns, times);
+    Moments ref = reference(scene); // at the runs' last time
+    expectUnbiased("Orbit", "Spatiotemporal RayTraced in motion (64 runs x 4 frames, 0.1 s apart)", estimate, ref);
     std::cout << "  " << secondsSince(t0) << " s\n";
 }
 

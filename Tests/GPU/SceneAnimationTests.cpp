@@ -197,6 +197,95 @@ TEST_F(SceneAnimationTest, MovedOccluderIsHitAtItsInterpolatedPlaceAndMissedWher
     expectNear(atT1.cameraPosition, vec3(1.25f, 0, 10)); // the shaders see the moved camera
 }
 
+/// Visibility of segments in this frame's and in the previous frame's scene (gScene,
+/// gScenePrev), and light 0's position in both light arrays (SceneLights, ScenePrevLights).
+const char* kPreviousFrameProbeShader = R"(#version 460
+#define SCENE_PREVIOUS_FRAME
+#include "Scene/Scene.glsl"
+layout(local_size_x = 8) in;
+layout(std140) uniform ProbeParams { uint gRayCount; };
+layout(std430) readonly buffer ProbeRays { vec4 gProbeRays[]; };  // (origin, tMax), (direction, 0)
+layout(std430) writeonly buffer ProbeVisibility { vec4 gProbeVisibility[]; }; // x: now, y: previous frame
+layout(std430) writeonly buffer ProbeLights { vec4 gProbeLights[2]; };   // light 0: now, previous frame
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i == 0u) {
+        gProbeLights[0] = gLights[0].p0;
+        gProbeLights[1] = gPrevLights[0].p0;
+    }
+    if (i >= gRayCount) return;
+    vec3 origin = gProbeRays[2u * i].xyz, dir = gProbeRays[2u * i + 1u].xyz;
+    float tMax = gProbeRays[2u * i].w;
+    gProbeVisibility[i] = vec4(traceVisibility(origin, dir, tMax) ? 1.0 : 0.0,
+                               traceVisibilityPrev(origin, dir, tMax) ? 1.0 : 0.0, 0.0, 0.0);
+}
+)";
+
+TEST_F(SceneAnimationTest, ThePreviousFrameIsTheSceneBeforeTheLatestUpdate) {
+    auto scene = Scene::create(device, slidingOccluderScene(true));
+    auto probeProgram = ComputeProgram::createFromSource(device, kPreviousFrameProbeShader, "PreviousFrameProbe.comp",
+                                                         scene->getDefines());
+    // Segments through the box's place at t = 0 (x = -5) and at t = 1.25 (x = 1.25).
+    const std::vector<Ray> rays = {alongMinusZ(-5.0f), alongMinusZ(1.25f)};
+    struct Seen {
+        std::vector<vec4> visibility;
+        vec4 lightNow, lightPrevious;
+    };
+    auto probe = [&]() {
+        std::vector<vec4> packed;
+        for (const Ray& r : rays) {
+            packed.emplace_back(r.origin, 100.0f);
+            packed.emplace_back(glm::normalize(r.dir), 0.0f);
+        }
+        auto rayBuffer = Buffer::createFrom(device, packed);
+        auto visibility = Buffer::create(device, rays.size() * sizeof(vec4));
+        auto lights = Buffer::create(device, 2 * sizeof(vec4));
+        ComputeVars vars(probeProgram);
+        scene->bindShaderData(vars);
+        vars.setBuffer("ProbeRays", rayBuffer);
+        vars.setBuffer("ProbeVisibility", visibility);
+        vars.setBuffer("ProbeLights", lights);
+        vars.set("gRayCount", uint32_t(rays.size()));
+        ctx->begin();
+        ctx->dispatch(vars, uvec3(uint32_t(rays.size()), 1, 1));
+        ctx->submit();
+        std::vector<vec4> l = lights->read<vec4>(2);
+        return Seen{visibility->read<vec4>(rays.size()), l[0], l[1]};
+    };
+
+    // Before any move the previous frame is the current one.
+    EXPECT_EQ(scene->previousTlas(), scene->tlas());
+    Seen start = probe();
+    EXPECT_EQ(start.visibility[0], vec4(0, 0, 0, 0)) << "the box at x = -5, now and before";
+    EXPECT_EQ(start.visibility[1], vec4(1, 1, 0, 0));
+
+    // The move to t = 1.25: now the box is at x = 1.25, in the previous frame still at x = -5,
+    // and the lamp riding on it was at x = -5 too.
+    ASSERT_TRUE(scene->update(1.25).geometryMoved);
+    EXPECT_NE(scene->previousTlas(), scene->tlas());
+    Seen moved = probe();
+    EXPECT_EQ(moved.visibility[0], vec4(1, 0, 0, 0)) << "x = -5: free now, blocked in the previous frame";
+    EXPECT_EQ(moved.visibility[1], vec4(0, 1, 0, 0)) << "x = 1.25: blocked now, free in the previous frame";
+    expectNear(vec3(moved.lightNow), vec3(1.25f, 3, 0));
+    expectNear(vec3(moved.lightPrevious), vec3(-5, 3, 0));
+
+    // A frame that moves nothing: its previous frame is the pose of t = 1.25, the current one.
+    EXPECT_FALSE(scene->update(1.25).any());
+    EXPECT_EQ(scene->previousTlas(), scene->tlas());
+    Seen paused = probe();
+    EXPECT_EQ(paused.visibility[0], vec4(1, 1, 0, 0));
+    EXPECT_EQ(paused.visibility[1], vec4(0, 0, 0, 0));
+    expectNear(vec3(paused.lightPrevious), vec3(1.25f, 3, 0));
+
+    // Two moves in a row: the previous frame is always the one just before (t = 1.25, then 1.5).
+    ASSERT_TRUE(scene->update(1.5).geometryMoved);
+    ASSERT_TRUE(scene->update(1.75).geometryMoved);
+    Seen twice = probe();
+    expectNear(vec3(twice.lightNow), vec3(-5 + 10 * 1.75f / 2, 3, 0));
+    expectNear(vec3(twice.lightPrevious), vec3(-5 + 10 * 1.5f / 2, 3, 0));
+    EXPECT_EQ(twice.visibility[0], vec4(1, 1, 0, 0)) << "x = -5 is free in both frames";
+}
+
 TEST_F(SceneAnimationTest, TimeLoopsOverTheAnimationDuration) {
     auto scene = Scene::create(device, slidingOccluderScene(true));
     scene->update(2.0 + 0.5); // one period later than t = 0.5: x = -2.5

@@ -114,7 +114,9 @@ class Generator(unittest.TestCase):
         self.assertIn("--output-dir", result.stderr)
 
     def test_unknown_scene_is_refused_naming_the_known_ones(self):
-        result = generate("--output-dir", tempfile.gettempdir(), "NoSuchScene")
+        with tempfile.TemporaryDirectory() as directory:
+            result = generate("--output-dir", directory, "NoSuchScene")
+            self.assertEqual(os.listdir(directory), [], "a refused run writes nothing")
         self.assertEqual(result.returncode, 2)
         self.assertIn("NoSuchScene", result.stderr)
         self.assertIn("CornellLights", result.stderr)

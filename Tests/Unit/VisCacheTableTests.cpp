@@ -128,30 +128,46 @@ HammerResult hammer(VisCacheCpuTable& t, const VisCacheParams& p, uint threads, 
     return r;
 }
 
+/// What came of rounds repeated until they saw a race.
+struct RaceRounds {
+    uint64_t evidence = 0; ///< summed over the rounds: CAS retries, dropped updates...
+    int rounds = 0;
+};
+
+/// Runs `round` (which returns how much race evidence it saw) until some has been seen or 20 s
+/// have passed: on a loaded 2-core machine the threads of one round may run one after the other.
+template <class Round>
+RaceRounds repeatUntilRaced(Round round) {
+    RaceRounds result;
+    const auto start = std::chrono::steady_clock::now();
+    do {
+        result.evidence += round();
+        ++result.rounds;
+    } while (result.evidence == 0 && std::chrono::steady_clock::now() - start < std::chrono::seconds(20));
+    return result;
+}
+
 TEST(VisCacheTable, ConcurrentInsertsLoseNoSampleAndTearNoEntry) {
     // Racing threads update the same entries: every CAS that loses a race rescans and retries,
     // so with enough retries every sample lands, each key's counts are exact (below maxHistory),
     // and no entry is ever torn or duplicated. One key maximizes contention; 4096 keys exercise
-    // racing claims of new entries. Whether a race actually happens is up to the scheduler (on a
-    // loaded 2-core machine the threads may well run one after another), so rounds repeat, for
-    // up to 20 seconds, until CAS retries have been seen; the invariants are asserted in every
-    // round, and a key count that never saw a retry fails: without a race it proved nothing.
+    // racing claims of new entries. Whether a race actually happens is up to the scheduler, so
+    // rounds repeat until CAS retries have been seen (repeatUntilRaced); the invariants are
+    // checked in every round, and a key count that never saw a retry fails: without a race it
+    // proved nothing.
     // (Each thread is a std::thread, so every retry here is a race between two threads.)
     const uint threads = std::max(2u, std::min(4u, std::thread::hardware_concurrency()));
     const uint perThread = 64000 / threads;
     for (uint keyCount : {1u, 8u, 4096u}) {
-        uint64_t retries = 0;
-        int rounds = 0;
-        auto start = std::chrono::steady_clock::now();
-        do {
+        const RaceRounds raced = repeatUntilRaced([&]() -> uint64_t {
             VisCacheCpuTable t(16384);
             VisCacheParams p = tableParams(16384, kDefaultFlags & ~kFlagEviction, 65535u, 1024u);
             HammerResult r = hammer(t, p, threads, perThread, keyCount);
             for (uint k = 0; k < keyCount; ++k) {
                 uint64_t e = find(t, slotNumber(k, p));
-                ASSERT_NE(e, 0u) << "key " << k;
-                ASSERT_EQ(entryTotal(e), r.expectedTotal[k]) << keyCount << " keys, key " << k;
-                ASSERT_EQ(entryVisible(e), r.expectedVisible[k]) << keyCount << " keys, key " << k;
+                EXPECT_NE(e, 0u) << "key " << k;
+                EXPECT_EQ(entryTotal(e), r.expectedTotal[k]) << keyCount << " keys, key " << k;
+                EXPECT_EQ(entryVisible(e), r.expectedVisible[k]) << keyCount << " keys, key " << k;
             }
             const uint64_t samples = uint64_t(threads) * perThread;
             EXPECT_EQ(counter(t, kStatSamplesLanded) + counter(t, kStatSamplesDropped), samples);
@@ -163,13 +179,12 @@ TEST(VisCacheTable, ConcurrentInsertsLoseNoSampleAndTearNoEntry) {
             EXPECT_EQ(scan.torn, 0u);
             EXPECT_EQ(scan.duplicates, 0u);
             EXPECT_EQ(scan.totalSamples, samples);
-            retries += counter(t, kStatCasRetries);
-            ++rounds;
-        } while (retries == 0 && std::chrono::steady_clock::now() - start < std::chrono::seconds(20));
-        std::printf("[ %u threads, %u keys ] %d round(s), CAS retries observed: %llu\n", threads, keyCount, rounds,
-                    (unsigned long long)retries);
-        EXPECT_GT(retries, 0u) << keyCount << " keys: no CAS retry in " << rounds
-                               << " rounds: the threads never raced, so the invariants above were not tested under a race";
+            return counter(t, kStatCasRetries);
+        });
+        std::printf("[ %u threads, %u keys ] %d round(s), CAS retries observed: %llu\n", threads, keyCount,
+                    raced.rounds, (unsigned long long)raced.evidence);
+        EXPECT_GT(raced.evidence, 0u) << keyCount << " keys: no CAS retry in " << raced.rounds
+                                      << " rounds: the threads never raced, so the invariants were not tested under a race";
     }
 }
 
@@ -179,10 +194,7 @@ TEST(VisCacheTable, ConcurrentInsertsWithOneRetryCountWhatTheyDrop) {
     // Rounds repeat (up to 20 s) until some update was dropped: a round without a lost race
     // never exercises the dropping path this test is about.
     const uint threads = 4, perThread = 16000;
-    uint64_t dropped = 0;
-    int rounds = 0;
-    auto start = std::chrono::steady_clock::now();
-    do {
+    const RaceRounds raced = repeatUntilRaced([&]() -> uint64_t {
         VisCacheCpuTable t(16);
         VisCacheParams p = tableParams(16, kDefaultFlags & ~kFlagEviction, 65535u, 1u);
         hammer(t, p, threads, perThread, 1);
@@ -191,12 +203,11 @@ TEST(VisCacheTable, ConcurrentInsertsWithOneRetryCountWhatTheyDrop) {
         VisCacheTableScan scan = scanTable(t.entries());
         EXPECT_EQ(scan.totalSamples, counter(t, kStatSamplesLanded));
         EXPECT_EQ(scan.torn + scan.duplicates, 0u);
-        dropped += counter(t, kStatDroppedUpdates);
-        ++rounds;
-    } while (dropped == 0 && std::chrono::steady_clock::now() - start < std::chrono::seconds(20));
-    std::printf("[ %u threads, 1 key, 1 retry ] %d round(s), dropped updates observed: %llu\n", threads, rounds,
-                (unsigned long long)dropped);
-    EXPECT_GT(dropped, 0u) << "no update was dropped in " << rounds << " rounds: the threads never raced";
+        return counter(t, kStatDroppedUpdates);
+    });
+    std::printf("[ %u threads, 1 key, 1 retry ] %d round(s), dropped updates observed: %llu\n", threads, raced.rounds,
+                (unsigned long long)raced.evidence);
+    EXPECT_GT(raced.evidence, 0u) << "no update was dropped in " << raced.rounds << " rounds: the threads never raced";
 }
 
 TEST(VisCacheTable, AFullBucketWithEvictionOffDropsTheNewcomer) {

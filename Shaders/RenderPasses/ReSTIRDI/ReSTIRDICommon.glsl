@@ -123,7 +123,7 @@ struct LightPoint {
     bool valid;
 };
 
-LightPoint evalLightPoint(uint lightIndex, vec2 uv, vec3 posW) {
+LightPoint invalidLightPoint() {
     LightPoint lp;
     lp.valid = false;
     lp.isArea = false;
@@ -132,8 +132,12 @@ LightPoint evalLightPoint(uint lightIndex, vec2 uv, vec3 posW) {
     lp.radianceG = vec3(0.0);
     lp.pointPdf = 0.0;
     lp.cosLight = 0.0;
-    if (lightIndex >= gSceneConstants.lightCount) return lp;
-    LightData light = gLights[lightIndex];
+    return lp;
+}
+
+/// Light sample (light, uv) seen from posW; `light` is the sample's light as some frame placed it.
+LightPoint evalLightPointOf(LightData light, vec2 uv, vec3 posW) {
+    LightPoint lp = invalidLightPoint();
     // sampleLight() maps uv to the same point every time: it is the sample's parameterization.
     LightSample ls = sampleLight(light, posW, uv);
     if (!ls.valid) return lp;
@@ -160,6 +164,19 @@ LightPoint evalLightPoint(uint lightIndex, vec2 uv, vec3 posW) {
     return lp;
 }
 
+/// Light sample (lightIndex, uv) in this frame's scene; invalid for an index past the lights.
+LightPoint evalLightPoint(uint lightIndex, vec2 uv, vec3 posW) {
+    return lightIndex < gSceneConstants.lightCount ? evalLightPointOf(gLights[lightIndex], uv, posW) : invalidLightPoint();
+}
+
+#ifdef SCENE_PREVIOUS_FRAME
+/// Light sample (lightIndex, uv) as the previous frame placed its light (same light list:
+/// moving instances neither add nor remove emitters).
+LightPoint evalLightPointPrev(uint lightIndex, vec2 uv, vec3 posW) {
+    return lightIndex < gSceneConstants.lightCount ? evalLightPointOf(gPrevLights[lightIndex], uv, posW) : invalidLightPoint();
+}
+#endif
+
 /// BRDF·cos·Le·G without visibility; zero below the geometric surface (as DirectLighting).
 vec3 unshadowedContribution(Surface s, LightPoint lp) {
     if (!s.valid || !lp.valid || dot(lp.dir, s.Ng) <= 0.0) return vec3(0.0);
@@ -171,10 +188,18 @@ vec3 unshadowedContribution(Surface s, LightPoint lp) {
 
 /// One shadow ray from s toward the light point (stopping just short of an area light so it
 /// does not shadow itself, as DirectLighting). True if unoccluded.
+float shadowRayLength(LightPoint lp) { return lp.distance == FLT_MAX ? FLT_MAX : lp.distance * (1.0 - 1e-4); }
+
 bool traceShadowRay(Surface s, LightPoint lp) {
-    float tMax = lp.distance == FLT_MAX ? FLT_MAX : lp.distance * (1.0 - 1e-4);
-    return traceVisibility(offsetRayOrigin(s.posW, s.Ng), lp.dir, tMax);
+    return traceVisibility(offsetRayOrigin(s.posW, s.Ng), lp.dir, shadowRayLength(lp));
 }
+
+#ifdef SCENE_PREVIOUS_FRAME
+/// The same ray in the previous frame's scene (for a shading point of the previous frame).
+bool traceShadowRayPrev(Surface s, LightPoint lp) {
+    return traceVisibilityPrev(offsetRayOrigin(s.posW, s.Ng), lp.dir, shadowRayLength(lp));
+}
+#endif
 
 // ---- The visibility cache hooks (selection and final visibility) ------------------------------
 #include "RenderPasses/ReSTIRDI/VisCacheHooks.glsl"
@@ -254,5 +279,22 @@ float domainTarget(Surface d, uint lightIndex, vec2 uv, inout uint rays) {
     }
     return t;
 }
+
+#ifdef SCENE_PREVIOUS_FRAME
+/// p̂ of the sample at a shading point `d` of the PREVIOUS frame, as that frame's target was:
+/// its light where the previous frame placed it and, for RayTraced, visibility in the previous
+/// frame's scene. With this frame's occluders or lights instead, a temporal MIS weight is that
+/// of another target than the one the history was resampled with, and the estimate is biased
+/// wherever something moved (Bitterli et al. 2020, §4.3: p̂_k is domain k's own target).
+float previousDomainTarget(Surface d, uint lightIndex, vec2 uv, inout uint rays) {
+    LightPoint lp = evalLightPointPrev(lightIndex, uv, d.posW);
+    float t = targetFunction(d, lp);
+    if (t > 0.0 && gBiasCorrection == kBiasCorrectionRayTraced) {
+        ++rays;
+        if (!traceShadowRayPrev(d, lp)) t = 0.0;
+    }
+    return t;
+}
+#endif
 
 #endif

@@ -12,8 +12,11 @@
 // where s is the input y came from and p̂_k(y) the target at input k's own shading point
 // (last frame's surface for the history; Bitterli §4.3, Alg. 6 with the MIS form of 1/Z).
 // Basic evaluates p̂_k unshadowed; RayTraced multiplies it by the visibility at that point
-// (one shadow ray for the history when it holds confidence) — the unbiased variant.
+// (one shadow ray for the history when it holds confidence) — the unbiased variant. The
+// history's p̂ is last frame's target: last frame's lights and, for its ray, last frame's
+// occluders (SCENE_PREVIOUS_FRAME), so the estimate stays unbiased under motion.
 #define RESTIRDI_SURFACE_HISTORY
+#define SCENE_PREVIOUS_FRAME
 #include "RenderPasses/ReSTIRDI/SurfaceData.glsl"
 
 layout(std430) readonly buffer ReservoirsIn { Reservoir gReservoirsIn[]; };
@@ -70,7 +73,7 @@ void main() {
                     // p̂_c(y) is the selection's own target; visibility at the current pixel is not
                     // needed: where y is occluded here, f(y) = 0 and W is never used by this pixel.
                     float targetCurrent = state.selectedTarget;
-                    float targetHistory = domainTarget(prevSurface, state.r.lightIndex, state.r.uv, rays);
+                    float targetHistory = previousDomainTarget(prevSurface, state.r.lightIndex, state.r.uv, rays);
                     float selected = state.selectedDomain == 0u ? targetCurrent : targetHistory;
                     float denominator = current.M * targetCurrent + history.M * targetHistory;
                     normalization = denominator > 0.0 ? selected / denominator : 0.0;
