@@ -1,7 +1,7 @@
 // ReSTIR DI against a DirectLighting reference on the suite's many-light scenes: statistical
 // tests of unbiasedness that can fail (NoResampling RIS and Spatiotemporal with ray-traced bias
-// correction), the measured (not asserted) bias of the Off and Basic corrections, and finite
-// output on every suite scene.
+// correction, and Pairwise where every light is visible), the measured (not asserted) bias of
+// the Off, Basic and Pairwise corrections, and finite output on every suite scene.
 //
 // Statistics (Support/Convergence.h, shared with the VisCache pipeline tests): per-pixel
 // luminance against a DirectLighting reference, a pixel agrees within 4.5 standard errors of
@@ -15,6 +15,7 @@
 #include "Scene/Scene.h"
 #include "Support/Convergence.h"
 #include "Support/GpuTest.h"
+#include "Support/TestScenes.h"
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -154,6 +155,61 @@ TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalRayTracedMatchesTheReferenceOnPill
     std::cout << "  " << secondsSince(t0) << " s\n";
 }
 
+/// A scene where every light sees every shading point: a glossy ground under six emissive quads
+/// of different sizes and colours, all at one height (a shadow ray to one ends before the plane
+/// of the others), and four point lights. Visibility is 1 everywhere, so the pairwise MIS weights
+/// (unshadowed targets) are the exact targets' and Pairwise must be unbiased here: what remains
+/// to test is that its weights sum to 1 over the inputs at every sample.
+std::shared_ptr<Scene> unoccludedManyLightScene(const std::shared_ptr<Device>& device) {
+    SceneData data;
+    data.sourcePath = "unoccluded-many-lights";
+    Material ground;
+    ground.baseColor = vec4(0.6f, 0.55f, 0.5f, 1);
+    ground.metallic = 0.3f;
+    ground.roughness = 0.35f;
+    data.materials = {ground};
+    data.meshes.push_back(quadMesh("ground", vec3(0), vec2(4), 0));
+    data.instances.push_back({0, kNoNode, mat4(1)});
+    for (uint32_t k = 0; k < 6; ++k) {
+        Material glow;
+        glow.baseColor = vec4(0, 0, 0, 1);
+        glow.emissive = vec3(2.0f + float(k), 6.0f - float(k), 1.0f + 0.5f * float(k % 3));
+        data.materials.push_back(glow);
+        const vec3 center(-2.5f + float(k), 2.0f, k % 2 ? 1.2f : -1.2f);
+        data.meshes.push_back(quadMesh("lamp" + std::to_string(k), center, vec2(0.1f + 0.08f * float(k)), k + 1));
+        data.instances.push_back({k + 1, kNoNode, mat4(1)});
+    }
+    for (uint32_t k = 0; k < 4; ++k) {
+        PunctualLight light;
+        light.type = LightType::Point;
+        light.position = vec3(k % 2 ? 2.5f : -2.5f, 1.0f + 0.5f * float(k), k < 2 ? 2.5f : -2.5f);
+        light.intensity = 1.0f + 2.0f * float(k);
+        light.color = vec3(1.0f, 0.9f - 0.1f * float(k), 0.7f + 0.1f * float(k));
+        data.lights.push_back(light);
+    }
+    Camera cam;
+    cam.position = vec3(0, 5, 4);
+    cam.target = vec3(0);
+    cam.verticalFovRadians = 1.0f;
+    data.cameras = {cam};
+    return Scene::create(device, data);
+}
+
+// Pairwise where it must be unbiased (every light visible everywhere). The check has power
+// against weights that do not sum to 1: with p̂_c(y_c) standing in for p̂_i(y_c) in the spatial
+// canonical weight it measured -6.30% +- 0.19% and 15 pixels outside 4.5 SE, and without the
+// canonical input's defensive share M_c / M_sum -40.8%; both fail (docs/DESIGN.md, "Pairwise MIS").
+TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalPairwiseMatchesTheReferenceWhereEveryLightIsVisible) {
+    auto t0 = std::chrono::steady_clock::now();
+    auto scene = unoccludedManyLightScene(device);
+    Moments ref = reference(scene);
+    json props = spatiotemporal("Pairwise");
+    props["spatialSamples"] = 3; // three pairwise partners per pixel, not one
+    expectUnbiased("UnoccludedManyLights", "Spatiotemporal Pairwise (64 runs x 4 frames)",
+                   independentRuns(scene, props, kRuns, kFramesPerRun), ref);
+    std::cout << "  " << secondsSince(t0) << " s\n";
+}
+
 // Under motion: Orbit's plate turns, its block jumps (at t = 1 s, inside the run) and its camera
 // flies, 0.1 s per frame (the plate moves 0.4 of its 1.4 width a frame). The history's MIS weight
 // must use the previous frame's target (its occluders, for the ray, and its lights). The test
@@ -171,18 +227,18 @@ TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalRayTracedMatchesTheReferenceUnderM
     std::cout << "  " << secondsSince(t0) << " s\n";
 }
 
-// ---- Off and Basic: measured, not asserted ------------------------------------------------------
+// ---- Off, Basic and Pairwise: measured, not asserted ----------------------------------------------
 
-// Both corrections are documented as biased (docs/USAGE.md), so their bias is printed for the
-// record with its standard error; only finiteness is required. One test per scene keeps each
-// under ~12 s on lavapipe.
+// The three corrections are documented as biased (docs/USAGE.md), so their bias is printed for
+// the record with its standard error; only finiteness is required. One test per scene keeps each
+// under ~20 s on lavapipe.
 class ReSTIRDIConvergenceBiasTest : public ReSTIRDIConvergenceTest {
 protected:
     void measure(const char* sceneName) {
         auto t0 = std::chrono::steady_clock::now();
         auto scene = load(sceneName);
         Moments ref = reference(scene);
-        for (const char* bias : {"Off", "Basic"}) {
+        for (const char* bias : {"Off", "Basic", "Pairwise"}) {
             Moments m = independentRuns(scene, spatiotemporal(bias), kRuns / 2, kFramesPerRun);
             EXPECT_EQ(m.nonFinite, 0u) << sceneName << " " << bias;
             Agreement a = compare(m, ref);
@@ -193,8 +249,8 @@ protected:
     }
 };
 
-TEST_F(ReSTIRDIConvergenceBiasTest, OffAndBasicInSpatiotemporalOnCornellLights) { measure("CornellLights"); }
-TEST_F(ReSTIRDIConvergenceBiasTest, OffAndBasicInSpatiotemporalOnPillars) { measure("Pillars"); }
+TEST_F(ReSTIRDIConvergenceBiasTest, OffBasicAndPairwiseInSpatiotemporalOnCornellLights) { measure("CornellLights"); }
+TEST_F(ReSTIRDIConvergenceBiasTest, OffBasicAndPairwiseInSpatiotemporalOnPillars) { measure("Pillars"); }
 
 // ---- Finite output on every suite scene ---------------------------------------------------------
 

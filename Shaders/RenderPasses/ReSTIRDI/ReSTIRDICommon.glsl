@@ -36,6 +36,7 @@
 const uint kBiasCorrectionOff = 0u;
 const uint kBiasCorrectionBasic = 1u;
 const uint kBiasCorrectionRayTraced = 2u;
+const uint kBiasCorrectionPairwise = 3u;
 
 // Slots of ReSTIRDICounters (ReSTIRDI.cpp, CounterSlot).
 const uint kCounterCandidates = 0u;
@@ -278,6 +279,34 @@ float domainTarget(Surface d, uint lightIndex, vec2 uv, inout uint rays) {
         if (!traceShadowRay(d, lp)) t = 0.0;
     }
     return t;
+}
+
+// ---- Pairwise MIS (temporal and spatial reuse) -------------------------------------------------
+//
+// The generalized pairwise MIS of Lin et al. 2022 (Generalized Resampled Importance Sampling),
+// as in Wyman et al.'s ReSTIR course notes (2023) and RTXDI's pairwise mode, with confidence
+// weights and the canonical input kept defensively:
+// the canonical input c (the pixel's own reservoir, confidence M_c) is compared with each other
+// input i (M_i) alone, the others' confidence M_o = M_sum − M_c standing in for i's side:
+//   m_i(y) = (M_i / M_sum) · M_o p̂_i(y) / (M_o p̂_i(y) + M_c p̂_c(y))
+//   m_c(y) = M_c / M_sum + Σ_i (M_i / M_sum) · M_c p̂_c(y) / (M_c p̂_c(y) + M_o p̂_i(y))
+// The weights of all inputs sum to 1 at every y, so input k enters with m_k(y_k)·p̂_c(y_k)·W_k
+// and W = Σ weights / p̂_c(y), with no further normalization. It costs two target evaluations per
+// input and no ray: p̂ is unshadowed, so like Basic it is biased where visibility differs between
+// the inputs' surfaces (with candidate visibility a reservoir's W is that of p̂·V).
+
+/// m_i(y_i) of a non-canonical input: p̂_i(y_i) = `targetOwn`, p̂_c(y_i) = `targetCanonical`.
+float pairwiseWeightOfInput(float Mc, float Mi, float Msum, float targetOwn, float targetCanonical) {
+    float mine = (Msum - Mc) * targetOwn;
+    float denominator = mine + Mc * targetCanonical;
+    return denominator > 0.0 ? (Mi / Msum) * mine / denominator : 0.0;
+}
+
+/// Input i's term of m_c(y_c): p̂_c(y_c) = `targetCanonical`, p̂_i(y_c) = `targetAtInput`.
+float pairwiseCanonicalTerm(float Mc, float Mi, float Msum, float targetCanonical, float targetAtInput) {
+    float canonical = Mc * targetCanonical;
+    float denominator = canonical + (Msum - Mc) * targetAtInput;
+    return denominator > 0.0 ? (Mi / Msum) * canonical / denominator : 0.0;
 }
 
 #ifdef SCENE_PREVIOUS_FRAME

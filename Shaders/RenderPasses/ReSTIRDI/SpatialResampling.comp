@@ -6,6 +6,7 @@
 // gNormalThreshold: Falcor's RTXDIPass defaults 0.1 / 0.5). The combination and its bias
 // correction are those of TemporalResampling.comp with k = 0 the pixel, k ≥ 1 the neighbours;
 // under RayTraced each neighbour that holds confidence costs one shadow ray from its surface.
+// Pairwise compares the pixel's input with each neighbour's alone (ReSTIRDICommon.glsl).
 #include "RenderPasses/ReSTIRDI/SurfaceData.glsl"
 
 const uint kMaxSpatialSamples = 32u; // ReSTIRDI.cpp clamps spatialSamples to this
@@ -37,14 +38,12 @@ void main() {
     if (inside && s.valid) {
         Reservoir current = gReservoirsIn[pixel.y * gFrameDim.x + pixel.x];
         SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamSpatial);
-        ResamplingState state = beginResampling();
-        if (hasSample(current)) {
-            float t = targetFunction(s, evalLightPoint(current.lightIndex, current.uv, s.posW));
-            streamCandidate(state, current.lightIndex, current.uv, t * current.W * current.M, t, 0u, sampleNext1D(sg));
-        }
+        float uCurrent = hasSample(current) ? sampleNext1D(sg) : 0.0;
+        // The inputs: neighbours with similar surfaces that hold confidence.
         float M = current.M;
         ivec2 neighbours[kMaxSpatialSamples];
         float neighbourM[kMaxSpatialSamples];
+        float neighbourU[kMaxSpatialSamples];
         uint count = 0u;
         uint samples = min(gSpatialSamples, kMaxSpatialSamples);
         for (uint k = 0u; k < samples; ++k) {
@@ -56,30 +55,64 @@ void main() {
             float uSelect = sampleNext1D(sg);
             ivec2 q;
             if (!neighbourPixel(ip, offset, q)) continue;
-            Surface n = loadSurface(q);
-            if (!similarSurfaces(s, n)) continue;
-            Reservoir neighbour = gReservoirsIn[q.y * gFrameDim.x + q.x];
-            if (!(neighbour.M > 0.0)) continue;
+            if (!similarSurfaces(s, loadSurface(q))) continue;
+            float neighbourConfidence = gReservoirsIn[q.y * gFrameDim.x + q.x].M;
+            if (!(neighbourConfidence > 0.0)) continue;
             neighbours[count] = q;
-            neighbourM[count] = neighbour.M;
+            neighbourM[count] = neighbourConfidence;
+            neighbourU[count] = uSelect;
             ++count;
-            M += neighbour.M;
-            if (hasSample(neighbour)) {
-                float t = targetFunction(s, evalLightPoint(neighbour.lightIndex, neighbour.uv, s.posW));
-                streamCandidate(state, neighbour.lightIndex, neighbour.uv, t * neighbour.W * neighbour.M, t, count, uSelect);
-            }
+            M += neighbourConfidence;
         }
-        float normalization = M > 0.0 ? 1.0 / M : 0.0;
-        if (gBiasCorrection != kBiasCorrectionOff && state.r.lightIndex != kNoLight) {
-            float targetCurrent = state.selectedTarget;
-            float selected = state.selectedDomain == 0u ? targetCurrent : 0.0;
-            float denominator = current.M * targetCurrent;
+
+        ResamplingState state = beginResampling();
+        float normalization = 1.0;
+        if (gBiasCorrection == kBiasCorrectionPairwise) {
+            // Pairwise MIS (ReSTIRDICommon.glsl): each neighbour's sample against the pixel's, the
+            // pixel's own sample last, once its weight has a term from every neighbour.
+            float targetCurrent = 0.0, canonicalWeight = current.M / M;
+            if (hasSample(current)) targetCurrent = targetFunction(s, evalLightPoint(current.lightIndex, current.uv, s.posW));
             for (uint k = 0u; k < count; ++k) {
-                float t = domainTarget(loadSurface(neighbours[k]), state.r.lightIndex, state.r.uv, rays);
-                if (state.selectedDomain == k + 1u) selected = t;
-                denominator += neighbourM[k] * t;
+                ivec2 q = neighbours[k];
+                Surface n = loadSurface(q);
+                if (hasSample(current)) {
+                    float atNeighbour = domainTarget(n, current.lightIndex, current.uv, rays);
+                    canonicalWeight += pairwiseCanonicalTerm(current.M, neighbourM[k], M, targetCurrent, atNeighbour);
+                }
+                Reservoir neighbour = gReservoirsIn[q.y * gFrameDim.x + q.x];
+                if (!hasSample(neighbour)) continue;
+                float t = targetFunction(s, evalLightPoint(neighbour.lightIndex, neighbour.uv, s.posW));
+                float own = domainTarget(n, neighbour.lightIndex, neighbour.uv, rays);
+                float m = pairwiseWeightOfInput(current.M, neighbourM[k], M, own, t);
+                streamCandidate(state, neighbour.lightIndex, neighbour.uv, m * t * neighbour.W, t, k + 1u, neighbourU[k]);
             }
-            normalization = denominator > 0.0 ? selected / denominator : 0.0;
+            if (hasSample(current))
+                streamCandidate(state, current.lightIndex, current.uv, canonicalWeight * targetCurrent * current.W,
+                                targetCurrent, 0u, uCurrent);
+        } else {
+            if (hasSample(current)) {
+                float t = targetFunction(s, evalLightPoint(current.lightIndex, current.uv, s.posW));
+                streamCandidate(state, current.lightIndex, current.uv, t * current.W * current.M, t, 0u, uCurrent);
+            }
+            for (uint k = 0u; k < count; ++k) {
+                ivec2 q = neighbours[k];
+                Reservoir neighbour = gReservoirsIn[q.y * gFrameDim.x + q.x];
+                if (!hasSample(neighbour)) continue;
+                float t = targetFunction(s, evalLightPoint(neighbour.lightIndex, neighbour.uv, s.posW));
+                streamCandidate(state, neighbour.lightIndex, neighbour.uv, t * neighbour.W * neighbour.M, t, k + 1u, neighbourU[k]);
+            }
+            normalization = M > 0.0 ? 1.0 / M : 0.0;
+            if (gBiasCorrection != kBiasCorrectionOff && state.r.lightIndex != kNoLight) {
+                float targetCurrent = state.selectedTarget;
+                float selected = state.selectedDomain == 0u ? targetCurrent : 0.0;
+                float denominator = current.M * targetCurrent;
+                for (uint k = 0u; k < count; ++k) {
+                    float t = domainTarget(loadSurface(neighbours[k]), state.r.lightIndex, state.r.uv, rays);
+                    if (state.selectedDomain == k + 1u) selected = t;
+                    denominator += neighbourM[k] * t;
+                }
+                normalization = denominator > 0.0 ? selected / denominator : 0.0;
+            }
         }
         result = finishResampling(state, M, normalization);
     }

@@ -15,6 +15,9 @@
 // (one shadow ray for the history when it holds confidence) — the unbiased variant. The
 // history's p̂ is last frame's target: last frame's lights and, for its ray, last frame's
 // occluders (SCENE_PREVIOUS_FRAME), so the estimate stays unbiased under motion.
+//   Pairwise:         input k enters with m_k(y_k)·p̂_c(y_k)·W_k, m the pairwise MIS weights of
+//                     ReSTIRDICommon.glsl (c = the current reservoir, the history its one
+//                     partner), and W = Σ weights / p̂_c(y).
 #define RESTIRDI_SURFACE_HISTORY
 #define SCENE_PREVIOUS_FRAME
 #include "RenderPasses/ReSTIRDI/SurfaceData.glsl"
@@ -56,7 +59,24 @@ void main() {
         if (prevInside && similarSurfaces(s, prevSurface)) {
             Reservoir history = gHistoryReservoirs[prevPixel.y * gFrameDim.x + prevPixel.x];
             history.M = min(history.M, gMaxHistoryLength * max(current.M, 1.0));
-            if (history.M > 0.0) {
+            if (history.M > 0.0 && gBiasCorrection == kBiasCorrectionPairwise) {
+                SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamTemporal);
+                ResamplingState state = beginResampling();
+                float M = current.M + history.M;
+                if (hasSample(current)) {
+                    float t = targetFunction(s, evalLightPoint(current.lightIndex, current.uv, s.posW));
+                    float atHistory = previousDomainTarget(prevSurface, current.lightIndex, current.uv, rays);
+                    float m = current.M / M + pairwiseCanonicalTerm(current.M, history.M, M, t, atHistory);
+                    streamCandidate(state, current.lightIndex, current.uv, m * t * current.W, t, 0u, sampleNext1D(sg));
+                }
+                if (hasSample(history)) {
+                    float t = targetFunction(s, evalLightPoint(history.lightIndex, history.uv, s.posW));
+                    float own = previousDomainTarget(prevSurface, history.lightIndex, history.uv, rays);
+                    float m = pairwiseWeightOfInput(current.M, history.M, M, own, t);
+                    streamCandidate(state, history.lightIndex, history.uv, m * t * history.W, t, 1u, sampleNext1D(sg));
+                }
+                result = finishResampling(state, M, 1.0);
+            } else if (history.M > 0.0) {
                 SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamTemporal);
                 ResamplingState state = beginResampling();
                 if (hasSample(current)) {

@@ -47,7 +47,12 @@ const char* toString(ReSTIRDI::Visibility v) {
 }
 
 const char* toString(ReSTIRDI::BiasCorrection b) {
-    return b == ReSTIRDI::BiasCorrection::Off ? "Off" : b == ReSTIRDI::BiasCorrection::Basic ? "Basic" : "RayTraced";
+    switch (b) {
+    case ReSTIRDI::BiasCorrection::Off: return "Off";
+    case ReSTIRDI::BiasCorrection::Basic: return "Basic";
+    case ReSTIRDI::BiasCorrection::RayTraced: return "RayTraced";
+    default: return "Pairwise";
+    }
 }
 
 template <typename T> T parseChoice(const Properties& props, const char* key, T defaultValue, std::initializer_list<T> choices) {
@@ -89,7 +94,7 @@ ReSTIRDI::ReSTIRDI(std::shared_ptr<Device> device, const Properties& props) : Re
     mInitialBrdfSamples = uint32_t(parseRange<int64_t>(props, "initialBrdfSamples", 1, 0, 1));
     mCandidateVisibility = props.get<bool>("candidateVisibility", true);
     mBiasCorrection = parseChoice(props, "biasCorrection", BiasCorrection::Basic,
-                                  {BiasCorrection::Off, BiasCorrection::Basic, BiasCorrection::RayTraced});
+                                  {BiasCorrection::Off, BiasCorrection::Basic, BiasCorrection::RayTraced, BiasCorrection::Pairwise});
     mMaxHistoryLength = parseRange<double>(props, "maxHistoryLength", 20.0, 0.0, 1.0e6);
     mSpatialSamples = uint32_t(parseRange<int64_t>(props, "spatialSamples", 1, 1, kMaxSpatialSamples));
     mSpatialRadius = parseRange<double>(props, "spatialRadius", 30.0, 1.0, 1024.0);

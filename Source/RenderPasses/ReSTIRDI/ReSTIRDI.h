@@ -38,7 +38,7 @@ public:
     static constexpr const char* kDesc = "Direct lighting by spatiotemporal reservoir resampling (ReSTIR DI)";
 
     enum class Mode : uint32_t { NoResampling, Temporal, Spatial, Spatiotemporal };
-    enum class BiasCorrection : uint32_t { Off = 0, Basic = 1, RayTraced = 2 }; // = kBiasCorrection* in the shaders
+    enum class BiasCorrection : uint32_t { Off = 0, Basic = 1, RayTraced = 2, Pairwise = 3 }; // = kBiasCorrection* in the shaders
     enum class Visibility : uint32_t { Full = 0, VisCache = 1, None = 2 };      // = RESTIRDI_VISIBILITY_* in VisCacheHooks.glsl
 
     static std::shared_ptr<ReSTIRDI> create(std::shared_ptr<Device> device, const Properties& props);
