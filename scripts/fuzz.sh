@@ -10,9 +10,14 @@
 # up before any fuzzing). The reproducible run then executes a fixed number of inputs per
 # target (-runs) from a fixed -seed, in one process (no -jobs or -workers), and prints the
 # SHA-256 of the corpus it ends with: two runs of one commit execute the same inputs and end
-# with the same hash. What that needs, and why (docs/DESIGN.md, "Fuzzing"):
-#   - address-space randomization off (setarch -R): the comparisons libFuzzer traces to steer
-#     its mutations see pointer values;
+# with the same hash, wherever the checkout lies. What that needs, and why (docs/DESIGN.md,
+# "Sanitizers and fuzzing"):
+#   - address-space randomization off (setarch -R), and the same environment, working directory
+#     (the repository root) and argument strings on every machine (env -i, paths relative to the
+#     root): the comparisons libFuzzer traces to steer its mutations see pointer values, and
+#     stack addresses move with the size of the environment and the arguments;
+#   - the targets open their files by paths relative to the root (Tests/Fuzz/CMakeLists.txt), so
+#     no string they compare holds the checkout's location;
 #   - -detect_leaks=0: libFuzzer's per-input leak check re-runs an input whenever the driver's
 #     threads allocated more than they freed during it, which is a matter of timing; leaks are
 #     still found by LeakSanitizer at exit (ASAN_OPTIONS detect_leaks=1), which fails the run;
@@ -63,14 +68,31 @@ built=$(date +%s)
 source "$ROOT/scripts/sanitizer-env.sh" abort_on_error=1
 LIMITS=(-timeout="$PER_INPUT_SECONDS" -rss_limit_mb=2048)
 rm -rf "$BUILD_DIR/artifacts"
-WORK="$(mktemp -d)"
-trap 'rm -rf "$WORK"' EXIT
-NO_ASLR=()
+# Everything below runs in the repository root and names files relative to it.
+cd "$ROOT"
+BUILD_REL="$(realpath --relative-to="$ROOT" "$BUILD_DIR")"
+WORK="$BUILD_REL/work"
+rm -rf "$WORK"
+mkdir -p "$WORK"
+trap 'rm -rf "$ROOT/$WORK"' EXIT
 if [ "$MODE" = reproducible ]; then
   setarch -R true 2>/dev/null ||
     { echo "fuzz: 'setarch -R' (util-linux) cannot turn off address-space randomization here; a reproducible run needs it" >&2; exit 1; }
-  NO_ASLR=(setarch -R)
 fi
+
+# fuzzer_command NAME: the command that runs target NAME's fuzzing. Reproducible: only these
+# variables, with the same values on every machine (the suppressions file relative), and no
+# address-space randomization.
+fuzzer_command() {
+  local caches="$WORK/$1.caches"
+  if [ "$MODE" = reproducible ]; then
+    FUZZER_COMMAND=(env -i PATH=/usr/bin:/bin LC_ALL=C "ASAN_OPTIONS=$ASAN_OPTIONS"
+      "LSAN_OPTIONS=suppressions=Tests/Sanitizers/lsan.supp:print_suppressions=0" "UBSAN_OPTIONS=$UBSAN_OPTIONS"
+      "MESA_SHADER_CACHE_DIR=$caches/mesa" "VISCACHE_SHADER_CACHE_DIR=$caches/spirv" setarch -R)
+  else
+    FUZZER_COMMAND=(env "MESA_SHADER_CACHE_DIR=$caches/mesa" "VISCACHE_SHADER_CACHE_DIR=$caches/spirv")
+  fi
+}
 
 corpus_hash() { (cd "$1" && sha256sum -- * | sort | sha256sum | cut -c1-16); }
 
@@ -78,8 +100,8 @@ corpus_hash() { (cd "$1" && sha256sum -- * | sort | sha256sum | cut -c1-16); }
 fuzz_target() {
   local name="$1" seeds="$2" max_len="$3" dict="$4" runs="$5" seed="$6" seconds="$7"
   shift 7
-  local fuzzer="$BUILD_DIR/$name" artifacts="$BUILD_DIR/artifacts/$name"
-  local replay_log="$BUILD_DIR/$name.replay.log" fuzz_log="$BUILD_DIR/$name.fuzz.log"
+  local fuzzer="$BUILD_REL/$name" artifacts="$BUILD_REL/artifacts/$name"
+  local replay_log="$BUILD_REL/$name.replay.log" fuzz_log="$BUILD_REL/$name.fuzz.log"
   mkdir -p "$artifacts" "$WORK/$name.caches/mesa" "$WORK/$name.caches/spirv"
   local limits=("${LIMITS[@]}" -artifact_prefix="$artifacts/")
 
@@ -101,8 +123,8 @@ fuzz_target() {
   else
     budget=(-max_total_time="$seconds")
   fi
-  MESA_SHADER_CACHE_DIR="$WORK/$name.caches/mesa" VISCACHE_SHADER_CACHE_DIR="$WORK/$name.caches/spirv" \
-    "${NO_ASLR[@]}" "$fuzzer" "${limits[@]}" "${budget[@]}" -max_len="$max_len" -print_final_stats=1 \
+  fuzzer_command "$name"
+  "${FUZZER_COMMAND[@]}" "$fuzzer" "${limits[@]}" "${budget[@]}" -max_len="$max_len" -print_final_stats=1 \
     -report_slow_units=1 -dict="$dict" "$WORK/$name" >"$fuzz_log" 2>&1 || status=$?
   local execs rate coverage features findings slow
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$fuzz_log" | tail -1)
@@ -130,11 +152,12 @@ fuzz_target() {
 importer_seconds=$(( SECONDS_TO_FUZZ * 4 / 9 ))
 graph_seconds=$(( SECONDS_TO_FUZZ * 3 / 9 ))
 command_line_seconds=$(( SECONDS_TO_FUZZ - importer_seconds - graph_seconds ))
-fuzz_target FuzzSceneImporter "$FUZZ/corpus/scene_importer" 16384 "$FUZZ/gltf.dict" \
-  "$IMPORTER_RUNS" "$IMPORTER_SEED" "$importer_seconds" "$ROOT"/Tests/Data/gltf/hostile/*.gl*
-fuzz_target FuzzRenderGraph "$FUZZ/corpus/render_graph" 4096 "$FUZZ/render_graph.dict" \
+FUZZ_REL=Tests/Fuzz
+fuzz_target FuzzSceneImporter "$FUZZ_REL/corpus/scene_importer" 16384 "$FUZZ_REL/gltf.dict" \
+  "$IMPORTER_RUNS" "$IMPORTER_SEED" "$importer_seconds" Tests/Data/gltf/hostile/*.gl*
+fuzz_target FuzzRenderGraph "$FUZZ_REL/corpus/render_graph" 4096 "$FUZZ_REL/render_graph.dict" \
   "$GRAPH_RUNS" "$GRAPH_SEED" "$graph_seconds"
-fuzz_target FuzzMogwaiCommandLine "$FUZZ/corpus/mogwai_command_line" 1024 "$FUZZ/mogwai_command_line.dict" \
+fuzz_target FuzzMogwaiCommandLine "$FUZZ_REL/corpus/mogwai_command_line" 1024 "$FUZZ_REL/mogwai_command_line.dict" \
   "$COMMAND_LINE_RUNS" "$COMMAND_LINE_SEED" "$command_line_seconds"
 
 end=$(date +%s)

@@ -36,7 +36,10 @@ target_compile_definitions(FuzzSceneImporter PRIVATE
   # On every translation unit: tinygltf's inline constructor refers to the stb image functions
   # unless these are defined wherever tiny_gltf.h is included.
   TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE
-  VISCACHE_FUZZ_BASE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus/scene_importer")
+  # Relative to the repository root, the working directory the targets run in (scripts/fuzz.sh
+  # enters it): an absolute path would put the checkout's location into the strings the importer
+  # builds and compares, and a seeded run would then depend on where the checkout lies.
+  VISCACHE_FUZZ_BASE_DIR="Tests/Fuzz/corpus/scene_importer")
 target_compile_options(FuzzSceneImporter PRIVATE ${VISCACHE_FUZZ_FLAGS})
 target_link_options(FuzzSceneImporter PRIVATE ${VISCACHE_FUZZ_FLAGS})
 target_link_libraries(FuzzSceneImporter PRIVATE glm::glm nlohmann_json::nlohmann_json)
@@ -53,7 +56,7 @@ file(GLOB FUZZ_FRAMEWORK_SOURCES CONFIGURE_DEPENDS
 add_library(FuzzFramework STATIC ${FUZZ_FRAMEWORK_SOURCES})
 target_include_directories(FuzzFramework PUBLIC ${VISCACHE_ROOT}/Source ${VISCACHE_ROOT}/Shaders)
 target_compile_definitions(FuzzFramework PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_ENABLE_EXPERIMENTAL
-  VISCACHE_SOURCE_SHADER_DIR="${VISCACHE_ROOT}/Shaders")
+  VISCACHE_SOURCE_SHADER_DIR="Shaders") # relative to the repository root, as VISCACHE_FUZZ_BASE_DIR
 # fuzzer-no-link: coverage instrumentation without a second main().
 target_compile_options(FuzzFramework PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
   -fno-omit-frame-pointer)

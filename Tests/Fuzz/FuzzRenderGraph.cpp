@@ -26,6 +26,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -161,6 +162,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     // No plugin library may load from the environment: unknown types must exercise the
     // search-and-fail path, not someone's plugins.
     unsetenv("VISCACHE_PLUGIN_PATH");
+    if (!std::filesystem::is_directory(VISCACHE_SOURCE_SHADER_DIR)) {
+        std::fprintf(stderr, "FuzzRenderGraph: run from the repository root (no %s here)\n", VISCACHE_SOURCE_SHADER_DIR);
+        std::exit(1);
+    }
     try {
         DeviceDesc desc;
         desc.shaderCacheDir = "none";

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <vector>
 
 namespace {
@@ -45,6 +46,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
     // Warnings about unmodelled features are expected on almost every input; printing them
     // would cost more time than the import itself.
     viscache::setLogVerbosity(viscache::LogLevel::Error);
+    if (!std::filesystem::is_directory(VISCACHE_FUZZ_BASE_DIR)) {
+        std::fprintf(stderr, "FuzzSceneImporter: run from the repository root (no %s here)\n", VISCACHE_FUZZ_BASE_DIR);
+        std::exit(1);
+    }
     return 0;
 }
 
