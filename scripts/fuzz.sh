@@ -16,12 +16,15 @@
 #     (the repository root) and argument strings on every machine (env -i, paths relative to the
 #     root): the comparisons libFuzzer traces to steer its mutations see pointer values, and
 #     stack addresses move with the size of the environment and the arguments;
-#   - the targets open their files by paths relative to the root (Tests/Fuzz/CMakeLists.txt), so
-#     no string they compare holds the checkout's location;
+#   - the targets open their files by paths relative to the root, and the compiler maps the
+#     checkout's location out of the paths it embeds (Tests/Fuzz/CMakeLists.txt);
 #   - -detect_leaks=0: libFuzzer's per-input leak check re-runs an input whenever the driver's
 #     threads allocated more than they freed during it, which is a matter of timing; leaks are
 #     still found by LeakSanitizer at exit (ASAN_OPTIONS detect_leaks=1), which fails the run;
 #   - fresh, empty Mesa and SPIR-V shader caches, so warm caches take no other code paths;
+#   - for the render-graph target, no comparison hints (-use_cmp=0 -use_memmem=0): the operands
+#     it compares include pointers into the driver's memory, which differ from one checkout
+#     folder to another; its dictionary carries the keywords instead;
 #   - -reload=0: nothing is read back from the corpus folder while fuzzing.
 # Any crash, hang (an input over the per-input limit), leak, memory blow-up (> 2 GiB RSS) or
 # sanitizer report fails the script; the offending input is kept under build/fuzz/artifacts/.
@@ -44,13 +47,13 @@ case "${1:-}" in
 esac
 
 # Per target: committed corpus, -max_len, dictionary, and for the reproducible run the number
-# of inputs and the seed. The run counts give about 30, 20 and 10 s on the 2-core CI machine
+# of inputs and the seed. The run counts give about 20, 17 and 8 s on the 2-core CI machine
 # (docs/USAGE.md has the measured times); the seeds are arbitrary and fixed.
 IMPORTER_RUNS=100000 IMPORTER_SEED=1001
 GRAPH_RUNS=20000 GRAPH_SEED=2002
 COMMAND_LINE_RUNS=200000 COMMAND_LINE_SEED=3003
 # Per-input limit, from times measured under ASan + lavapipe on the 2-core machine: the slowest
-# committed input takes 0.33 s (the importer's 10,000-node chain; a render-graph program whose
+# committed input takes 0.35 s (the importer's 10,000-node chain; a render-graph program whose
 # first execute JIT-compiles its shaders cold takes 0.25 s), and none of the 320,000 inputs of a
 # reproducible run reaches 1 s (-report_slow_units=1 counts those): 10 s is 30 times the
 # slowest, so only a real hang reaches it, even on a loaded machine.
@@ -96,10 +99,12 @@ fuzzer_command() {
 
 corpus_hash() { (cd "$1" && sha256sum -- * | sort | sha256sum | cut -c1-16); }
 
-# fuzz_target NAME SEED_DIR MAX_LEN DICT RUNS SEED SECONDS [EXTRA_REPLAY_FILES...]
+# fuzz_target NAME SEED_DIR MAX_LEN DICT RUNS SEED SECONDS COMPARISON_HINTS [EXTRA_REPLAY_FILES...]
+# COMPARISON_HINTS on|off: whether a reproducible run lets libFuzzer steer mutations by the
+# operands of traced comparisons (-use_cmp, -use_memmem).
 fuzz_target() {
-  local name="$1" seeds="$2" max_len="$3" dict="$4" runs="$5" seed="$6" seconds="$7"
-  shift 7
+  local name="$1" seeds="$2" max_len="$3" dict="$4" runs="$5" seed="$6" seconds="$7" hints="$8"
+  shift 8
   local fuzzer="$BUILD_REL/$name" artifacts="$BUILD_REL/artifacts/$name"
   local replay_log="$BUILD_REL/$name.replay.log" fuzz_log="$BUILD_REL/$name.fuzz.log"
   mkdir -p "$artifacts" "$WORK/$name.caches/mesa" "$WORK/$name.caches/spirv"
@@ -120,6 +125,7 @@ fuzz_target() {
   local budget=()
   if [ "$MODE" = reproducible ]; then
     budget=(-runs="$runs" -seed="$seed" -reload=0 -detect_leaks=0)
+    if [ "$hints" = off ]; then budget+=(-use_cmp=0 -use_memmem=0); fi
   else
     budget=(-max_total_time="$seconds")
   fi
@@ -154,11 +160,11 @@ graph_seconds=$(( SECONDS_TO_FUZZ * 3 / 9 ))
 command_line_seconds=$(( SECONDS_TO_FUZZ - importer_seconds - graph_seconds ))
 FUZZ_REL=Tests/Fuzz
 fuzz_target FuzzSceneImporter "$FUZZ_REL/corpus/scene_importer" 16384 "$FUZZ_REL/gltf.dict" \
-  "$IMPORTER_RUNS" "$IMPORTER_SEED" "$importer_seconds" Tests/Data/gltf/hostile/*.gl*
+  "$IMPORTER_RUNS" "$IMPORTER_SEED" "$importer_seconds" on Tests/Data/gltf/hostile/*.gl*
 fuzz_target FuzzRenderGraph "$FUZZ_REL/corpus/render_graph" 4096 "$FUZZ_REL/render_graph.dict" \
-  "$GRAPH_RUNS" "$GRAPH_SEED" "$graph_seconds"
+  "$GRAPH_RUNS" "$GRAPH_SEED" "$graph_seconds" off
 fuzz_target FuzzMogwaiCommandLine "$FUZZ_REL/corpus/mogwai_command_line" 1024 "$FUZZ_REL/mogwai_command_line.dict" \
-  "$COMMAND_LINE_RUNS" "$COMMAND_LINE_SEED" "$command_line_seconds"
+  "$COMMAND_LINE_RUNS" "$COMMAND_LINE_SEED" "$command_line_seconds" on
 
 end=$(date +%s)
 echo "fuzz: all targets clean ($MODE): build $((built - start))s, total $((end - start))s"

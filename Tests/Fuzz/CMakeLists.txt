@@ -20,8 +20,16 @@ set(VISCACHE_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../..)
 find_package(glm CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 
-# Every undefined-behaviour report aborts, so libFuzzer records it as a crash.
-set(VISCACHE_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+# Every undefined-behaviour report aborts, so libFuzzer records it as a crash. The checkout's
+# location is mapped out of every path the compiler embeds (__FILE__, the sanitizers' source
+# locations, debug info): those strings shift the binary's data, and so the pointer values a
+# seeded run compares, with the folder the checkout lies in.
+get_filename_component(VISCACHE_ROOT_REAL "${CMAKE_CURRENT_SOURCE_DIR}/../.." REALPATH)
+# (-ffile-prefix-map covers __FILE__ and debug info; UndefinedBehaviorSanitizer's source locations
+# keep their last three components, e.g. Source/Scene/SceneImporter.cpp.)
+set(VISCACHE_PATH_MAP -ffile-prefix-map=${VISCACHE_ROOT_REAL}/= -fsanitize-undefined-strip-path-components=-3)
+set(VISCACHE_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+  ${VISCACHE_PATH_MAP})
 
 # SceneImporter with Log and its own copy of tinygltf: linking Debian's libtinygltf.so would
 # leave the JSON parser and buffer decoding, where most hostile bytes land, uninstrumented.
@@ -59,7 +67,7 @@ target_compile_definitions(FuzzFramework PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_
   VISCACHE_SOURCE_SHADER_DIR="Shaders") # relative to the repository root, as VISCACHE_FUZZ_BASE_DIR
 # fuzzer-no-link: coverage instrumentation without a second main().
 target_compile_options(FuzzFramework PRIVATE -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-  -fno-omit-frame-pointer)
+  -fno-omit-frame-pointer ${VISCACHE_PATH_MAP})
 # Debian's glslang has no RTTI: the vptr check on its types would not link (CMakeLists.txt).
 set_source_files_properties(${VISCACHE_ROOT}/Source/Core/ShaderCompiler.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
 target_link_libraries(FuzzFramework PUBLIC Vulkan::Vulkan glm::glm nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS}
