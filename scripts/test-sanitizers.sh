@@ -3,10 +3,10 @@
 # checking + UndefinedBehaviorSanitizer, -O1, asserts on) into build/asan, builds it, and runs
 # the CTest suite under it:  scripts/test-sanitizers.sh [extra ctest arguments]
 #
-# What runs: the whole CTest suite. Every CPU test (Unit.*, Graph.*), every GPU test on
-# lavapipe (all of them: the 114 take about 260 s at -j2 on 2 cores under the sanitizers, which
-# the CI budget affords; the slowest are the ReSTIR DI convergence tests at about 20 s each),
-# and the Python and image tests (python3 is not
+# What runs: the CTest suite. Every CPU test (Unit.*, Graph.*), every GPU test on lavapipe
+# except the long statistical ones (STATISTICAL_TESTS below: hundreds of frames each to
+# measure bias, run once in the release stage; the same code paths run here in the shorter
+# ReSTIRDI and VisCache pipeline tests), and the Python and image tests (python3 is not
 # instrumented; Tests/CMakeLists.txt preloads the sanitizer runtimes into them) except
 # Python.soak_short: its criterion is resident-memory growth after warm-up, which under ASan
 # measures the quarantine of freed blocks (+625 MiB over 270 frames), not the program; the
@@ -32,8 +32,9 @@ built=$(date +%s)
 source "$ROOT/scripts/sanitizer-env.sh" strict_init_order=1
 CTEST=(ctest --test-dir "$BUILD_DIR" --output-on-failure -j "${VISCACHE_TEST_JOBS:-2}")
 PYTHON_TESTS='^(Python|Image)\.'
+STATISTICAL_TESTS='^GPU\.(ReSTIRDIConvergence(Bias)?Test\.|Shipped/ReSTIRDIConfigurationTest\.|Scenes/VisCachePipelineUnbiasedTest\.)'
 # Native executables first, with full allocation stacks.
-"${CTEST[@]}" -E "$PYTHON_TESTS" "$@"
+"${CTEST[@]}" -E "$PYTHON_TESTS|$STATISTICAL_TESTS" "$@"
 # Then everything that runs in python3 (and the runners it starts): stacks 3 frames deep, so
 # that the suppressions for the interpreter's own leaks cannot hide ours (lsan.supp says why).
 ASAN_OPTIONS="$ASAN_OPTIONS:malloc_context_size=3" "${CTEST[@]}" -R "$PYTHON_TESTS" -E '^Python\.soak_short$' "$@"

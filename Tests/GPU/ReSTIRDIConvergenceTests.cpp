@@ -33,11 +33,15 @@ protected:
 
     std::shared_ptr<Scene> load(const std::string& name) { return Scene::load(device, sourcePath("Scenes/" + name + ".gltf")); }
 
-    std::shared_ptr<RenderGraph> makeGraph(const std::string& passType, const json& props, const std::shared_ptr<Scene>& scene) {
+    /// GBufferRT -> [VisCache (`cacheProps`) ->] passType.
+    std::shared_ptr<RenderGraph> makeGraph(const std::string& passType, const json& props, const std::shared_ptr<Scene>& scene,
+                                           const json* cacheProps = nullptr) {
         auto g = RenderGraph::create(device, "ReSTIRDIConvergence");
         g->createPass("GBufferRT", "GBufferRT");
+        if (cacheProps) g->createPass("VisCache", "VisCache", Properties(*cacheProps));
         g->createPass(passType, passType, Properties(props));
         connectGBuffer(*g, passType, passType == "ReSTIRDI");
+        if (cacheProps) g->addEdge("VisCache", passType);
         g->markOutput(passType + ".color");
         g->onResize(kDims);
         g->setScene(*ctx, scene);
@@ -67,27 +71,22 @@ protected:
     /// index keeps counting across runs and keys every random number, so no two runs share
     /// random numbers: the runs are independent and identically distributed.
     Moments independentRuns(const std::shared_ptr<Scene>& scene, const json& props, uint32_t runs, uint32_t framesPerRun) {
-        auto g = makeGraph("ReSTIRDI", props, scene);
-        Moments m;
-        for (uint32_t r = 0; r < runs; ++r) {
-            g->setScene(*ctx, scene);
-            for (uint32_t f = 0; f < framesPerRun; ++f) render(*g);
-            m.add(g->getOutput("ReSTIRDI.color")->readRGBA());
-        }
-        return m;
+        return independentRunsInMotion(scene, props, runs, std::vector<double>(framesPerRun, -1.0));
     }
 
-    /// Independent runs on an animated scene: each run restarts the reservoirs and renders frame
-    /// f at scene time times[f] (Scene::update once per frame, as the runner does), keeping the
-    /// last frame. The scene is left at the last time, where the reference must be taken.
+    /// Independent runs that may move the scene: frame f of each run renders at scene time
+    /// times[f] (Scene::update once per frame, as the runner does; a negative time leaves the
+    /// scene alone), keeping the last frame, so the scene ends at the last time, where the
+    /// reference must be taken. With `cacheProps` a VisCache pass runs before ReSTIRDI; setting
+    /// the scene clears its table too, so every run starts from an empty cache.
     Moments independentRunsInMotion(const std::shared_ptr<Scene>& scene, const json& props, uint32_t runs,
-                                    const std::vector<double>& times) {
-        auto g = makeGraph("ReSTIRDI", props, scene);
+                                    const std::vector<double>& times, const json* cacheProps = nullptr) {
+        auto g = makeGraph("ReSTIRDI", props, scene, cacheProps);
         Moments m;
         for (uint32_t r = 0; r < runs; ++r) {
             g->setScene(*ctx, scene);
             for (double t : times) {
-                scene->update(t);
+                if (t >= 0.0) scene->update(t);
                 render(*g);
             }
             m.add(g->getOutput("ReSTIRDI.color")->readRGBA());
@@ -278,6 +277,64 @@ TEST_F(ReSTIRDIConvergenceTest, DefaultSpatiotemporalIsFiniteInEveryFrameOnEvery
         std::cout << file.filename().string() << ": 4 frames finite, " << secondsSince(t0) << " s\n";
     }
 }
+
+// ---- The configurations compared in docs/RESULTS.md ---------------------------------------------
+
+/// One configuration on one scene. `unbiased`: asserted to converge to the reference; otherwise
+/// its bias is measured and printed (the shipped default, docs/USAGE.md says why).
+struct ConfigurationCase {
+    const char* name;
+    const char* scene;
+    bool animated;          ///< Orbit in motion (8 frames 0.1 s apart, across the block's jump)
+    const char* biasCorrection;
+    bool cache;             ///< VisCache visibility and cacheSelection, as the shipped graph
+    bool unbiased;
+};
+
+class ReSTIRDIConfigurationTest : public ReSTIRDIConvergenceTest, public testing::WithParamInterface<ConfigurationCase> {};
+
+// A bias this large would be seen 90 % of the time: the 4.5-SE bound plus 1.28 SE (the 90 %
+// quantile of the estimate's own error), both in units of the image mean's standard error.
+constexpr double kDetectableBiasInSE = kAgreementSigmas + 1.2816;
+
+TEST_P(ReSTIRDIConfigurationTest, ConvergesToTheReferenceOrReportsItsBias) {
+    const ConfigurationCase c = GetParam();
+    auto t0 = std::chrono::steady_clock::now();
+    auto scene = load(c.scene);
+    // 8 frames a run, so a run's cache has learned for 7 frames before the kept one.
+    std::vector<double> times(8, -1.0);
+    if (c.animated)
+        for (size_t f = 0; f < times.size(); ++f) times[f] = 0.75 + 0.1 * double(f);
+    json props = spatiotemporal(c.biasCorrection);
+    json cacheProps = json{{"seed", 3}};
+    if (c.cache) {
+        props["visibility"] = "VisCache";
+        props["cacheSelection"] = true;
+    }
+    Moments estimate = independentRunsInMotion(scene, props, kRuns, times, c.cache ? &cacheProps : nullptr);
+    Moments ref = reference(scene); // at the runs' last pose
+    const std::string label = std::string(c.name) + (c.animated ? " in motion" : "") + " (64 runs x 8 frames)";
+    const Agreement a = c.unbiased ? test::expectUnbiased(std::string(c.scene) + " " + label, estimate, ref)
+                                   : compare(estimate, ref);
+    if (!c.unbiased) {
+        EXPECT_EQ(estimate.nonFinite, 0u);
+        std::cout << c.scene << " " << label << ": " << a << "\n";
+    }
+    std::cout << "  detectable bias (90 % power): " << 100.0 * kDetectableBiasInSE * a.relativeSE << "% of the image mean; "
+              << secondsSince(t0) << " s\n";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Shipped, ReSTIRDIConfigurationTest,
+    testing::Values(ConfigurationCase{"UnbiasedFull", "Pillars", false, "RayTraced", false, true},
+                    ConfigurationCase{"UnbiasedFull", "Orbit", true, "RayTraced", false, true},
+                    ConfigurationCase{"RayTracedVisCache", "Pillars", false, "RayTraced", true, true},
+                    ConfigurationCase{"RayTracedVisCache", "Orbit", true, "RayTraced", true, true},
+                    ConfigurationCase{"ShippedDefault", "Pillars", false, "Basic", true, false},
+                    ConfigurationCase{"ShippedDefault", "Orbit", true, "Basic", true, false}),
+    [](const testing::TestParamInfo<ConfigurationCase>& info) {
+        return std::string(info.param.name) + "_" + info.param.scene + (info.param.animated ? "_InMotion" : "");
+    });
 
 } // namespace
 } // namespace viscache::test

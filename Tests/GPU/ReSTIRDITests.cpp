@@ -376,7 +376,7 @@ TEST_F(ReSTIRDITest, UnknownPropertyIsWarnedByName) {
 
 TEST_F(ReSTIRDITest, InvalidPropertyValuesAreRejectedByName) {
     auto graph = RenderGraph::create(device, "Props");
-    for (auto j : {Properties::json{{"mode", "Sideways"}}, Properties::json{{"biasCorrection", "Pairwise"}},
+    for (auto j : {Properties::json{{"mode", "Sideways"}}, Properties::json{{"biasCorrection", "Talbot"}},
                    Properties::json{{"initialLightSamples", 0}}, Properties::json{{"initialBrdfSamples", 2}},
                    Properties::json{{"spatialSamples", 33}}, Properties::json{{"lightSampler", "Random"}}}) {
         const std::string key = j.begin().key();

@@ -10,7 +10,10 @@
 # from a script; the presets are the PRESETS table below (each overrides VisCache properties).
 # render_graph_ReSTIRDI_VisCache(visibility="Full" | "None") is the same pipeline without the
 # cache, the baseline scripts/bench/run.py measures the presets against; mode="NoResampling" (or
-# Temporal, Spatial; default Spatiotemporal) picks ReSTIRDI's resampling mode.
+# Temporal, Spatial; default Spatiotemporal) picks ReSTIRDI's resampling mode;
+# bias_correction="RayTraced" (or Pairwise, Off; default Basic) ReSTIRDI's bias correction.
+# The default, Basic, is biased where visibility differs between reused surfaces (measured:
+# 3.2 % dark on Orbit in motion, docs/DESIGN.md); RayTraced is unbiased.
 import os
 
 from falcor import *
@@ -32,14 +35,15 @@ RESTIR_PRESETS = {
     "no_cache_selection": {"cacheSelection": False},
 }
 RESTIR_MODES = ("NoResampling", "Temporal", "Spatial", "Spatiotemporal")
+BIAS_CORRECTIONS = ("Off", "Basic", "Pairwise", "RayTraced")
 
 
 def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, name="ReSTIRDI_VisCache", cache=None,
-                                   mode="Spatiotemporal"):
+                                   mode="Spatiotemporal", bias_correction="Basic"):
     """visibility "Full" or "None" builds the same pipeline without the cache (the baselines the
     presets are measured against); seed goes to ReSTIRDI and VisCache (independent runs); cache
     holds further VisCache properties, applied over the preset's (e.g. a table capacity); mode is
-    ReSTIRDI's resampling mode."""
+    ReSTIRDI's resampling mode; bias_correction ReSTIRDI's biasCorrection."""
     preset = preset or os.environ.get("VISCACHE_PRESET", "default")
     if preset not in PRESETS and preset not in RESTIR_PRESETS:
         raise ValueError(f"unknown VisCache preset '{preset}'; known: {', '.join(sorted([*PRESETS, *RESTIR_PRESETS]))}")
@@ -47,6 +51,8 @@ def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, n
         raise ValueError(f"visibility '{visibility}': expected VisCache, Full or None")
     if mode not in RESTIR_MODES:
         raise ValueError(f"ReSTIR mode '{mode}': expected one of {', '.join(RESTIR_MODES)}")
+    if bias_correction not in BIAS_CORRECTIONS:
+        raise ValueError(f"bias correction '{bias_correction}': expected one of {', '.join(BIAS_CORRECTIONS)}")
     cached = visibility == "VisCache"
     if not cached and (preset != "default" or cache):
         raise ValueError(f"preset '{preset}' and cache properties configure the cache; visibility '{visibility}' has none")
@@ -54,7 +60,7 @@ def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, n
     g.create_pass("GBufferRT", "GBufferRT", {})
     if cached:
         g.create_pass("VisCache", "VisCache", {"seed": seed, **PRESETS.get(preset, {}), **(cache or {})})
-    restir = {"mode": mode, "biasCorrection": "Basic", "visibility": visibility, "cacheSelection": cached,
+    restir = {"mode": mode, "biasCorrection": bias_correction, "visibility": visibility, "cacheSelection": cached,
               "seed": seed}
     restir.update(RESTIR_PRESETS.get(preset, {}))
     g.create_pass("ReSTIRDI", "ReSTIRDI", restir)
