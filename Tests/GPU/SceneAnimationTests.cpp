@@ -115,6 +115,16 @@ struct Ray {
     vec3 origin, dir;
 };
 
+/// The probe shaders' ProbeRays layout: (origin, tMax = 100), (unit direction, 0) per ray.
+std::shared_ptr<Buffer> probeRayBuffer(const std::shared_ptr<Device>& device, const std::vector<Ray>& rays) {
+    std::vector<vec4> packed;
+    for (const Ray& r : rays) {
+        packed.emplace_back(r.origin, 100.0f);
+        packed.emplace_back(glm::normalize(r.dir), 0.0f);
+    }
+    return Buffer::createFrom(device, packed);
+}
+
 class SceneAnimationTest : public GpuTest {
 protected:
     struct Probe {
@@ -124,12 +134,7 @@ protected:
 
     Probe trace(const Scene& scene, const std::vector<Ray>& rays) {
         if (!program) program = ComputeProgram::createFromSource(device, kProbeShader, "SceneAnimationProbe.comp", scene.getDefines());
-        std::vector<vec4> packed;
-        for (const Ray& r : rays) {
-            packed.emplace_back(r.origin, 100.0f);
-            packed.emplace_back(glm::normalize(r.dir), 0.0f);
-        }
-        auto rayBuffer = Buffer::createFrom(device, packed);
+        auto rayBuffer = probeRayBuffer(device, rays);
         auto hitBuffer = Buffer::create(device, rays.size() * sizeof(vec4));
         auto cameraBuffer = Buffer::create(device, sizeof(vec4));
         ComputeVars vars(program);
@@ -232,12 +237,7 @@ TEST_F(SceneAnimationTest, ThePreviousFrameIsTheSceneBeforeTheLatestUpdate) {
         vec4 lightNow, lightPrevious;
     };
     auto probe = [&]() {
-        std::vector<vec4> packed;
-        for (const Ray& r : rays) {
-            packed.emplace_back(r.origin, 100.0f);
-            packed.emplace_back(glm::normalize(r.dir), 0.0f);
-        }
-        auto rayBuffer = Buffer::createFrom(device, packed);
+        auto rayBuffer = probeRayBuffer(device, rays);
         auto visibility = Buffer::create(device, rays.size() * sizeof(vec4));
         auto lights = Buffer::create(device, 2 * sizeof(vec4));
         ComputeVars vars(probeProgram);

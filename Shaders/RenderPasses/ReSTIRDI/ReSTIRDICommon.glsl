@@ -268,17 +268,27 @@ float brdfPointPdf(Surface s, LightPoint lp) {
 
 // ---- MIS bias correction (temporal and spatial reuse) -------------------------------------------
 
-/// p̂ of sample (lightIndex, uv) at another domain's shading point `d`, as its MIS weights need it
-/// (Bitterli et al. 2020, §4.3 / Alg. 6 with MIS weights): Basic trusts p̂ unshadowed;
-/// RayTraced multiplies by the visibility at `d`, one shadow ray, counted in `rays`.
-float domainTarget(Surface d, uint lightIndex, vec2 uv, inout uint rays) {
-    LightPoint lp = evalLightPoint(lightIndex, uv, d.posW);
+/// p̂ of light point lp at another domain's shading point `d`, as its MIS weights need it
+/// (Bitterli et al. 2020, §4.3 / Alg. 6 with MIS weights): Basic and Pairwise trust p̂
+/// unshadowed; RayTraced multiplies by the visibility at `d` in that domain's frame (this one,
+/// or with `previousFrame` the previous one), one shadow ray, counted in `rays`.
+float targetAtDomain(Surface d, LightPoint lp, bool previousFrame, inout uint rays) {
     float t = targetFunction(d, lp);
     if (t > 0.0 && gBiasCorrection == kBiasCorrectionRayTraced) {
         ++rays;
-        if (!traceShadowRay(d, lp)) t = 0.0;
+#ifdef SCENE_PREVIOUS_FRAME
+        bool visible = previousFrame ? traceShadowRayPrev(d, lp) : traceShadowRay(d, lp);
+#else
+        bool visible = traceShadowRay(d, lp);
+#endif
+        if (!visible) t = 0.0;
     }
     return t;
+}
+
+/// targetAtDomain of sample (lightIndex, uv) at a shading point `d` of this frame.
+float domainTarget(Surface d, uint lightIndex, vec2 uv, inout uint rays) {
+    return targetAtDomain(d, evalLightPoint(lightIndex, uv, d.posW), false, rays);
 }
 
 // ---- Pairwise MIS (temporal and spatial reuse) -------------------------------------------------
@@ -316,13 +326,7 @@ float pairwiseCanonicalTerm(float Mc, float Mi, float Msum, float targetCanonica
 /// of another target than the one the history was resampled with, and the estimate is biased
 /// wherever something moved (Bitterli et al. 2020, §4.3: p̂_k is domain k's own target).
 float previousDomainTarget(Surface d, uint lightIndex, vec2 uv, inout uint rays) {
-    LightPoint lp = evalLightPointPrev(lightIndex, uv, d.posW);
-    float t = targetFunction(d, lp);
-    if (t > 0.0 && gBiasCorrection == kBiasCorrectionRayTraced) {
-        ++rays;
-        if (!traceShadowRayPrev(d, lp)) t = 0.0;
-    }
-    return t;
+    return targetAtDomain(d, evalLightPointPrev(lightIndex, uv, d.posW), true, rays);
 }
 #endif
 
