@@ -8,6 +8,7 @@ bytes and every loader must decode it). Run from anywhere:
     /usr/bin/python3 Scenes/generate_scenes.py              # all scenes
     /usr/bin/python3 Scenes/generate_scenes.py CornellBox   # only the named ones
     /usr/bin/python3 Scenes/generate_scenes.py --scale 0.01 --output-dir /tmp/small City
+    /usr/bin/python3 Scenes/generate_scenes.py --hard --output-dir results/scenes/hard  # not committed
 
 --scale writes a copy whose lengths are all multiplied by the factor (positions, translations,
 light ranges, camera clip planes, animated translations) and whose point and spot intensities
@@ -21,12 +22,12 @@ Units are metres; point and spot intensities are candela, directional ones lux
 (KHR_lights_punctual).
 """
 import argparse
+import array
 import base64
 import json
 import math
 import os
 import random
-import struct
 import sys
 
 SCENE_DIR = os.path.dirname(os.path.abspath(__file__))
@@ -81,6 +82,10 @@ def quaternion_about_y(angle):
     return [0.0, math.sin(0.5 * angle), 0.0, math.cos(0.5 * angle)]
 
 
+def quaternion_about_x(angle):
+    return [math.sin(0.5 * angle), 0.0, 0.0, math.cos(0.5 * angle)]
+
+
 def quaternion_about_z(angle):
     return [0.0, 0.0, math.sin(0.5 * angle), math.cos(0.5 * angle)]
 
@@ -96,9 +101,12 @@ def quaternion_looking(direction, up=(0.0, 1.0, 0.0)):
     return quaternion_from_axes(right, cross(back, right), back)
 
 
-def float32(value):
-    """The value a float32 buffer stores for `value` (accessor bounds must match the data)."""
-    return struct.unpack("<f", struct.pack("<f", value))[0]
+def little_endian_bytes(values):
+    """The bytes of an array.array as glTF stores them (§3.6.2.1: little endian)."""
+    if sys.byteorder == "big":
+        values = array.array(values.typecode, values)
+        values.byteswap()
+    return values.tobytes()
 
 
 def tidy(value):
@@ -166,17 +174,20 @@ class GltfBuilder:
         return len(self.buffer_views) - 1
 
     def _add_float_accessor(self, values, accessor_type, target=None):
-        """values: a list of numbers (SCALAR) or of equal-length lists (VECn). min and max are
-        taken from the float32 values actually stored, as the validator compares them exactly:
-        §3.7.2.1 requires them on POSITION, §3.11 on animation inputs."""
-        rows = [[v] if accessor_type == "SCALAR" else list(v) for v in values]
-        width = len(rows[0])
-        payload = struct.pack("<%df" % (width * len(rows)), *(c for row in rows for c in row))
-        stored = [[float32(c) for c in row] for row in rows]
-        accessor = {"bufferView": self._add_buffer_view(payload, target), "componentType": FLOAT,
-                    "count": len(rows), "type": accessor_type,
-                    "min": [min(row[i] for row in stored) for i in range(width)],
-                    "max": [max(row[i] for row in stored) for i in range(width)]}
+        """values: a list of numbers (SCALAR) or of equal-length lists (VECn), or a flat
+        array('f') of such rows. min and max are taken from the float32 values actually stored,
+        as the validator compares them exactly: §3.7.2.1 requires them on POSITION, §3.11 on
+        animation inputs."""
+        width = {"SCALAR": 1, "VEC3": 3, "VEC4": 4}[accessor_type]
+        if isinstance(values, array.array):
+            flat = values
+        else:
+            flat = array.array("f", (c for v in values for c in ([v] if width == 1 else v)))
+        # An array('f') holds float32: reading it back gives exactly the stored values.
+        accessor = {"bufferView": self._add_buffer_view(little_endian_bytes(flat), target), "componentType": FLOAT,
+                    "count": len(flat) // width, "type": accessor_type,
+                    "min": [min(flat[i::width]) for i in range(width)],
+                    "max": [max(flat[i::width]) for i in range(width)]}
         self.accessors.append(accessor)
         return len(self.accessors) - 1
 
@@ -185,7 +196,7 @@ class GltfBuilder:
 
     def _add_index_accessor(self, indices):
         component = UNSIGNED_SHORT if max(indices) < MAX_UNSIGNED_SHORT_VERTICES else UNSIGNED_INT
-        payload = struct.pack("<%d%s" % (len(indices), "H" if component == UNSIGNED_SHORT else "I"), *indices)
+        payload = little_endian_bytes(array.array("H" if component == UNSIGNED_SHORT else "I", indices))
         self.accessors.append({"bufferView": self._add_buffer_view(payload, ELEMENT_ARRAY_BUFFER),
                                "componentType": component, "count": len(indices), "type": "SCALAR"})
         return len(self.accessors) - 1
@@ -211,7 +222,11 @@ class GltfBuilder:
         faces own their vertices and halves the vertex data of a large scene."""
         gltf_primitives = []
         for positions, normals, indices, material in primitives:
-            attributes = {"POSITION": self._add_vec3_accessor([[c * self.scale for c in p] for p in positions])}
+            if isinstance(positions, array.array):  # flat float32 x, y, z rows (a large scene)
+                scaled = positions if self.scale == 1.0 else array.array("f", (c * self.scale for c in positions))
+            else:
+                scaled = [[c * self.scale for c in p] for p in positions]
+            attributes = {"POSITION": self._add_vec3_accessor(scaled)}
             if normals is not None:
                 attributes["NORMAL"] = self._add_vec3_accessor(normals)
             gltf_primitives.append({"attributes": attributes, "indices": self._add_index_accessor(indices),
@@ -582,16 +597,63 @@ def blinds(scale=1.0):
     return builder
 
 
-def city(scale=1.0, detail=1.0):
+def chunks_below_index_limit(parts):
+    """Consecutive (positions, normals, indices) parts merged into groups of fewer than 65535
+    vertices, so every group can use 16-bit indices (§3.7.2.1)."""
+    groups, vertices = [], 0
+    for part in parts:
+        if not groups or vertices + len(part[0]) > MAX_UNSIGNED_SHORT_VERTICES:
+            groups.append([])
+            vertices = 0
+        groups[-1].append(part)
+        vertices += len(part[0])
+    return [GltfBuilder.merge(group) for group in groups]
+
+
+def lit_windows(rng, centre, size, cells, floor_height, lit_fraction):
+    """Window quads a little in front of a building's four side facades, one per lit cell
+    (floor × bay) with probability `lit_fraction`, each facing out of its facade."""
+    cx, cz = centre
+    width, depth = size
+    bays_x, floors, bays_z = cells
+    out = 0.05  # in front of the facade: coplanar emitters would fight it for every hit
+    windows = []
+    for floor in range(floors):
+        y = floor * floor_height + 0.3 * floor_height
+        up = [0.0, 0.45 * floor_height, 0.0]
+        for a in range(bays_x):
+            cell = width / bays_x
+            x0, x1 = cx - 0.5 * width + (a + 0.25) * cell, cx + 0.5 * width - (a + 0.25) * cell
+            if rng.random() < lit_fraction:  # +Z facade
+                windows.append(GltfBuilder.quad([x0, y, cz + 0.5 * depth + out], [0.5 * cell, 0, 0], up))
+            if rng.random() < lit_fraction:  # -Z facade
+                windows.append(GltfBuilder.quad([x1, y, cz - 0.5 * depth - out], [-0.5 * cell, 0, 0], up))
+        for b in range(bays_z):
+            cell = depth / bays_z
+            z0, z1 = cz - 0.5 * depth + (b + 0.25) * cell, cz + 0.5 * depth - (b + 0.25) * cell
+            if rng.random() < lit_fraction:  # +X facade
+                windows.append(GltfBuilder.quad([cx + 0.5 * width + out, y, z1], [0, 0, -0.5 * cell], up))
+            if rng.random() < lit_fraction:  # -X facade
+                windows.append(GltfBuilder.quad([cx - 0.5 * width - out, y, z0], [0, 0, 0.5 * cell], up))
+    return windows
+
+
+def city(scale=1.0, detail=1.0, night=False):
     """City: scale. A 10 × 10 grid of city blocks, four buildings each, with facades divided
     into floors and bays (110k triangles in a few primitives, so large BLASes) and 1,724
     emissive street-lamp quads (3,448 emissive triangles) along both sides of every street.
 
     detail: a variant whose facades have about detail × as many cells per side (so about
     detail² × the triangles) with the same buildings, lamps and camera; 1 writes the committed
-    scene."""
-    builder = GltfBuilder("City", scale)
+    scene.
+
+    night: NightCity, the same streets at night seen from the pavement: a quarter of all
+    windows lit (about 17k emissive quads in front of the facades), so almost every light is
+    hidden from almost every point by the buildings between."""
+    builder = GltfBuilder("NightCity" if night else "City", scale)
     rng = random.Random(1000)
+    window_rng = random.Random(1001)  # its own sequence: the buildings stay those of City
+    windows = []
     facade_materials = [builder.add_material("Facade%d" % i, base_color=color, roughness=0.8)
                         for i, color in enumerate(((0.62, 0.6, 0.56), (0.5, 0.52, 0.56), (0.66, 0.55, 0.45),
                                                    (0.42, 0.42, 0.42)))]
@@ -609,7 +671,6 @@ def city(scale=1.0, detail=1.0):
     # and bays. Primitives are filled up to the 16-bit index limit, one list per material.
     floor_height, bay_width = 3.5, 3.0
     primitives = [[] for _ in facade_materials]
-    vertex_counts = [0] * len(facade_materials)
     for bi in range(blocks):
         for bj in range(blocks):
             for li in range(2):
@@ -626,23 +687,23 @@ def city(scale=1.0, detail=1.0):
                     if detail != 1.0:
                         # Only the tessellation changes: building sizes (whole floors) stay.
                         cells = tuple(max(1, round(c * detail)) for c in cells)
+                    centre = (lot_x + 0.25 * block_size, lot_z + 0.25 * block_size)
                     part = GltfBuilder.box((width, floors * floor_height, depth), cells, bottom=False)
-                    part = transform_part(part, translation=(lot_x + 0.25 * block_size, 0.5 * floors * floor_height,
-                                                             lot_z + 0.25 * block_size))
+                    part = transform_part(part, translation=(centre[0], 0.5 * floors * floor_height, centre[1]))
                     m = min(int(rng.random() * len(facade_materials)), len(facade_materials) - 1)
-                    if vertex_counts[m] + len(part[0]) > MAX_UNSIGNED_SHORT_VERTICES:
-                        primitives[m].append([])
-                        vertex_counts[m] = 0
-                    if not primitives[m]:
-                        primitives[m].append([])
-                    primitives[m][-1].append(part)
-                    vertex_counts[m] += len(part[0])
+                    primitives[m].append(part)
+                    if night:
+                        windows += lit_windows(window_rng, centre, (width, depth), cells, floor_height, 0.25)
     buildings = []
-    for m, chunks in enumerate(primitives):
-        for chunk in chunks:
-            positions, _, indices = GltfBuilder.merge(chunk)
+    for m, parts in enumerate(primitives):
+        for positions, _, indices in chunks_below_index_limit(parts):
             buildings.append((positions, None, indices, facade_materials[m]))
     builder.add_node("Buildings", mesh=builder.add_mesh("Buildings", buildings))
+    if night:
+        window_material = builder.add_material("LitWindow", base_color=(0.0, 0.0, 0.0), roughness=1.0,
+                                               emissive=(1.0, 0.78, 0.5), emissive_strength=4.0)
+        builder.add_node("LitWindows", mesh=builder.add_mesh(
+            "LitWindows", [chunk + (window_material,) for chunk in chunks_below_index_limit(windows)]))
 
     # Street lamps: a downward 0.6 m square 6 m up, every 13 m along both sides of every street,
     # bright enough (E ≈ 150 · 0.36 m² / 36 m² ≈ 1.5 below a lamp) to expose at exposure 0.
@@ -667,8 +728,13 @@ def city(scale=1.0, detail=1.0):
                     lamp_parts.append(GltfBuilder.quad([x - 0.3, 6.0, z - 0.3], [0.6, 0, 0], [0, 0, 0.6]))
     builder.add_node("StreetLamps", mesh=builder.add_mesh("StreetLamps", [GltfBuilder.merge(lamp_parts) + (lamp,)]))
 
-    builder.add_camera("Camera", position=(40.0, 70.0, 260.0), target=(0.0, 0.0, 60.0), yfov=0.9,
-                       znear=0.5, zfar=2000.0)
+    if night:
+        # On the pavement of the street along x = 0, looking down it past the downtown towers.
+        builder.add_camera("Camera", position=(4.0, 1.7, 150.0), target=(-2.0, 14.0, 40.0), yfov=1.0,
+                           znear=0.1, zfar=2000.0)
+    else:
+        builder.add_camera("Camera", position=(40.0, 70.0, 260.0), target=(0.0, 0.0, 60.0), yfov=0.9,
+                           znear=0.5, zfar=2000.0)
     return builder
 
 
@@ -760,8 +826,217 @@ def sun(scale=1.0):
     return builder
 
 
+def canopy(scale=1.0):
+    """Canopy: a million high-frequency occluders. 144 trees whose crowns hold 1,000,080 leaf
+    triangles (5-8 cm across, randomly turned: one 32-bit-indexed primitive, so one large
+    BLAS) over a walled forest floor. A low sun shines through the leaves in small flecks and
+    64 small lamps (48 point lights, 16 emissive lanterns) stand among the trunks; the camera
+    stands inside, and every pixel sees geometry (no open sky)."""
+    builder = GltfBuilder("Canopy", scale)
+    rng = random.Random(4000)
+    ground_material = builder.add_material("ForestFloor", base_color=(0.32, 0.27, 0.2), roughness=0.95)
+    bark = builder.add_material("Bark", base_color=(0.35, 0.26, 0.18), roughness=0.9)
+    leaf = builder.add_material("Leaf", base_color=(0.2, 0.42, 0.12), roughness=0.6)
+    stone = builder.add_material("Wall", base_color=(0.5, 0.5, 0.48), roughness=0.85)
+    half = 24.0
+    builder.add_node("Ground", mesh=builder.add_quad("Ground", [-half, 0, half], [2 * half, 0, 0], [0, 0, -2 * half],
+                                                        ground_material))
+    # A wall round the forest up into the crowns: a ray under the canopy ends on it, not in the sky.
+    wall_parts = [transform_part(GltfBuilder.box((2 * half + 1.0, 8.0, 1.0), bottom=False), translation=t, yaw=y)
+                  for t, y in (((0.0, 4.0, half), 0.0), ((0.0, 4.0, -half), 0.0),
+                               ((half, 4.0, 0.0), 0.5 * math.pi), ((-half, 4.0, 0.0), 0.5 * math.pi))]
+    builder.add_node("Wall", mesh=builder.add_mesh("Wall", [GltfBuilder.merge(wall_parts) + (stone,)]))
+
+    trees, spacing = 12, 3.6
+    leaves_per_tree = -(-1_000_000 // (trees * trees))
+    # 1,024 leaf shapes (an equilateral triangle about its centre, randomly turned) reused by
+    # every leaf: generating a million frames one by one would take minutes in Python.
+    shapes = []
+    for _ in range(1024):
+        z = 2.0 * rng.random() - 1.0
+        phi = 2.0 * math.pi * rng.random()
+        n = [math.sqrt(1.0 - z * z) * math.cos(phi), math.sqrt(1.0 - z * z) * math.sin(phi), z]
+        t = normalize(cross(n, [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0]))
+        b = cross(n, t)
+        theta = 2.0 * math.pi * rng.random()
+        radius = 0.025 + 0.02 * rng.random()
+        shapes.append([radius * (math.cos(theta + k * 2.0 * math.pi / 3) * t[i] +
+                                 math.sin(theta + k * 2.0 * math.pi / 3) * b[i]) for k in range(3) for i in range(3)])
+    leaves = array.array("f")
+    trunk_parts = []
+    for i in range(trees):
+        for j in range(trees):
+            x = -0.5 * (trees - 1) * spacing + i * spacing + 0.8 * (2.0 * rng.random() - 1.0)
+            z = -0.5 * (trees - 1) * spacing + j * spacing + 0.8 * (2.0 * rng.random() - 1.0)
+            top = 5.0 + 1.5 * rng.random()
+            trunk_parts.append(transform_part(GltfBuilder.box((0.3, top, 0.3), bottom=False),
+                                              translation=(x, 0.5 * top, z), yaw=math.pi * rng.random()))
+            rx, ry = 2.6 + 0.6 * rng.random(), 1.6 + 0.5 * rng.random()
+            cy = top + 0.6 * ry
+            placed = 0
+            while placed < leaves_per_tree:
+                u, v, w = 2.0 * rng.random() - 1.0, 2.0 * rng.random() - 1.0, 2.0 * rng.random() - 1.0
+                if u * u + v * v + w * w > 1.0:
+                    continue
+                px, py, pz = x + rx * u, cy + ry * v, z + rx * w
+                shape = shapes[int(1024 * rng.random()) & 1023]
+                leaves.extend((px + shape[0], py + shape[1], pz + shape[2], px + shape[3], py + shape[4],
+                               pz + shape[5], px + shape[6], py + shape[7], pz + shape[8]))
+                placed += 1
+    leaf_count = len(leaves) // 9
+    builder.add_node("Trunks", mesh=builder.add_mesh("Trunks", [GltfBuilder.merge(trunk_parts) + (bark,)]))
+    # Leaves own their vertices and carry no NORMAL (the loader computes flat normals).
+    builder.add_node("Leaves", mesh=builder.add_mesh("Leaves", [(leaves, None, range(3 * leaf_count), leaf)]))
+
+    builder.add_directional_light("Sun", direction=(0.35, -0.8, -0.45), intensity=3.0, color=(1.0, 0.93, 0.8))
+    lantern = builder.add_material("Lantern", base_color=(0.0, 0.0, 0.0), roughness=1.0,
+                                   emissive=(1.0, 0.7, 0.4), emissive_strength=60.0)
+    lantern_mesh = builder.add_box("Lantern", (0.12, 0.12, 0.12), lantern)
+    for k in range(64):
+        x, z = (2.0 * rng.random() - 1.0) * (half - 2.0), (2.0 * rng.random() - 1.0) * (half - 2.0)
+        y = 0.6 + 2.0 * rng.random()
+        if k < 48:
+            builder.add_point_light("Lamp%02d" % k, (x, y, z), intensity=2.5, color=(1.0, 0.8, 0.55))
+        else:
+            builder.add_node("Lantern%02d" % k, mesh=lantern_mesh, translation=(x, y, z))
+
+    builder.add_camera("Camera", position=(-16.0, 2.2, 14.0), target=(-6.0, 0.0, 4.0), yfov=0.9,
+                       znear=0.05, zfar=200.0)
+    return builder
+
+
+def add_room(builder, name, extent, wall_material, floor_material, front=True):
+    """A room x in [-hx, hx], y in [0, height], z in [-hz, hz] seen from inside: ceiling and
+    walls in one primitive, the floor in another; without `front` the +Z wall is left out."""
+    hx, height, hz = extent
+    quad = GltfBuilder.quad
+    walls = [quad([-hx, height, -hz], [2 * hx, 0, 0], [0, 0, 2 * hz]),   # ceiling, facing -Y
+             quad([-hx, 0, -hz], [2 * hx, 0, 0], [0, height, 0])]        # back, facing +Z
+    if front:
+        walls.append(quad([hx, 0, hz], [-2 * hx, 0, 0], [0, height, 0]))  # front, facing -Z
+    walls += [quad([-hx, 0, hz], [0, 0, -2 * hz], [0, height, 0]),        # left, facing +X
+              quad([hx, 0, -hz], [0, 0, 2 * hz], [0, height, 0])]         # right, facing -X
+    floor = quad([-hx, 0, hz], [2 * hx, 0, 0], [0, 0, -2 * hz])
+    builder.add_node(name, mesh=builder.add_mesh(name, [GltfBuilder.merge(walls) + (wall_material,),
+                                                        floor + (floor_material,)]))
+
+
+def grille(bars, pitch, bar_width, bar_depth):
+    """A square grille of crossed bars in the plane y = 0, centred on the origin: `bars` bars
+    along x and as many along z, `pitch` apart."""
+    span = bars * pitch
+    parts = []
+    for k in range(bars):
+        offset = -0.5 * span + (k + 0.5) * pitch
+        parts.append(transform_part(GltfBuilder.box((span, bar_depth, bar_width)), translation=(0.0, 0.0, offset)))
+        parts.append(transform_part(GltfBuilder.box((bar_width, bar_depth, span)), translation=(offset, -bar_depth, 0.0)))
+    return GltfBuilder.merge(parts)
+
+
+def gratings(scale=1.0):
+    """Gratings: area lights seen through fine gratings. A closed hall lit by nine ceiling
+    panels, each behind a grille of crossed 4 mm bars at a 24 mm pitch (about 70 % of a panel
+    visible through it, in a different pattern from every point), and by four wall panels
+    behind vertical louvres; benches cast contact shadows into the striped light."""
+    builder = GltfBuilder("Gratings", scale)
+    white = builder.add_material("Plaster", base_color=(0.7, 0.7, 0.68), roughness=0.9)
+    floor_material = builder.add_material("Floor", base_color=(0.45, 0.42, 0.4), roughness=0.7)
+    metal = builder.add_material("Grille", base_color=(0.25, 0.25, 0.27), metallic=0.0, roughness=0.5)
+    wood = builder.add_material("Bench", base_color=(0.55, 0.38, 0.22), roughness=0.7)
+    hx, height, hz = 5.0, 3.5, 5.0
+    add_room(builder, "Hall", (hx, height, hz), white, floor_material)
+
+    panel = builder.add_material("Panel", base_color=(0.0, 0.0, 0.0), roughness=1.0,
+                                 emissive=(1.0, 0.96, 0.9), emissive_strength=8.0)
+    ceiling_panel = builder.add_quad("CeilingPanel", [-0.5, 0.0, -0.5], [1.0, 0, 0], [0, 0, 1.0], panel)  # faces -Y
+    ceiling_grille = builder.add_mesh("CeilingGrille", [grille(42, 0.024, 0.004, 0.004) + (metal,)])
+    for row in range(3):
+        for column in range(3):
+            x, z = -3.0 + 3.0 * column, -3.0 + 3.0 * row
+            builder.add_node("CeilingPanel%d_%d" % (row, column), mesh=ceiling_panel, translation=(x, height - 0.01, z))
+            builder.add_node("CeilingGrille%d_%d" % (row, column), mesh=ceiling_grille,
+                             translation=(x, height - 0.06, z), rotation=quaternion_about_y(0.2 * (row - column)))
+
+    # Wall panels behind vertical louvres (fins 3 mm thick, 30 mm deep, 20 mm apart, turned 30°).
+    wall_panel = builder.add_quad("WallPanel", [0.0, 0.0, -0.6], [0, 1.0, 0], [0, 0, 1.2], panel)  # faces +X
+    fins = [transform_part(GltfBuilder.box((0.03, 1.0, 0.003)), translation=(0.0, 0.5, -0.6 + 0.02 * (k + 0.5)),
+                           yaw=math.radians(30.0)) for k in range(60)]
+    louvre = builder.add_mesh("Louvre", [GltfBuilder.merge(fins) + (metal,)])
+    for k, (z, side) in enumerate(((-2.5, -1.0), (2.5, -1.0), (-2.5, 1.0), (2.5, 1.0))):
+        yaw = 0.0 if side < 0 else math.pi
+        builder.add_node("WallPanel%d" % k, mesh=wall_panel, translation=(side * (hx - 0.01), 0.8, z),
+                         rotation=quaternion_about_y(yaw))
+        builder.add_node("Louvre%d" % k, mesh=louvre, translation=(side * (hx - 0.06), 0.8, z),
+                         rotation=quaternion_about_y(yaw))
+
+    bench = builder.add_box("Bench", (1.6, 0.45, 0.5), wood)
+    for k, (x, z, yaw) in enumerate(((-2.0, 0.5, 0.3), (1.5, -1.5, -0.5), (2.0, 2.2, 1.2), (-1.0, -2.8, 0.0))):
+        builder.add_node("Bench%d" % k, mesh=bench, translation=(x, 0.225, z), rotation=quaternion_about_y(yaw))
+
+    builder.add_camera("Camera", position=(-4.2, 1.8, 4.2), target=(1.0, 1.0, -1.0), yfov=1.1,
+                       znear=0.01, zfar=30.0)
+    return builder
+
+
+def fans(scale=1.0):
+    """Fans: occluders that move. Four ceiling fans (five blades each, a quarter turn every
+    half second, LINEAR rotation keys) turn between 16 point lights and four emissive panels
+    above and the floor; a row of louvres before a lit wall opens and closes (LINEAR, 4 s)
+    and a cart rolls across the room (LINEAR, 6 s). The camera stands still, so every change
+    in the image is the occluders' motion. Every animation ends on its first key and loops."""
+    builder = GltfBuilder("Fans", scale)
+    floor_material = builder.add_material("Floor", base_color=(0.6, 0.58, 0.55), roughness=0.8)
+    wall = builder.add_material("Wall", base_color=(0.7, 0.7, 0.7), roughness=0.9)
+    blade_material = builder.add_material("Blade", base_color=(0.35, 0.3, 0.25), roughness=0.6)
+    cart_material = builder.add_material("Cart", base_color=(0.6, 0.2, 0.15), roughness=0.5)
+    hx, height, hz = 6.0, 4.0, 6.0
+    add_room(builder, "Room", (hx, height, hz), wall, floor_material, front=False)
+
+    panel = builder.add_material("Panel", base_color=(0.0, 0.0, 0.0), roughness=1.0,
+                                 emissive=(1.0, 0.95, 0.85), emissive_strength=6.0)
+    ceiling_panel = builder.add_quad("CeilingPanel", [-0.3, 0.0, -0.3], [0.6, 0, 0], [0, 0, 0.6], panel)  # faces -Y
+    blade = transform_part(GltfBuilder.box((1.1, 0.02, 0.22)), translation=(0.65, 0.0, 0.0))
+    blades = [transform_part(blade, yaw=2.0 * math.pi * k / 5) for k in range(5)] + [GltfBuilder.box((0.25, 0.15, 0.25))]
+    fan_mesh = builder.add_mesh("Fan", [GltfBuilder.merge(blades) + (blade_material,)])
+    spin_times = [0.5 * k for k in range(5)]
+    spin_values = [quaternion_about_y(0.5 * math.pi * k) for k in range(5)]
+    channels = []
+    for k, (x, z) in enumerate(((-2.5, -2.5), (2.5, -2.5), (-2.5, 2.5), (2.5, 2.5))):
+        fan = builder.add_node("Fan%d" % k, mesh=fan_mesh, translation=(x, 2.6, z))
+        channels.append((fan, "rotation", spin_times, spin_values if k % 2 == 0 else spin_values[::-1], "LINEAR"))
+        builder.add_node("CeilingPanel%d" % k, mesh=ceiling_panel, translation=(x, height - 0.01, z))
+        for i in range(4):
+            angle = 2.0 * math.pi * (i + 0.5) / 4
+            builder.add_point_light("FanLight%d_%d" % (k, i), (x + 0.7 * math.cos(angle), 3.3, z + 0.7 * math.sin(angle)),
+                                    intensity=0.8, color=(1.0, 0.9, 0.75))
+
+    # The lit back wall: an emissive strip behind twelve louvres that open and close together.
+    builder.add_node("WallStrip", mesh=builder.add_quad("WallStrip", [-4.0, 0.6, -hz + 0.01], [8.0, 0, 0],
+                                                        [0, 1.6, 0], panel))
+    louvre = builder.add_box("Louvre", (8.0, 0.01, 0.14), blade_material)
+    times = [0.0, 2.0, 4.0]
+    openings = [quaternion_about_x(math.radians(a)) for a in (10.0, 80.0, 10.0)]
+    for k in range(12):
+        slat = builder.add_node("Louvre%02d" % k, mesh=louvre, translation=(0.0, 0.67 + 0.13 * k, -hz + 0.2),
+                                rotation=openings[0])
+        channels.append((slat, "rotation", times, openings, "LINEAR"))
+    cart = builder.add_node("Cart", mesh=builder.add_box("Cart", (1.0, 0.8, 0.6), cart_material),
+                            translation=(-4.0, 0.4, 0.5))
+    channels.append((cart, "translation", [0.0, 3.0, 6.0], [(-4.0, 0.4, 0.5), (4.0, 0.4, -0.5), (-4.0, 0.4, 0.5)],
+                     "LINEAR"))
+    builder.add_animation("Motion", channels)
+
+    builder.add_camera("Camera", position=(0.0, 3.2, 5.8), target=(0.0, 0.6, -1.5), yfov=1.05,
+                       znear=0.01, zfar=40.0)
+    return builder
+
+
 SCENES = {"CornellBox": cornell_box, "CornellLights": cornell_lights, "Pillars": pillars, "Blinds": blinds,
           "City": city, "Orbit": orbit, "Sun": sun}
+# The hard scenes of the benchmark (scripts/bench/run.py --suite hard): too large to commit
+# (Canopy's buffer is 48 MB), written on demand with --output-dir, never into this folder.
+HARD_SCENES = {"Canopy": canopy, "NightCity": lambda scale=1.0: city(scale, night=True), "Gratings": gratings,
+               "Fans": fans}
 
 
 def main(arguments):
@@ -776,10 +1051,18 @@ def main(arguments):
     parser.add_argument("--city-detail", type=float, default=1.0, metavar="D",
                         help="City variant with D x the facade cells per side (about D^2 x the triangles); "
                              "needs --output-dir")
+    parser.add_argument("--hard", action="store_true",
+                        help="write the benchmark's hard scenes (%s) instead of the committed ones; needs "
+                             "--output-dir" % ", ".join(HARD_SCENES))
     args = parser.parse_args(arguments)
-    unknown = [name for name in args.scenes if name not in SCENES]
+    known = {**SCENES, **HARD_SCENES}
+    unknown = [name for name in args.scenes if name not in known]
     if unknown:
-        parser.error("unknown scene '%s'; expected one of: %s" % (unknown[0], ", ".join(SCENES)))
+        parser.error("unknown scene '%s'; expected one of: %s" % (unknown[0], ", ".join(known)))
+    hard = [name for name in args.scenes if name in HARD_SCENES] or (list(HARD_SCENES) if args.hard else [])
+    if hard and args.output_dir is None:
+        parser.error("%s is a hard scene, generated for the benchmark: it needs --output-dir (it is not committed)"
+                     % hard[0])
     if not (args.scale > 0.0 and math.isfinite(args.scale)):
         parser.error("--scale %r: expected a finite factor > 0" % args.scale)
     if args.scale != 1.0 and args.output_dir is None:
@@ -793,8 +1076,8 @@ def main(arguments):
         parser.error("--pillars-lights/--city-detail need --output-dir: variants are not written over the committed scenes")
     variant_options = {"Pillars": {"lights": args.pillars_lights}, "City": {"detail": args.city_detail}}
     directory = args.output_dir or SCENE_DIR
-    for name in args.scenes or SCENES:
-        builder = SCENES[name](args.scale, **variant_options.get(name, {}))
+    for name in args.scenes or (HARD_SCENES if args.hard else SCENES):
+        builder = known[name](args.scale, **variant_options.get(name, {}))
         for path in builder.write(directory):
             print(path)
 

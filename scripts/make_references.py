@@ -25,6 +25,7 @@ import time
 
 SOURCE_DIR = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 DEFAULT_OUTPUT = os.path.join(SOURCE_DIR, "results", "references")
+DEFAULT_SEED = 1000
 
 def scene_hash(scene_path):
     """SHA-256 over the glTF file and the external buffers it references (data: URIs are
@@ -57,11 +58,14 @@ def camera_name(scene_path):
     return "default"
 
 
-def reference_name(scene_path, width, height, spp, scene_time=None):
+def reference_name(scene_path, width, height, spp, scene_time=None, seed=DEFAULT_SEED):
     scene = os.path.splitext(os.path.basename(scene_path))[0]
     # An animated scene's reference is one pose: the held scene time is part of what it is.
     held = "" if scene_time is None else f".t{scene_time:g}s"
-    return f"{scene}.{camera_name(scene_path)}.{width}x{height}.{spp}spp{held}"
+    # Independent references of one scene (the halves whose difference measures the noise)
+    # differ in their seed only: it must be in the name, or one would replace the other.
+    seeded = "" if seed == DEFAULT_SEED else f".seed{seed}"
+    return f"{scene}.{camera_name(scene_path)}.{width}x{height}.{spp}spp{held}{seeded}"
 
 
 def reference_graph(falcor, samples_per_frame, seed):
@@ -95,7 +99,7 @@ def make_reference(scene, width, height, spp, samples_per_frame, seed, output_di
     digest = scene_hash(scene)
     if scene_time is not None and not (scene_time >= 0.0):
         raise ValueError(f"--time must be a scene time >= 0 s, got {scene_time}")
-    name = reference_name(scene, width, height, spp, scene_time)
+    name = reference_name(scene, width, height, spp, scene_time, seed)
     exr_path = os.path.join(output_dir, name + ".exr")
     sidecar_path = os.path.join(output_dir, name + ".json")
     if not force and is_current(exr_path, sidecar_path, digest):
@@ -150,7 +154,7 @@ def main():
     parser.add_argument("--spp", type=int, default=4096, help="light samples per pixel in total (default 4096)")
     parser.add_argument("--spp-per-frame", type=int, default=64,
                         help="DirectLighting.samplesPerPixel; frames = spp / this (default 64)")
-    parser.add_argument("--seed", type=int, default=1000)
+    parser.add_argument("--seed", type=int, default=DEFAULT_SEED)
     parser.add_argument("--output-dir", default=DEFAULT_OUTPUT)
     parser.add_argument("--time", type=float, default=None,
                         help="hold the scene's animations at this time in seconds (name gets .t<time>s)")

@@ -8,6 +8,9 @@
 #include "Scene/Scene.h"
 #include <pybind11/stl.h>
 #include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <string>
 
 namespace py = pybind11;
 using namespace pybind11::literals;
@@ -236,6 +239,20 @@ void bindUtilities(py::module_& module) {
         py::bytes texels(reinterpret_cast<const char*>(image.pixels.data()), image.pixels.size() * sizeof(float));
         return py::make_tuple(image.width, image.height, texels);
     }, "path"_a, "Reads an EXR as (width, height, bytes): float32 RGBA, row-major, top row first.");
+    // The benchmark averages independent half references into the reference it measures against:
+    // that needs the inverse of read_exr, with the same layout.
+    module.def("write_exr", [](const std::string& path, uint32_t width, uint32_t height, const py::bytes& texels) {
+        const std::string data = texels;
+        const size_t expected = size_t(width) * height * 4 * sizeof(float);
+        if (width == 0 || height == 0 || data.size() != expected)
+            throw std::invalid_argument("write_exr('" + path + "'): texels hold " + std::to_string(data.size()) +
+                                        " bytes; expected width * height * 4 float32 = " + std::to_string(expected) +
+                                        " for " + std::to_string(width) + "x" + std::to_string(height));
+        ImageRGBA image{width, height, std::vector<float>(size_t(width) * height * 4)};
+        std::memcpy(image.pixels.data(), data.data(), expected);
+        writeExr(path, image);
+    }, "path"_a, "width"_a, "height"_a, "texels"_a,
+       "Writes float32 RGBA texels (row-major, top row first: what read_exr returns) as an EXR.");
     // Older Falcor scripts load pass libraries explicitly ("AccumulatePass.dll"); here types load
     // on demand, but the call stays valid and loads "<name>.so" from the plugin search path.
     auto loadLibrary = [](std::string name) {

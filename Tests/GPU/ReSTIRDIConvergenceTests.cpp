@@ -281,13 +281,14 @@ TEST_F(ReSTIRDIConvergenceTest, DefaultSpatiotemporalIsFiniteInEveryFrameOnEvery
 // ---- The configurations compared in docs/RESULTS.md ---------------------------------------------
 
 /// One configuration on one scene. `unbiased`: asserted to converge to the reference; otherwise
-/// its bias is measured and printed (the shipped default, docs/USAGE.md says why).
+/// its bias is measured and printed (Basic's, which docs/USAGE.md documents).
 struct ConfigurationCase {
     const char* name;
     const char* scene;
     bool animated;          ///< Orbit in motion (8 frames 0.1 s apart, across the block's jump)
     const char* biasCorrection;
-    bool cache;             ///< VisCache visibility and cacheSelection, as the shipped graph
+    bool cache;             ///< VisCache final visibility
+    bool cacheSelection;    ///< the RIS target weighted by the cache's µ
     bool unbiased;
 };
 
@@ -309,7 +310,7 @@ TEST_P(ReSTIRDIConfigurationTest, ConvergesToTheReferenceOrReportsItsBias) {
     json cacheProps = json{{"seed", 3}};
     if (c.cache) {
         props["visibility"] = "VisCache";
-        props["cacheSelection"] = true;
+        props["cacheSelection"] = c.cacheSelection;
     }
     Moments estimate = independentRunsInMotion(scene, props, kRuns, times, c.cache ? &cacheProps : nullptr);
     Moments ref = reference(scene); // at the runs' last pose
@@ -326,12 +327,16 @@ TEST_P(ReSTIRDIConfigurationTest, ConvergesToTheReferenceOrReportsItsBias) {
 
 INSTANTIATE_TEST_SUITE_P(
     Shipped, ReSTIRDIConfigurationTest,
-    testing::Values(ConfigurationCase{"UnbiasedFull", "Pillars", false, "RayTraced", false, true},
-                    ConfigurationCase{"UnbiasedFull", "Orbit", true, "RayTraced", false, true},
-                    ConfigurationCase{"RayTracedVisCache", "Pillars", false, "RayTraced", true, true},
-                    ConfigurationCase{"RayTracedVisCache", "Orbit", true, "RayTraced", true, true},
-                    ConfigurationCase{"ShippedDefault", "Pillars", false, "Basic", true, false},
-                    ConfigurationCase{"ShippedDefault", "Orbit", true, "Basic", true, false}),
+    // The shipped graph (scripts/graphs/ReSTIRDI_VisCache.py's SHIPPED): RayTraced, the cache,
+    // no cacheSelection.
+    testing::Values(ConfigurationCase{"UnbiasedFull", "Pillars", false, "RayTraced", false, false, true},
+                    ConfigurationCase{"UnbiasedFull", "Orbit", true, "RayTraced", false, false, true},
+                    ConfigurationCase{"ShippedDefault", "Pillars", false, "RayTraced", true, false, true},
+                    ConfigurationCase{"ShippedDefault", "Orbit", true, "RayTraced", true, false, true},
+                    ConfigurationCase{"RayTracedVisCacheSelection", "Pillars", false, "RayTraced", true, true, true},
+                    ConfigurationCase{"RayTracedVisCacheSelection", "Orbit", true, "RayTraced", true, true, true},
+                    ConfigurationCase{"BasicVisCacheSelection", "Pillars", false, "Basic", true, true, false},
+                    ConfigurationCase{"BasicVisCacheSelection", "Orbit", true, "Basic", true, true, false}),
     [](const testing::TestParamInfo<ConfigurationCase>& info) {
         return std::string(info.param.name) + "_" + info.param.scene + (info.param.animated ? "_InMotion" : "");
     });

@@ -35,7 +35,8 @@ class QuickBenchmark(unittest.TestCase):
         cls.report = None
         if cls.bench.returncode == 0:
             cls.report = run(REPORT, "--results", cls.results, "--modes-results", cls.results,
-                             "-o", os.path.join(cls.tmp.name, "RESULTS.md"), "--no-dynamic")
+                             "-o", os.path.join(cls.tmp.name, "RESULTS.md"), "--no-dynamic",
+                             "--hard-results", os.path.join(cls.tmp.name, "no-hard-run"))
 
     @classmethod
     def tearDownClass(cls):
@@ -93,6 +94,8 @@ class QuickBenchmark(unittest.TestCase):
         with open(os.path.join(self.tmp.name, "RESULTS.md")) as f:
             text = f.read()
         self.assertIn("## Headline: Full vs VisCache", text)
+        self.assertIn("Not measured yet: `PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite hard`",
+                      text, "without a hard-suite run the section names the command")
         self.assertIn("| Pillars | VisCache |", text)
         self.assertIn("final-ray savings", text)
         self.assertIn("## ReSTIR modes at 48×48", text)
@@ -108,6 +111,68 @@ class QuickBenchmark(unittest.TestCase):
                 self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n", path)
             self.assertGreater(os.path.getsize(path), 10_000, f"{path}: suspiciously small plot")
             self.assertIn(f"(images/{name}.png)", text)
+
+
+class HardQuickBenchmark(unittest.TestCase):
+    """run.py --suite hard_quick (three hard scenes, tiny) and its report section: half
+    references with a measured noise floor, every configuration against unbiased Full, Holm
+    verdicts; then report.py --section hard splices it into an existing RESULTS.md."""
+
+    CONFIGS = ["Full", "Full.Basic", "Full.Pairwise", "None", "VisCache", "VisCache+sel", "VisCache.Basic+sel"]
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory(prefix="viscache-bench-hard-")
+        cls.results = os.path.join(cls.tmp.name, "results")
+        cls.bench = run(RUN, "--suite", "hard_quick", "--output-dir", cls.results,
+                        "--references-dir", os.path.join(cls.tmp.name, "refs"))
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def setUp(self):
+        self.assertEqual(self.bench.returncode, 0, f"run.py --suite hard_quick failed:\n{self.bench.stdout}\n"
+                                                   f"{self.bench.stderr}")
+
+    def test_configurations_references_and_floors(self):
+        with open(os.path.join(self.results, "run.json")) as f:
+            data = json.load(f)
+        self.assertEqual([c["name"] for c in data["settings"]["configs"]], self.CONFIGS)
+        by_name = {c["name"]: c for c in data["settings"]["configs"]}
+        self.assertEqual(by_name["Full"]["biasCorrection"], "RayTraced")
+        self.assertEqual(by_name["VisCache.Basic+sel"]["biasCorrection"], "Basic")
+        # The cache configuration of the shipped graph (scripts/render.sh) is among those measured.
+        vc = by_name["VisCache"]["effectiveProperties"]["Spatiotemporal"]["ReSTIRDI"]
+        self.assertEqual((vc["biasCorrection"], vc["cacheSelection"]), ("RayTraced", False))
+        for name, config in by_name.items():
+            effective = config["effectiveProperties"]["Spatiotemporal"]["ReSTIRDI"]
+            self.assertEqual(effective["biasCorrection"], config["biasCorrection"], name)
+        for scene, reference in data["references"].items():
+            self.assertEqual(len(reference["halves"]), 2, scene)
+            self.assertGreater(reference["relMSEFloor"], 0.0, scene)
+            self.assertGreater(reference["meanVarianceRel"], 0.0, scene)
+            self.assertTrue(os.path.exists(os.path.join(SOURCE_DIR, reference["path"])), reference["path"])
+        self.assertEqual(sorted({r["seed"] for r in data["frames"]}), [0, 1])
+
+    def test_section_and_splice(self):
+        report_path = os.path.join(self.tmp.name, "RESULTS.md")
+        with open(report_path, "w") as f:
+            f.write("# Results\n\nintro\n\n## Settings\n\nold settings\n")
+        for _ in range(2):  # a second splice replaces the first
+            r = run(REPORT, "--section", "hard", "--hard-results", self.results, "-o", report_path)
+            self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report_path) as f:
+            text = f.read()
+        self.assertEqual(text.count("## Hard scenes against unbiased Full"), 1)
+        self.assertLess(text.index("## Hard scenes"), text.index("## Settings"))
+        self.assertIn("old settings", text)
+        for scene in ("NightCity", "Gratings", "Fans"):
+            self.assertIn(f"### {scene}", text)
+        for config in self.CONFIGS:
+            self.assertIn(f"| {config} |", text)
+        self.assertIn("Holm-corrected over all 39 bias tests", text)  # 3 scenes x (7 + 6 paired)
+        self.assertIn("`None` (no final ray) has a larger relMSE than unbiased Full", text)
 
 
 class BadInput(unittest.TestCase):

@@ -1,10 +1,12 @@
 """The committed scene suite (Scenes/): valid glTF by the Khronos validator, regenerated
 byte-for-byte by its generator, each scene the hard case its README line promises, and
 scaled copies that keep every radiance."""
+import base64
 import glob
 import json
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
@@ -16,6 +18,7 @@ SCENES_DIR = os.path.join(SOURCE_DIR, "Scenes")
 GENERATOR = os.path.join(SCENES_DIR, "generate_scenes.py")
 VALIDATE_GLTF = os.path.join(SOURCE_DIR, "Tests", "Scenes", "validate_gltf.js")
 SUITE = ["CornellBox", "CornellLights", "Pillars", "Blinds", "City", "Orbit", "Sun"]
+HARD = ["Canopy", "NightCity", "Gratings", "Fans"]
 MAX_SCENE_BYTES = 3 * 1024 * 1024
 
 
@@ -150,6 +153,110 @@ class Generator(unittest.TestCase):
                 if a["type"] == "VEC3" and "bufferView" in a and "target" not in original["bufferViews"][a["bufferView"]]:
                     for c, d in zip(a["max"], b["max"]):
                         self.assertAlmostEqual(d, c * scale, delta=1e-6 * max(1.0, abs(c)))
+
+
+class HardScenes(unittest.TestCase):
+    """The benchmark's hard scenes (generate_scenes.py --hard): not committed, so generated
+    here, validated like the suite and checked for what Scenes/README.md promises."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory(prefix="viscache-hard-scenes-")
+        cls.directory = cls.tmp.name
+        cls.result = generate("--hard", "--output-dir", cls.directory)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def setUp(self):
+        self.assertEqual(self.result.returncode, 0, self.result.stderr)
+
+    def test_the_hard_scenes_have_no_validator_errors(self):
+        paths = sorted(glob.glob(os.path.join(self.directory, "*.gltf")))
+        self.assertEqual(sorted(os.path.basename(p)[:-5] for p in paths), sorted(HARD))
+        for report in validate(paths):
+            self.assertEqual((report["errors"], report["warnings"]), (0, 0),
+                             f"{report['file']}:\n" + "\n".join(report["messages"]))
+
+    def test_regenerating_gives_the_same_bytes(self):
+        import hashlib
+        with tempfile.TemporaryDirectory() as again:
+            result = generate("--hard", "--output-dir", again)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            for name in sorted(os.listdir(self.directory)):
+                digests = [hashlib.sha256(open(os.path.join(d, name), "rb").read()).hexdigest()
+                           for d in (self.directory, again)]
+                self.assertEqual(digests[0], digests[1], name)
+
+    def test_the_hard_scenes_are_never_written_into_scenes(self):
+        result = generate("Canopy")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("--output-dir", result.stderr)
+        self.assertFalse(os.path.exists(os.path.join(SCENES_DIR, "Canopy.gltf")))
+
+    def test_canopy_has_a_million_leaves_a_sun_and_64_small_lamps(self):
+        gltf = load("Canopy", self.directory)
+        leaves = next(m for m in gltf["meshes"] if m["name"] == "Leaves")
+        self.assertGreaterEqual(triangle_count({"accessors": gltf["accessors"], "meshes": [leaves]}), 1_000_000)
+        self.assertEqual(gltf["accessors"][leaves["primitives"][0]["indices"]]["componentType"], 5125,
+                         "one 32-bit-indexed primitive: one large BLAS")
+        lights = punctual_lights(gltf)
+        self.assertEqual([light["type"] for light in lights].count("directional"), 1)
+        lanterns = [n for n in gltf["nodes"] if n["name"].startswith("Lantern")]
+        self.assertGreaterEqual([light["type"] for light in lights].count("point") + len(lanterns), 64)
+        self.assertGreater(emissive_triangle_count(gltf), 0)
+        position = gltf["accessors"][leaves["primitives"][0]["attributes"]["POSITION"]]
+        self.assertGreater(position["max"][1] - position["min"][1], 3.0, "a canopy several metres deep")
+
+    def test_night_city_has_10k_emissive_triangles_among_its_buildings(self):
+        gltf = load("NightCity", self.directory)
+        self.assertGreaterEqual(emissive_triangle_count(gltf), 10_000)
+        self.assertGreaterEqual(triangle_count(gltf), 100_000)
+        self.assertEqual(punctual_lights(gltf), [], "lit by its windows and street lamps alone")
+        camera = next(n for n in gltf["nodes"] if "camera" in n)
+        self.assertLess(camera["translation"][1], 2.0, "seen from the pavement")
+
+    def test_gratings_put_millimetre_bars_in_front_of_every_panel(self):
+        gltf = load("Gratings", self.directory)
+        grille = next(m for m in gltf["meshes"] if m["name"] == "CeilingGrille")
+        position = gltf["accessors"][grille["primitives"][0]["attributes"]["POSITION"]]
+        self.assertGreater(position["max"][0] - position["min"][0], 0.99, "a grille spans its panel")
+        panels = [n for n in gltf["nodes"] if n["name"].startswith("CeilingPanel")]
+        grilles = [n for n in gltf["nodes"] if n["name"].startswith("CeilingGrille")]
+        self.assertEqual(len(panels), len(grilles))
+        for panel, grille_node in zip(panels, grilles):
+            self.assertLess(grille_node["translation"][1], panel["translation"][1], "the grille hangs below")
+        self.assertGreater(triangle_count({"accessors": gltf["accessors"], "meshes": [grille]}), 40 * 2 * 10,
+                           "tens of bars each way")
+        self.assertGreater(emissive_triangle_count(gltf), 0)
+
+    def test_fans_move_their_occluders_and_loop(self):
+        gltf = load("Fans", self.directory)
+        moved = set()
+        for animation in gltf["animations"]:
+            for channel in animation["channels"]:
+                moved.add(gltf["nodes"][channel["target"]["node"]]["name"])
+        self.assertTrue({"Fan0", "Fan1", "Fan2", "Fan3", "Cart"} <= moved)
+        self.assertTrue(any(name.startswith("Louvre") for name in moved))
+        camera = next(n["name"] for n in gltf["nodes"] if "camera" in n)
+        self.assertNotIn(camera, moved, "the camera stands still: every change is an occluder's")
+        self.assertGreaterEqual(len(punctual_lights(gltf)) + emissive_triangle_count(gltf), 16)
+        # Looping: every channel ends on the value it starts with (glTF has no loop flag).
+        data = base64.b64decode(gltf["buffers"][0]["uri"].split(",", 1)[1])
+        for animation in gltf["animations"]:
+            for sampler in animation["samplers"]:
+                accessor = gltf["accessors"][sampler["output"]]
+                view = gltf["bufferViews"][accessor["bufferView"]]
+                width = {"VEC3": 3, "VEC4": 4}[accessor["type"]]
+                values = struct.unpack_from("<%df" % (width * accessor["count"]), data,
+                                            view["byteOffset"] + accessor.get("byteOffset", 0))
+                first, last = values[:width], values[-width:]
+                if width == 4:  # q and -q are the same rotation
+                    self.assertAlmostEqual(abs(sum(a * b for a, b in zip(first, last))), 1.0, places=6,
+                                           msg="a rotation channel that does not loop")
+                else:
+                    self.assertEqual(first, last, "a translation channel that does not loop")
 
 
 class HardCases(unittest.TestCase):

@@ -63,7 +63,8 @@ from run import git_info, load_graph_script, machine_info, read_rgb  # noqa: E40
 
 SCENE = os.path.join(ROOT, "Scenes", "Orbit.gltf")
 CAMERA_ANIMATION = "CameraFlight"
-# name -> ReSTIRDI properties (biasCorrection Basic as in the default graph and the benchmark).
+# name -> ReSTIRDI properties (biasCorrection Basic as in the default suite of the benchmark: the
+# recovery of the cache is the measure here, not the pipeline's bias).
 # NoResampling without candidate visibility: with it, the final ray repeats the candidate ray
 # and always sees the light, so the cache would only ever learn µ = 1.
 GBUFFER_CHANNELS = ["posW", "normW", "faceNormalW", "albedo", "viewW", "mtlParams", "emissive", "mvec"]

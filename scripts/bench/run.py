@@ -14,6 +14,8 @@ Writes into --output-dir (default results/bench/, for --suite modes256 results/b
 committed):
   frames.csv   one row per scene x ReSTIR mode x configuration x seed x measured frame: ms, GPU ms per timer,
                shadow rays per pixel per stage, relMSE, bias, VisCache statistics
+  images.csv   the signed relative error of the accumulated image's mean, per scene x mode x configuration x
+               seed (the hard suite's bias test: one independent sample per repeat)
   tiles.csv    the signed relative error of the accumulated image per tile, per scene x mode x
                configuration x seed (the bias test's samples)
   grid.csv     equal-time renders (reference / Full / VisCache / None) and their relMSE
@@ -47,10 +49,15 @@ import time
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "scripts"))
 import make_references  # noqa: E402  (reused: the reference graph and its cache by scene hash)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import stats  # noqa: E402
 
 RESULTS = os.path.join(ROOT, "results")
-ANIMATED_SCENES = {"Orbit"}
-REFERENCE_SEED = 1000
+ANIMATED_SCENES = {"Orbit", "Fans"}
+REFERENCE_SEED = make_references.DEFAULT_SEED
+# The hard scenes (Scenes/generate_scenes.py --hard): generated here, never committed.
+HARD_SCENES = ["Canopy", "NightCity", "Gratings", "Fans"]
+HARD_SCENE_DIR = os.path.join(RESULTS, "scenes", "hard")
 VISCACHE_LEVELS = 8
 RESTIR_STATS = ["shadowRays", "shadowRays.candidates", "shadowRays.temporal", "shadowRays.spatial",
                 "shadowRays.final", "brdfRays"]
@@ -63,25 +70,35 @@ ERROR_STATS = ["relMSE", "mse", "mae", "nonFinite", "biasMean", "biasWithinSigma
 SUITES = {
     "default": {"scenes": ["Pillars", "Blinds", "City", "Orbit"], "modes": ["Spatiotemporal"], "size": 128,
                 "frames": 32, "warmup": 2, "seeds": 2, "ref_spp": 1024, "configs": None, "grid_frames": 16,
-                "scaling": "default", "output_dir": os.path.join(RESULTS, "bench")},
+                "scaling": "default", "output_dir": os.path.join(RESULTS, "bench"), "half_references": False},
     "quick": {"scenes": ["Pillars"], "modes": ["Spatiotemporal"], "size": 48, "frames": 6, "warmup": 2, "seeds": 1,
               "ref_spp": 128, "configs": ["Full", "None", "VisCache", "VisCache+sel", "fixed_probability"],
-              "grid_frames": 4, "scaling": "quick", "output_dir": os.path.join(RESULTS, "bench")},
+              "grid_frames": 4, "scaling": "quick", "output_dir": os.path.join(RESULTS, "bench"), "half_references": False},
     # The ray-savings target at 256x256 with and without resampling: the cache is what decides
     # the final shadow rays in both, but Spatiotemporal reuse also changes which lights reach it.
     "modes256": {"scenes": ["Pillars", "Blinds", "City"], "modes": ["NoResampling", "Spatiotemporal"], "size": 256,
                  "frames": 32, "warmup": 2, "seeds": 1, "ref_spp": 1024,
                  "configs": ["Full", "None", "VisCache", "VisCache+sel"], "grid_frames": 0, "scaling": None,
-                 "output_dir": os.path.join(RESULTS, "bench-modes256")},
+                 "output_dir": os.path.join(RESULTS, "bench-modes256"), "half_references": False},
+    # The hard scenes against unbiased Full: five round-robin repeats (independent seeds) give
+    # every ratio and bias its interval, and the reference is two independent halves whose
+    # difference measures the noise it adds to relMSE (removed from every relMSE reported).
+    "hard": {"scenes": HARD_SCENES, "modes": ["Spatiotemporal"], "size": 128, "frames": 32, "warmup": 2, "seeds": 5,
+             "ref_spp": 1024, "configs": None, "grid_frames": 0, "scaling": None,
+             "output_dir": os.path.join(RESULTS, "bench-hard"), "half_references": True},
+    # The hard suite's harness test: every scene but Canopy (a million triangles), tiny.
+    "hard_quick": {"scenes": ["NightCity", "Gratings", "Fans"], "modes": ["Spatiotemporal"], "size": 32, "frames": 4,
+                   "warmup": 1, "seeds": 2, "ref_spp": 32, "configs": None, "grid_frames": 0, "scaling": None,
+                   "output_dir": os.path.join(RESULTS, "bench-hard"), "half_references": True},
 }
 # Scaling sweeps per suite: resolution on Pillars, light count on Pillars variants, City facade
 # detail (triangle count), table capacity (entries) on Pillars at the suite's size.
 SCALING = {
     "default": {"sizes": [64, 128, 256, 512], "lights": [16, 64, 256, 1024, 4096],
                 "city_detail": [0.25, 0.5, 1.0, 2.0, 3.0], "capacities": [1 << 12, 1 << 14, 1 << 16, 1 << 18, 1 << 20],
-                "frames": 6, "warmup": 3},
+                "frames": 6, "warmup": 2, "repeats": 5},
     "quick": {"sizes": [32, 48], "lights": [16, 64], "city_detail": [], "capacities": [1 << 10, 1 << 14],
-              "frames": 3, "warmup": 1},
+              "frames": 3, "warmup": 1, "repeats": 2},
 }
 SCALING_CONFIGS = ["Full", "VisCache"]
 
@@ -95,12 +112,27 @@ def load_graph_script():
     return module
 
 
-def all_configs(graphs):
-    """(name, visibility, preset): the two cache-less baselines, then every preset. The graph's
-    default preset is VisCache with cacheSelection; no_cache_selection is plain VisCache."""
-    configs = [("Full", "Full", "default"), ("None", "None", "default"),
-               ("VisCache", "VisCache", "no_cache_selection"), ("VisCache+sel", "VisCache", "default")]
-    configs += [(p, "VisCache", p) for p in [*graphs.PRESETS, *graphs.RESTIR_PRESETS]
+def all_configs(graphs, suite="default"):
+    """(name, visibility, preset, biasCorrection). The default suites: the two cache-less
+    baselines, then every preset, all in the unbiased pipeline (biasCorrection RayTraced), so
+    `Full` is unbiased Full. The graph's "default" preset is VisCache with cacheSelection;
+    no_cache_selection is plain VisCache (the shipped graph's).
+
+    The hard suites: unbiased Full (RayTraced, history rays against the previous frame's
+    acceleration structure; every ratio is against it), Full with Basic and with Pairwise
+    bias correction, None, the cache without cacheSelection in the unbiased pipeline (the
+    graph scripts/render.sh renders: the graph script's SHIPPED), with cacheSelection, and
+    with cacheSelection under Basic (the cheapest cache pipeline, biased as Basic is)."""
+    if suite.startswith("hard"):
+        return [("Full", "Full", "default", "RayTraced"), ("Full.Basic", "Full", "default", "Basic"),
+                ("Full.Pairwise", "Full", "default", "Pairwise"), ("None", "None", "default", "RayTraced"),
+                ("VisCache", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"]),
+                ("VisCache+sel", "VisCache", "default", "RayTraced"),
+                ("VisCache.Basic+sel", "VisCache", "default", "Basic")]
+    configs = [("Full", "Full", "default", "RayTraced"), ("None", "None", "default", "RayTraced"),
+               ("VisCache", "VisCache", "no_cache_selection", "RayTraced"),
+               ("VisCache+sel", "VisCache", "default", "RayTraced")]
+    configs += [(p, "VisCache", p, "RayTraced") for p in [*graphs.PRESETS, *graphs.RESTIR_PRESETS]
                 if p not in ("default", "no_cache_selection")]
     return configs
 
@@ -194,12 +226,13 @@ class Runner:
 
     def __init__(self, falcor, graphs, scene_path, size, config, seed, mode, reference=None, epsilon=0.01,
                  cache=None):
-        self.name, self.visibility, self.preset = config
+        self.name, self.visibility, self.preset, self.bias_correction = config
         self.scene_path, self.mode = scene_path, mode
         self.m = falcor.Mogwai(width=size, height=size)
         self.m.load_scene(scene_path)
         graph_name = f"{self.name}.{mode}.s{seed}".replace("+", "_")
-        g = graphs.render_graph_ReSTIRDI_VisCache(self.preset, self.visibility, seed, graph_name, cache, mode)
+        g = graphs.render_graph_ReSTIRDI_VisCache(self.preset, self.visibility, seed, graph_name, cache, mode,
+                                                  self.bias_correction)
         if reference:
             g.create_pass("ErrorMeasure", "ErrorMeasure", {"referenceImagePath": reference, "epsilon": epsilon})
             g.add_edge("AccumulatePass.output", "ErrorMeasure.source")
@@ -253,12 +286,12 @@ def row_from_stats(stats, pixels):
     return row
 
 
-def tile_bias(falcor, bias_exr, reference_mean, tile):
-    """Signed error of each tile's mean, relative to the reference's image mean, so the mean over
-    tiles is the relative error of the image mean. Tiles (not pixels) are the samples: spatial
-    reuse correlates nearby pixels, tiles far apart much less."""
+def tile_bias(bias, reference_mean, tile):
+    """Signed error of each tile's mean (bias: the accumulated image minus the reference),
+    relative to the reference's image mean, so the mean over tiles is the relative error of the
+    image mean. Tiles (not pixels) are the samples: spatial reuse correlates nearby pixels,
+    tiles far apart much less."""
     import numpy as np
-    bias = read_rgb(falcor, bias_exr)
     h, w, _ = bias.shape
     values = []
     for y in range(0, h - tile + 1, tile):
@@ -281,15 +314,58 @@ def reference_for(scene, path, size, args, progress):
         per_frame, spp, frames_needed = min(64, args.ref_spp), args.ref_spp, None
         spp -= spp % per_frame
     t = time.monotonic()
-    progress.note(f"reference {scene} {size}x{size}, {spp} spp ({per_frame} per frame) ...")
-    exr, sidecar = make_references.make_reference(path, size, size, spp, per_frame, REFERENCE_SEED,
-                                                  args.references_dir, quiet=True)
-    if frames_needed is not None and sidecar["frames"] != frames_needed:
-        # The cache is keyed by samples per pixel; an animated reference also needs its frames.
-        exr, sidecar = make_references.make_reference(path, size, size, spp, per_frame, REFERENCE_SEED,
-                                                      args.references_dir, force=True, quiet=True)
-    return {"path": os.path.relpath(exr, ROOT), "sidecar": sidecar, "animated": scene in ANIMATED_SCENES,
-            "secondsThisRun": round(time.monotonic() - t, 3)}
+
+    def render(samples, seed):
+        progress.note(f"reference {scene} {size}x{size}, {samples} spp ({per_frame} per frame, seed {seed}) ...")
+        exr, sidecar = make_references.make_reference(path, size, size, samples, per_frame, seed,
+                                                      args.references_dir, quiet=True)
+        if frames_needed is not None and sidecar["frames"] != frames_needed:
+            # The cache is keyed by samples per pixel; an animated reference also needs its frames.
+            exr, sidecar = make_references.make_reference(path, size, size, samples, per_frame, seed,
+                                                          args.references_dir, force=True, quiet=True)
+        return exr, sidecar
+
+    if not args.half_references:
+        exr, sidecar = render(spp, REFERENCE_SEED)
+        return {"path": os.path.relpath(exr, ROOT), "sidecar": sidecar, "animated": scene in ANIMATED_SCENES,
+                "secondsThisRun": round(time.monotonic() - t, 3)}
+    half = spp // 2
+    per_frame = min(per_frame, half) if frames_needed is None else half // max(1, frames_needed)
+    if per_frame < 1:
+        raise ValueError(f"--ref-spp {spp}: each half of an animated reference needs a sample in each of "
+                         f"{frames_needed} frames")
+    half -= half % per_frame
+    halves = [render(half, seed) for seed in (REFERENCE_SEED, REFERENCE_SEED + 1)]
+    name = make_references.reference_name(path, size, size, 2 * half)
+    return combine_halves(falcor_module(), scene, halves, os.path.join(args.references_dir, name + ".halves.exr"),
+                          args.epsilon, t)
+
+
+def falcor_module():
+    import falcor
+    return falcor
+
+
+def combine_halves(falcor, scene, halves, path, epsilon, start):
+    """The reference R = (A + B) / 2 of two independent halves, written beside them, with the
+    noise it adds to relMSE (stats.reference_noise_floor) and the variance of its image mean."""
+    import numpy as np
+    (a_path, a_side), (b_path, b_side) = halves
+    a, b = read_rgb(falcor, a_path), read_rgb(falcor, b_path)
+    combined = 0.5 * (a + b)
+    rgba = np.concatenate([combined, np.ones(combined.shape[:2] + (1,), np.float32)], axis=2).astype(np.float32)
+    falcor.write_exr(path, rgba.shape[1], rgba.shape[0], rgba.tobytes())
+    floor, floor_se = stats.reference_noise_floor(a, b, epsilon)
+    mean = float(combined[np.isfinite(combined).all(axis=2)].mean())
+    sidecar = dict(a_side, samplesPerPixel=a_side["samplesPerPixel"] + b_side["samplesPerPixel"],
+                   frames=a_side["frames"], seconds=round(a_side["seconds"] + b_side["seconds"], 3),
+                   seed=[a_side["seed"], b_side["seed"]])
+    return {"path": os.path.relpath(path, ROOT), "sidecar": sidecar, "animated": scene in ANIMATED_SCENES,
+            "secondsThisRun": round(time.monotonic() - start, 3),
+            "halves": [os.path.relpath(a_path, ROOT), os.path.relpath(b_path, ROOT)],
+            "relMSEFloor": floor, "relMSEFloorSE": floor_se, "imageMean": mean,
+            # The variance of R's relative image-mean error: what a bias against R cannot resolve.
+            "meanVarianceRel": stats.reference_mean_variance(a, b) / (mean * mean)}
 
 
 def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out, properties):
@@ -305,6 +381,8 @@ def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out
     tile = max(8, args.size // 4)
     for mode, seed in [(mode, seed) for mode in args.modes for seed in range(args.seeds)]:
         runners = [Runner(falcor, graphs, path, args.size, c, seed, mode, ref_abs, args.epsilon) for c in configs]
+        reference.setdefault("triangles", runners[0].m.scene_triangle_count)
+        reference.setdefault("lights", runners[0].m.scene_light_count)
         for r in runners:
             properties.setdefault(r.name, {}).setdefault(mode, r.properties())
         for _ in range(args.warmup):
@@ -316,7 +394,7 @@ def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out
         for frame in range(1, args.frames + 1):
             for r in runners:
                 row = {"scene": scene, "mode": mode, "config": r.name, "visibility": r.visibility,
-                       "preset": r.preset, "seed": seed, "frame": frame}
+                       "preset": r.preset, "biasCorrection": r.bias_correction, "seed": seed, "frame": frame}
                 row.update(r.render(pixels))
                 # ErrorMeasure's mean signed error of the accumulated image, relative to the reference.
                 row["biasRel"] = row["biasMean"] / reference_mean
@@ -327,10 +405,20 @@ def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out
                 progress.step(f"{scene} {mode} s{seed} frame {frame}/{args.frames}")
         for r in runners:
             files = r.capture(captures, f"{r.name}.{mode}.s{seed}".replace("+", "_"))
-            bias = [p for p in files if ".ErrorMeasure.bias." in p and p.endswith(".exr")]
-            if len(bias) != 1:
-                raise RuntimeError(f"{scene} {mode} {r.name}: expected one ErrorMeasure.bias EXR capture, got {files}")
-            for i, value in enumerate(tile_bias(falcor, bias[0], reference_mean, tile)):
+            image = [p for p in files if ".AccumulatePass.output." in p and p.endswith(".exr")]
+            if len(image) != 1:
+                raise RuntimeError(f"{scene} {mode} {r.name}: expected one AccumulatePass.output EXR capture, got {files}")
+            # The error of the accumulated image itself (the mean of the measured frames, each
+            # weighted alike, as the reference weights them), not ErrorMeasure's bias output:
+            # that averages the running means of the accumulated frames, which weights the first
+            # frames most and so, in an animated scene, measures another mean than the reference.
+            error = read_rgb(falcor, image[0]) - ref_rgb
+            finite = np.isfinite(error).all(axis=2)
+            out["images"].append({"scene": scene, "mode": mode, "config": r.name, "seed": seed,
+                                  "frames": args.frames, "exr": os.path.relpath(image[0], ROOT),
+                                  "biasRel": float(error[finite].mean() / reference_mean),
+                                  "nonFinitePixels": int((~finite).sum())})
+            for i, value in enumerate(tile_bias(error, reference_mean, tile)):
                 out["tiles"].append({"scene": scene, "mode": mode, "config": r.name, "seed": seed, "tile": i,
                                      "tilePixels": tile, "biasRel": value})
         del runners
@@ -386,8 +474,38 @@ def equal_time_grid(falcor, graphs, scene, configs, reference, args, progress, o
 
 
 def scene_path(scene):
-    """A suite scene name, or a path to a .gltf (scaling variants)."""
-    return scene if scene.endswith(".gltf") else os.path.join(ROOT, "Scenes", scene + ".gltf")
+    """A suite scene name (a hard scene is generated under results/), or a path to a .gltf
+    (scaling variants)."""
+    if scene.endswith(".gltf"):
+        return scene
+    if scene in HARD_SCENES:
+        return os.path.join(HARD_SCENE_DIR, scene + ".gltf")
+    return os.path.join(ROOT, "Scenes", scene + ".gltf")
+
+
+def generate_hard_scenes(scenes):
+    """Writes the hard scenes the run needs unless this generator already wrote them: a stamp
+    holds the generator's SHA-256 (the scenes are deterministic, so equal generators give equal
+    files, and the references cached by scene hash stay valid)."""
+    import hashlib
+    wanted = [s for s in scenes if s in HARD_SCENES]
+    if not wanted:
+        return
+    generator = os.path.join(ROOT, "Scenes", "generate_scenes.py")
+    with open(generator, "rb") as f:
+        digest = hashlib.sha256(f.read()).hexdigest()
+    stamp = os.path.join(HARD_SCENE_DIR, "generator.sha256")
+    current = os.path.exists(stamp) and open(stamp).read().strip() == digest
+    missing = [s for s in wanted if not (current and os.path.exists(scene_path(s)))]
+    if missing:
+        subprocess.run([sys.executable, generator, *missing, "--output-dir", HARD_SCENE_DIR], check=True,
+                       capture_output=True, text=True)
+        if not current:
+            for s in HARD_SCENES:  # written by another generator: not to be mixed with these
+                if s not in missing and os.path.exists(scene_path(s)):
+                    os.remove(scene_path(s))
+        with open(stamp, "w") as f:
+            f.write(digest + "\n")
 
 
 def generate_variant(kind, value, directory):
@@ -403,64 +521,76 @@ def generate_variant(kind, value, directory):
 
 def scaling_study(falcor, graphs, sweeps, args, progress, out):
     """Frame time, rays and cache memory against resolution, lights, triangles; occupancy and
-    probe length against table capacity. One runner per configuration and sweep: a resize or a
-    scene load keeps its pipelines where it can, so most points pay no compile. The first ReSTIR
-    mode of --modes."""
+    probe length against table capacity. The configurations of SCALING_CONFIGS are runners
+    that exist side by side and render round-robin, one frame each in turn, at every point,
+    `repeats` times (restart, warm-up, measured frames): each repeat is one row per
+    configuration, so a ratio pairs the configurations of one repeat and carries an interval
+    over the repeats. A resize or a scene load keeps a runner's pipelines where it can, so most
+    points pay no compile. The capacity sweep has the cache alone (no ratio to pair). The first
+    ReSTIR mode of --modes."""
     configs = [c for c in all_configs(graphs) if c[0] in SCALING_CONFIGS]
     variants = os.path.join(args.output_dir, "scenes")
 
-    def measure(runner, sweep, x, size):
+    def measure(runners, sweep, x, size):
         pixels = size * size
-        for _ in range(sweeps["warmup"]):
-            runner.render(pixels)
-            progress.step(f"scaling {sweep} {x:g} {runner.name} warm-up")
-        rows = []
-        for _ in range(sweeps["frames"]):
-            rows.append(runner.render(pixels))
-            progress.step(f"scaling {sweep} {x:g} {runner.name}")
-        m = runner.m
-
-        def avg(key):
-            values = [r[key] for r in rows if r[key] != ""]
-            return sum(values) / len(values) if values else ""
-        out["scaling"].append({
-            "sweep": sweep, "x": x, "mode": runner.mode, "config": runner.name, "scene": os.path.relpath(runner.scene_path, ROOT),
-            "width": size, "height": size, "triangles": m.scene_triangle_count, "lights": m.scene_light_count,
-            "frames": len(rows), "frameMs": avg("frameMs"), "gpuMs.lighting": avg("gpuMs.lighting"),
-            "shadowRaysPerPixel": avg("shadowRaysPerPixel"), "vc.tableBytes": rows[-1]["vc.tableBytes"],
-            "vc.tableEntries": rows[-1]["vc.tableEntries"], "vc.occupancy": rows[-1]["vc.occupancy"],
-            "vc.probeSlotsPerLookup": avg("vc.probeSlotsPerLookup"), "vc.misses": avg("vc.misses"),
-            "vc.evictions": avg("vc.evictions"), "vc.lookups": avg("vc.lookups")})
+        for repeat in range(sweeps["repeats"]):
+            for runner in runners:
+                runner.restart()
+            for _ in range(sweeps["warmup"]):
+                for runner in runners:
+                    runner.render(pixels)
+                    progress.step(f"scaling {sweep} {x:g} {runner.name} warm-up")
+            rows = {runner.name: [] for runner in runners}
+            for _ in range(sweeps["frames"]):
+                for runner in runners:
+                    rows[runner.name].append(runner.render(pixels))
+                    progress.step(f"scaling {sweep} {x:g} {runner.name} repeat {repeat + 1}")
+            for runner in runners:
+                out["scaling"].append(scaling_row(runner, sweep, x, size, repeat, rows[runner.name]))
 
     pillars = scene_path("Pillars")
-    for config in configs:
-        runner = Runner(falcor, graphs, pillars, sweeps["sizes"][0], config, 0, args.modes[0])
-        for size in sweeps["sizes"]:
+    runners = [Runner(falcor, graphs, pillars, sweeps["sizes"][0], config, 0, args.modes[0]) for config in configs]
+    for size in sweeps["sizes"]:
+        for runner in runners:
             runner.m.resize_frame_buffer(size, size)
-            runner.restart()
-            measure(runner, "pixels", size * size, size)
+        measure(runners, "pixels", size * size, size)
+    for runner in runners:
         runner.m.resize_frame_buffer(args.size, args.size)
-        for lights in sweeps["lights"]:
-            runner.scene_path = generate_variant("lights", lights, variants)
-            runner.restart()
-            measure(runner, "lights", runner.m.scene_light_count, args.size)
-        for detail in sweeps["city_detail"]:
-            runner.scene_path = generate_variant("city_detail", detail, variants)
-            runner.restart()
-            measure(runner, "triangles", runner.m.scene_triangle_count, args.size)
-        del runner
+    for kind, values, sweep in (("lights", sweeps["lights"], "lights"), ("city_detail", sweeps["city_detail"], "triangles")):
+        for value in values:
+            for runner in runners:
+                runner.scene_path = generate_variant(kind, value, variants)
+            runners[0].restart()  # the swept quantity is known once the scene is loaded
+            x = runners[0].m.scene_light_count if sweep == "lights" else runners[0].m.scene_triangle_count
+            measure(runners, sweep, x, args.size)
+    del runners
     by_name = {c[0]: c for c in all_configs(graphs)}
     for capacity in sweeps["capacities"]:
         runner = Runner(falcor, graphs, pillars, args.size, by_name["VisCache"], 0, args.modes[0],
                         cache={"capacity": capacity})
-        runner.restart()
-        measure(runner, "capacity", capacity, args.size)
+        measure([runner], "capacity", capacity, args.size)
         del runner
+
+
+def scaling_row(runner, sweep, x, size, repeat, rows):
+    m = runner.m
+
+    def avg(key):
+        values = [r[key] for r in rows if r[key] != ""]
+        return sum(values) / len(values) if values else ""
+    return {"sweep": sweep, "x": x, "repeat": repeat, "mode": runner.mode, "config": runner.name,
+            "scene": os.path.relpath(runner.scene_path, ROOT), "width": size, "height": size,
+            "triangles": m.scene_triangle_count, "lights": m.scene_light_count, "frames": len(rows),
+            "frameMs": avg("frameMs"), "gpuMs.lighting": avg("gpuMs.lighting"),
+            "shadowRaysPerPixel": avg("shadowRaysPerPixel"), "vc.tableBytes": rows[-1]["vc.tableBytes"],
+            "vc.tableEntries": rows[-1]["vc.tableEntries"], "vc.occupancy": rows[-1]["vc.occupancy"],
+            "vc.probeSlotsPerLookup": avg("vc.probeSlotsPerLookup"), "vc.misses": avg("vc.misses"),
+            "vc.evictions": avg("vc.evictions"), "vc.lookups": avg("vc.lookups")}
 
 
 def scaling_frames(sweeps):
     points = (len(sweeps["sizes"]) + len(sweeps["lights"]) + len(sweeps["city_detail"])) * len(SCALING_CONFIGS)
-    return (points + len(sweeps["capacities"])) * (sweeps["warmup"] + sweeps["frames"])
+    return (points + len(sweeps["capacities"])) * (sweeps["warmup"] + sweeps["frames"]) * sweeps["repeats"]
 
 
 def write_csv(path, rows):
@@ -519,8 +649,9 @@ def parse_args(argv):
     if len(set(args.modes)) != len(args.modes):
         parser.error(f"--modes: a mode named twice in {' '.join(args.modes)}")
     for scene in args.scenes:
-        if not os.path.exists(scene_path(scene)):
-            parser.error(f"--scenes: no scene '{scene}' (expected a name of Scenes/*.gltf)")
+        if scene not in HARD_SCENES and not os.path.exists(scene_path(scene)):
+            parser.error(f"--scenes: no scene '{scene}' (expected a name of Scenes/*.gltf or a hard scene: "
+                         f"{', '.join(HARD_SCENES)})")
     args.output_dir = os.path.abspath(args.output_dir)
     return parser, args
 
@@ -528,10 +659,10 @@ def parse_args(argv):
 def main(argv):
     parser, args = parse_args(argv)
     graphs = load_graph_script()
-    known = all_configs(graphs)
+    known = all_configs(graphs, args.suite)
     if args.list_configs:
-        for name, visibility, preset in known:
-            print(f"{name:<24} visibility {visibility:<9} preset {preset}")
+        for name, visibility, preset, bias_correction in known:
+            print(f"{name:<24} visibility {visibility:<9} preset {preset:<20} biasCorrection {bias_correction}")
         return
     if args.configs:
         unknown = [c for c in args.configs if c not in {k[0] for k in known}]
@@ -546,6 +677,7 @@ def main(argv):
 
     import falcor
     start = time.monotonic()
+    generate_hard_scenes(args.scenes)
     started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
     load_before = load_average()
     git = git_info()  # recorded before rendering: the tree may move on while a long run goes
@@ -554,7 +686,7 @@ def main(argv):
     per_scene = len(args.modes) * args.seeds * len(configs) * (args.warmup + args.frames) + \
         (3 * (args.warmup + 2 * args.grid_frames) if args.grid_frames else 0)
     progress = Progress(len(args.scenes) * per_scene + (scaling_frames(sweeps) if sweeps else 0))
-    out = {"frames": [], "tiles": [], "grid": [], "scaling": []}
+    out = {"frames": [], "tiles": [], "images": [], "grid": [], "scaling": []}
     references, phase_seconds, properties = {}, {}, {}
     for scene in args.scenes:
         references[scene] = reference_for(scene, scene_path(scene), args.size, args, progress)
@@ -592,11 +724,12 @@ def main(argv):
         "settings": {"suite": args.suite, "scenes": args.scenes, "modes": args.modes, "width": args.size, "height": args.size,
                      "frames": args.frames, "warmup": args.warmup, "seeds": args.seeds, "epsilon": args.epsilon,
                      "refSpp": args.ref_spp, "gridFrames": args.grid_frames, "referenceSeed": REFERENCE_SEED,
+                     "halfReferences": args.half_references,
                      "animatedScenes": sorted(ANIMATED_SCENES & set(args.scenes)),
-                     "configs": [{"name": n, "visibility": v, "preset": p,
+                     "configs": [{"name": n, "visibility": v, "preset": p, "biasCorrection": b,
                                   "properties": graphs.PRESETS.get(p, graphs.RESTIR_PRESETS.get(p, {})),
                                   "effectiveProperties": properties.get(n, {})}
-                                 for n, v, p in configs],
+                                 for n, v, p, b in configs],
                      "scaling": sweeps},
         "references": references,
         "csv": {table: os.path.relpath(path, ROOT) for table, path in csvs.items()},

@@ -1,7 +1,14 @@
 # ReSTIR DI with the visibility cache: the VisCache pass owns the table and runs first (an
 # execution edge orders it before ReSTIRDI, which finds the table in the graph dictionary);
-# ReSTIRDI's final visibility is the cache's unbiased control-variate estimate, and its RIS
-# target is weighted by max(µ, µmin) (cacheSelection). Accumulated and tone mapped.
+# ReSTIRDI's final visibility is the cache's unbiased control-variate estimate. Accumulated and
+# tone mapped.
+#
+# The shipped graph (this script as mogwai runs it, scripts/render.sh's default) is SHIPPED
+# below: biasCorrection RayTraced (history rays against the previous frame's scene), so the
+# whole pipeline is unbiased, and cacheSelection off. On the hard scenes of the benchmark
+# (docs/RESULTS.md, "Hard scenes against unbiased Full") it is the cache configuration that
+# matches unbiased Full's error at the least time; Basic is up to 10 % dark there, and
+# cacheSelection (the RIS target weighted by max(µ, µmin)) costs more than it saves.
 #
 #   build/release/bin/mogwai --headless -S Scenes/Pillars.gltf -s scripts/graphs/ReSTIRDI_VisCache.py \
 #       --frames 16 --output-dir results/viscache
@@ -11,9 +18,10 @@
 # render_graph_ReSTIRDI_VisCache(visibility="Full" | "None") is the same pipeline without the
 # cache, the baseline scripts/bench/run.py measures the presets against; mode="NoResampling" (or
 # Temporal, Spatial; default Spatiotemporal) picks ReSTIRDI's resampling mode;
-# bias_correction="RayTraced" (or Pairwise, Off; default Basic) ReSTIRDI's bias correction.
-# The default, Basic, is biased where visibility differs between reused surfaces (measured:
-# 3.2 % dark on Orbit in motion, docs/DESIGN.md); RayTraced is unbiased.
+# bias_correction="Basic" (or Pairwise, Off; default RayTraced) ReSTIRDI's bias correction.
+# Basic and Pairwise are biased where visibility differs between reused surfaces (measured:
+# 3.2 % dark on Orbit in motion, 10 % on the hard Canopy scene; docs/DESIGN.md); RayTraced is
+# unbiased. The "default" preset keeps cacheSelection on; SHIPPED's preset turns it off.
 import os
 
 from falcor import *
@@ -36,10 +44,12 @@ RESTIR_PRESETS = {
 }
 RESTIR_MODES = ("NoResampling", "Temporal", "Spatial", "Spatiotemporal")
 BIAS_CORRECTIONS = ("Off", "Basic", "Pairwise", "RayTraced")
+# What the module-level graph below is (and VISCACHE_PRESET overrides the preset of).
+SHIPPED = {"preset": "no_cache_selection", "bias_correction": "RayTraced"}
 
 
 def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, name="ReSTIRDI_VisCache", cache=None,
-                                   mode="Spatiotemporal", bias_correction="Basic"):
+                                   mode="Spatiotemporal", bias_correction="RayTraced"):
     """visibility "Full" or "None" builds the same pipeline without the cache (the baselines the
     presets are measured against); seed goes to ReSTIRDI and VisCache (independent runs); cache
     holds further VisCache properties, applied over the preset's (e.g. a table capacity); mode is
@@ -77,6 +87,7 @@ def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, n
     return g
 
 
-ReSTIRDI_VisCache = render_graph_ReSTIRDI_VisCache()
+ReSTIRDI_VisCache = render_graph_ReSTIRDI_VisCache(os.environ.get("VISCACHE_PRESET", SHIPPED["preset"]),
+                                                   bias_correction=SHIPPED["bias_correction"])
 try: m.addGraph(ReSTIRDI_VisCache)
 except NameError: None

@@ -1,0 +1,111 @@
+"""scripts/bench/stats.py, the benchmark's statistics, against published values and against
+simulations whose answer is known: a wrong quantile, a Holm step that stops too late or a
+noise floor off by a factor fails here before it moves a number in docs/RESULTS.md."""
+import math
+import os
+import random
+import sys
+import unittest
+
+from mogwai_test_support import SOURCE_DIR
+
+sys.path.insert(0, os.path.join(SOURCE_DIR, "scripts", "bench"))
+import stats  # noqa: E402
+
+
+class StudentT(unittest.TestCase):
+    def test_quantiles_match_the_published_table(self):
+        # Two-sided 95 % critical values (any statistics table, e.g. NIST/SEMATECH 1.3.6.7.2).
+        for dof, value in ((1, 12.706), (2, 4.303), (4, 2.776), (9, 2.262), (30, 2.042), (1000, 1.962)):
+            self.assertAlmostEqual(stats.t_quantile(0.975, dof), value, places=3, msg=f"{dof} degrees of freedom")
+
+    def test_two_sided_p_matches_closed_forms(self):
+        # dof 1 is the Cauchy distribution, dof 2 has P(|T| > t) = 1 - t / sqrt(2 + t^2).
+        for t in (0.3, 1.0, 2.5, 10.0):
+            self.assertAlmostEqual(stats.t_two_sided_p(t, 1), 1.0 - 2.0 * math.atan(t) / math.pi, places=10)
+            self.assertAlmostEqual(stats.t_two_sided_p(t, 2), 1.0 - t / math.sqrt(2.0 + t * t), places=10)
+        self.assertEqual(stats.t_two_sided_p(0.0, 4), 1.0)
+
+    def test_interval_covers_the_true_mean_95_percent_of_the_time(self):
+        # 4,000 intervals of 5 normal draws: coverage 0.95 with a standard error of 0.0034, so
+        # the bounds 0.935..0.965 fail a correct interval with probability < 1e-5; normal
+        # quantiles instead of t (coverage 0.88) fail.
+        rng = random.Random(7)
+        covered = 0
+        for _ in range(4000):
+            mean, half, _, _ = stats.mean_interval([rng.gauss(3.0, 2.0) for _ in range(5)])
+            covered += abs(mean - 3.0) <= half
+        self.assertGreater(covered / 4000, 0.935)
+        self.assertLess(covered / 4000, 0.965)
+
+    def test_ratio_interval_is_symmetric_under_inversion(self):
+        a, b = [10.0, 11.0, 10.5, 9.8, 10.2], [5.0, 5.4, 5.1, 5.0, 5.2]
+        ratio, low, high = stats.ratio_interval(a, b)
+        inverse, ilow, ihigh = stats.ratio_interval(b, a)
+        self.assertAlmostEqual(ratio * inverse, 1.0)
+        self.assertAlmostEqual(low * ihigh, 1.0)
+        self.assertLess(low, ratio)
+        self.assertLess(ratio, high)
+
+    def test_one_repeat_is_refused(self):
+        with self.assertRaises(ValueError):
+            stats.mean_interval([1.0])
+
+
+class Holm(unittest.TestCase):
+    def test_step_down_rejects_in_order_and_stops_at_the_first_failure(self):
+        # m = 4: thresholds 0.0125, 0.0167, 0.025, 0.05 in p order.
+        rejected, adjusted = stats.holm([0.01, 0.04, 0.03, 0.005])
+        self.assertEqual(rejected, [True, False, False, True])
+        for value, expected in zip(adjusted, [0.03, 0.06, 0.06, 0.02]):
+            self.assertAlmostEqual(value, expected)
+        # Bonferroni would keep 0.015 (> 0.05 / 3); Holm rejects it at the second step.
+        self.assertEqual(stats.holm([0.001, 0.015, 0.5])[0], [True, True, False])
+
+    def test_familywise_error_stays_below_alpha_under_the_null(self):
+        # 2,000 reports of 10 true null hypotheses: at most 5 % of reports reject anything
+        # (here about 4.9 %); rejecting at p < 0.05 each would do so in 40 % of them.
+        rng = random.Random(11)
+        any_rejected = sum(any(stats.holm([rng.random() for _ in range(10)])[0]) for _ in range(2000))
+        self.assertLess(any_rejected / 2000, 0.065)
+
+
+class ReferenceNoiseFloor(unittest.TestCase):
+    def test_the_floor_is_what_the_reference_adds_to_relmse(self):
+        import numpy as np
+        rng = np.random.default_rng(5)
+        truth = rng.uniform(0.2, 2.0, size=(128, 128, 3))
+        sigma = 0.1 * truth  # per-sample noise of one half reference: R has 7 % relative noise
+        a = truth + sigma * rng.standard_normal(truth.shape)
+        b = truth + sigma * rng.standard_normal(truth.shape)
+        reference = 0.5 * (a + b)
+        epsilon = 0.01
+        estimate = truth + 0.2 * truth * rng.standard_normal(truth.shape)
+        measured = float(((estimate - reference) ** 2 / (reference ** 2 + epsilon)).mean())
+        floor, floor_se = stats.reference_noise_floor(a, b, epsilon)
+        against_truth = float(((estimate - truth) ** 2 / (truth ** 2 + epsilon)).mean())
+        # Var(R) = sigma^2 / 2 = 0.005 truth^2: a floor near 0.005 of the 0.04 + 0.005 measured.
+        self.assertAlmostEqual(floor / 0.005, 1.0, delta=0.05)
+        self.assertLess(floor_se, 0.0002)
+        # Removing it recovers the estimate's own error to first order in the reference's
+        # relative noise (here within 5 %); at 20 % noise (a floor of 0.04) the terms of second
+        # order in the denominator R^2 are as large as the floor and the subtraction is no cure.
+        self.assertLess(abs((measured - floor) / against_truth - 1.0), 0.05)
+        self.assertGreater(measured / against_truth - 1.0, 0.1, "without the floor the error is overstated")
+
+    def test_reference_mean_variance_matches_the_spread_of_image_means(self):
+        import numpy as np
+        rng = np.random.default_rng(9)
+        means = []
+        for _ in range(200):
+            a = 1.0 + 0.5 * rng.standard_normal((32, 32, 1)) * np.ones(3)
+            b = 1.0 + 0.5 * rng.standard_normal((32, 32, 1)) * np.ones(3)
+            means.append(float((0.5 * (a + b)).mean()))
+            estimate = stats.reference_mean_variance(a, b)
+        # Var(mean R) = 0.25 / 2 / 1024 = 1.22e-4: the estimate of one pair and the spread of 200 agree.
+        self.assertAlmostEqual(estimate / 1.2207e-4, 1.0, delta=0.15)
+        self.assertAlmostEqual(float(np.var(means, ddof=1)) / 1.2207e-4, 1.0, delta=0.3)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,255 @@
+#!/usr/bin/python3
+"""Markdown for the hard-scene suite (scripts/bench/run.py --suite hard): every configuration
+against unbiased Full on Canopy, NightCity, Gratings and Fans, with intervals from the
+independent round-robin repeats, relMSE without the reference's own noise and bias verdicts
+corrected for the number of tests (Holm).
+
+    /usr/bin/python3 scripts/bench/report_hard.py [--results results/bench-hard]   # prints the section
+
+As a module: markdown_section(data) -> str (report.py puts it into docs/RESULTS.md). Every
+number is computed here from run.json's rows; the rules:
+
+- a repeat is one seed: all configurations of a scene render round-robin in it, so a ratio of
+  two configurations pairs their values of the same repeat;
+- ms/frame: a repeat's mean frameMs over its measured frames from frame 2 on; mean ± the
+  Student-t 95 % half-width over repeats; ms ratio: geometric mean of the paired ratios with
+  its interval (stats.ratio_interval);
+- relMSE after n frames: ErrorMeasure's, minus the reference's noise floor (estimated from its
+  two independent halves, stats.reference_noise_floor);
+- equal time as in docs/RESULTS.md's headline (Results.equal_time_ratio), per repeat, then the
+  geometric mean and its interval;
+- bias: a repeat's signed error of the accumulated image's mean (the mean of its measured
+  frames, images.csv) over the reference's image mean; mean ± 95 % interval over repeats, the reference's own image-mean variance added
+  to the squared standard error; two-sided t tests, Holm-corrected over every test of the
+  section; "detectable" is the bias this test finds with 90 % power.
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+sys.path.insert(0, HERE)
+import stats  # noqa: E402
+from summary import Results  # noqa: E402
+
+HARD_COMMAND = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite hard"
+BASE = "Full"
+STAGES = ["candidates", "temporal", "spatial", "final"]
+ALPHA = 0.05
+TARGET_DETECTABLE = 0.005  # the aim: 0.5 % of the image mean at 90 % power
+
+
+def fmt(value, digits=3):
+    return "n/a" if value is None or not math.isfinite(value) else f"{value:.{digits}f}"
+
+
+def interval_text(mean, half, digits=3, scale=1.0, unit=""):
+    if not (math.isfinite(mean) and math.isfinite(half)):
+        return "n/a"
+    return f"{scale * mean:.{digits}f} ± {scale * half:.{digits}f}{unit}"
+
+
+def ratio_text(ratio, low, high, digits=3):
+    if not all(math.isfinite(v) for v in (ratio, low, high)):
+        return "n/a"
+    return f"{ratio:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+
+
+def log_interval(values):
+    """Geometric mean and 95 % interval of positive per-repeat ratios (nan if any is not)."""
+    if len(values) < 2 or not all(math.isfinite(v) and v > 0.0 for v in values):
+        return float("nan"), float("nan"), float("nan")
+    mean, half, _, _ = stats.mean_interval([math.log(v) for v in values])
+    return math.exp(mean), math.exp(mean - half), math.exp(mean + half)
+
+
+def detectable_bias(se, dof):
+    """The bias a two-sided 5 % t test detects with 90 % power (normal-shift approximation)."""
+    return (stats.t_quantile(0.975, dof) + stats.t_quantile(0.9, dof)) * se
+
+
+def scene_measures(res, data, scene):
+    """Per configuration: the numbers of the scene's table (dicts), base first."""
+    reference = data["references"][scene]
+    floor = reference.get("relMSEFloor", 0.0)
+    frames = res.frames
+    seeds = res.seeds(scene, BASE)
+    base_ms = [res.ms(scene, BASE, s) for s in seeds]
+    base_rel = [res.rel_curve(scene, BASE, s, floor)[frames] for s in seeds]
+    images = {(r["config"], r["seed"]): float(r["biasRel"]) for r in data["images"] if r["scene"] == scene}
+    base_last = {s: images[(BASE, s)] for s in seeds}
+    out = []
+    for config in res.config_names:
+        if not res.has(scene, config):
+            continue
+        if res.seeds(scene, config) != seeds:
+            raise ValueError(f"{scene} {config}: repeats {res.seeds(scene, config)} differ from {BASE}'s {seeds}")
+        ms = [res.ms(scene, config, s) for s in seeds]
+        rel = [res.rel_curve(scene, config, s, floor)[frames] for s in seeds]
+        last = {s: images[(config, s)] for s in seeds}
+        bias = stats.mean_interval([last[s] for s in seeds], extra_variance=reference.get("meanVarianceRel", 0.0))
+        # Paired with Full in the same repeat: the reference's error and the shared noise cancel.
+        added = stats.mean_interval([last[s] - base_last[s] for s in seeds]) if config != BASE else None
+        out.append({
+            "config": config,
+            "rays": {stage: res.rays(scene, config, stage) for stage in STAGES},
+            "allRays": res.rays(scene, config),
+            "ms": stats.mean_interval(ms)[:2],
+            "msRatio": stats.ratio_interval(ms, base_ms) if config != BASE else None,
+            "relMSE": stats.mean_interval(rel)[:2],
+            "equalFrame": log_interval([a / b if b > 0 else float("nan") for a, b in zip(rel, base_rel)])
+            if config != BASE else None,
+            "equalTime": log_interval([res.equal_time_ratio(scene, config, BASE, s, floor) for s in seeds])
+            if config != BASE else None,
+            "bias": bias, "detectable": detectable_bias(bias[2], len(seeds) - 1), "repeats": len(seeds),
+            "added": added,
+        })
+    return out
+
+
+def config_line(c, settings):
+    return f"`{c['name']}` (final visibility {c['visibility']}, biasCorrection {c['biasCorrection']}, preset `{c['preset']}`)"
+
+
+def markdown_section(data):
+    res = Results(data)
+    s = data["settings"]
+    frames, size = s["frames"], f"{s['width']}×{s['height']}"
+    measures = {scene: scene_measures(res, data, scene) for scene in s["scenes"]}
+    # Two families in one: each configuration against the reference, and each but Full against
+    # Full (paired); Holm over all of them.
+    tests, p_values = [], []
+    for scene in s["scenes"]:
+        for m in measures[scene]:
+            tests.append((scene, m["config"]))
+            p_values.append(m["bias"][3])
+            if m["added"]:
+                tests.append((scene, m["config"], BASE))
+                p_values.append(m["added"][3])
+    rejected, adjusted = stats.holm(p_values, ALPHA)
+    verdicts = {key: (rej, adj) for key, rej, adj in zip(tests, rejected, adjusted)}
+
+    out = ["## Hard scenes against unbiased Full", ""]
+    out.append(f"`{data['command']}`: {', '.join(s['scenes'])} at {size}, ReSTIR DI {', '.join(s['modes'])}; per "
+               f"configuration and repeat {s['warmup']} warm-up frames, a restart, then {frames} measured frames; "
+               f"{s['seeds']} repeats (seeds 0…{s['seeds'] - 1}), in each of which every configuration of a scene "
+               f"renders round-robin. Run time {data['seconds']:.0f} s on {data['machine']['cpu']} "
+               f"({data['machine']['device']}); commit `{data['git']['commit'][:12]}`"
+               + (f" with local changes to {', '.join(data['git']['dirtyFiles'])}" if data['git']['dirtyFiles'] else "")
+               + ".")
+    out.append("")
+    out.append("Configurations (every ratio is against `Full`, unbiased Full):")
+    out += [f"- {config_line(c, s)}" for c in s["configs"]]
+    out.append("")
+    out.append("References: DirectLighting, two independent halves (seeds "
+               f"{s['referenceSeed']} and {s['referenceSeed'] + 1}) averaged. The relMSE floor is the relMSE the "
+               "reference's own noise adds, estimated from the halves and subtracted from every relMSE below "
+               "(first-order: valid while the floor is small against the relMSE).")
+    out.append("")
+    out.append("| scene | triangles | reference spp | relMSE floor | reference image-mean SE |")
+    out.append("|---|---:|---:|---:|---:|")
+    for scene in s["scenes"]:
+        ref = data["references"][scene]
+        out.append(f"| {scene} | {ref.get('triangles', 'n/a')} | {ref['sidecar']['samplesPerPixel']} | "
+                   f"{ref['relMSEFloor']:.5f} ± {1.96 * ref['relMSEFloorSE']:.5f} | "
+                   f"{100 * math.sqrt(ref['meanVarianceRel']):.3f} % |")
+    out.append("")
+    out.append(f"Columns: shadow rays per pixel per frame by stage (candidates / temporal / spatial / final) and "
+               f"in all; ms/frame (host wall clock, frames 2–{frames}) mean ± 95 % half-width over repeats; "
+               f"ms ratio, equal-frame and equal-time relMSE ratios against `Full`: geometric mean [95 % interval] "
+               f"over repeats (< 1: better than Full); relMSE after {frames} frames, floor removed; bias: relative "
+               f"error of the image mean against the reference ± 95 % interval; detectable: the bias that test "
+               f"finds with 90 % power; bias − Full's: the paired difference from unbiased Full in the same repeat "
+               f"(the reference's error and much shared noise cancel, so it sees smaller biases); verdicts: "
+               f"Holm-corrected over all {len(p_values)} bias tests of this section at α = {ALPHA}.")
+    for scene in s["scenes"]:
+        out += ["", f"### {scene}", ""]
+        if scene in res.animated:
+            out.append(f"Animated: the reference is the mean of the same {frames} clock frames, so only the "
+                       f"relMSE after {frames} frames compares like with like; the equal-time ratio extrapolates "
+                       f"the slower configuration's relMSE as 1/frames.")
+            out.append("")
+        out.append("| config | rays/px cand / temp / spat / final | all rays/px | ms/frame | ms ratio | relMSE | "
+                   "equal-frame ratio | equal-time ratio | bias | detectable | verdict | bias − Full's | verdict |")
+        out.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---|")
+        for m in measures[scene]:
+            mean, half = m["bias"][0], m["bias"][1]
+            verdict = verdict_text(mean, *verdicts[(scene, m["config"])])
+            if m["added"]:
+                added = interval_text(m["added"][0], m["added"][1], digits=2, scale=100, unit=" %")
+                added_verdict = verdict_text(m["added"][0], *verdicts[(scene, m["config"], BASE)])
+            else:
+                added, added_verdict = "–", "–"
+            rays = " / ".join(fmt(m["rays"][stage]) for stage in STAGES)
+            out.append(f"| {m['config']} | {rays} | {fmt(m['allRays'])} | {interval_text(*m['ms'], digits=1)} | "
+                       f"{ratio_text(*m['msRatio']) if m['msRatio'] else '1'} | "
+                       f"{interval_text(*m['relMSE'], digits=4)} | "
+                       f"{ratio_text(*m['equalFrame']) if m['equalFrame'] else '1'} | "
+                       f"{ratio_text(*m['equalTime']) if m['equalTime'] else '1'} | "
+                       f"{interval_text(mean, half, digits=2, scale=100, unit=' %')} | "
+                       f"{100 * m['detectable']:.2f} % | {verdict} | {added} | {added_verdict} |")
+    out += ["", "### What the hard scenes show", ""]
+    out += findings(s["scenes"], measures, verdicts)
+    return "\n".join(out).rstrip() + "\n"
+
+
+def verdict_text(mean, rejected, p_adjusted):
+    if rejected:
+        return ("darker" if mean < 0 else "brighter") + f" (p_Holm {p_adjusted:.2g})"
+    return f"no bias detected (p_Holm {p_adjusted:.2g})"
+
+
+def findings(scenes, measures, verdicts):
+    """Sentences computed from the tables: does the metric see visibility (None against Full),
+    and where do the cache configurations stand at equal time."""
+    lines = []
+    by = {scene: {m["config"]: m for m in measures[scene]} for scene in scenes}
+    worse = [scene for scene in scenes if "None" in by[scene] and by[scene]["None"]["relMSE"][0] > by[scene][BASE]["relMSE"][0]]
+    detected = [scene for scene in scenes if verdicts.get((scene, "None"), (False,))[0]
+                or verdicts.get((scene, "None", BASE), (False,))[0]]
+    lines.append(f"- `None` (no final ray) has a larger relMSE than unbiased Full at equal frames on "
+                 f"{len(worse)} of {len(scenes)} hard scenes ({', '.join(worse) or 'none'}); its bias is detected "
+                 f"(Holm) on {len(detected)} of {len(scenes)} ({', '.join(detected) or 'none'}).")
+    full_biased = [scene for scene in scenes if verdicts.get((scene, BASE), (False,))[0]]
+    lines.append(f"- Unbiased Full's own bias against the reference is detected on "
+                 f"{', '.join(full_biased) if full_biased else 'no scene'}.")
+    # Power: the detectable bias shrinks as 1/sqrt(repeats) (the reference's share aside).
+    needs = []
+    for scene in scenes:
+        m = by[scene].get(BASE)
+        if m and math.isfinite(m["detectable"]) and m["detectable"] > 0:
+            repeats = m["repeats"]
+            needs.append(f"{scene} {100 * m['detectable']:.2f} % (0.5 % needs about "
+                         f"{max(repeats, math.ceil(repeats * (m['detectable'] / TARGET_DETECTABLE) ** 2))} repeats)")
+    lines.append(f"- Power: unbiased Full's detectable bias (90 % power) with these repeats: {'; '.join(needs)}.")
+    for config in [c for c in by[scenes[0]] if c not in (BASE, "None")] if scenes else []:
+        cells = []
+        for scene in scenes:
+            m = by[scene].get(config)
+            if m and m["equalTime"]:
+                cells.append(f"{scene} {ratio_text(*m['equalTime'])}")
+        biased = [scene for scene in scenes if verdicts.get((scene, config), (False,))[0]
+                  or verdicts.get((scene, config, BASE), (False,))[0]]
+        lines.append(f"- `{config}`: equal-time relMSE ratio {'; '.join(cells)}; bias detected on "
+                     f"{', '.join(biased) if biased else 'no scene'}.")
+    return lines
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--results", default=os.path.join(ROOT, "results", "bench-hard"))
+    args = parser.parse_args()
+    path = os.path.join(args.results, "run.json")
+    try:
+        with open(path) as f:
+            data = json.load(f)
+    except (OSError, ValueError) as e:
+        sys.exit(f"error: {path}: {e} (run `{HARD_COMMAND}` first)")
+    print(markdown_section(data), end="")
+
+
+if __name__ == "__main__":
+    main()
