@@ -77,6 +77,25 @@ class GraphEditing(unittest.TestCase):
             MOGWAI.clock.framerate = 0
 
 
+class ExrFiles(unittest.TestCase):
+    def test_write_exr_is_the_inverse_of_read_exr(self):
+        texels = numpy.random.default_rng(3).uniform(-2.0, 5.0, size=(3, 5, 4)).astype(numpy.float32)
+        with tempfile.TemporaryDirectory() as directory:
+            path = os.path.join(directory, "round_trip.exr")
+            falcor.write_exr(path, 5, 3, texels.tobytes())
+            width, height, data = falcor.read_exr(path)
+        self.assertEqual((width, height), (5, 3))
+        numpy.testing.assert_array_equal(numpy.frombuffer(data, numpy.float32).reshape(3, 5, 4), texels)
+
+    def test_write_exr_refuses_texels_of_the_wrong_size(self):
+        with tempfile.TemporaryDirectory() as directory:
+            path = os.path.join(directory, "wrong.exr")
+            with self.assertRaises(ValueError) as caught:
+                falcor.write_exr(path, 4, 4, bytes(4 * 4 * 3 * 4))  # RGB, not RGBA
+            self.assertFalse(os.path.exists(path), "nothing is written")
+        self.assertIn("expected width * height * 4 float32 = 256", str(caught.exception))
+
+
 class StandaloneRendering(unittest.TestCase):
     def test_render_and_capture_from_plain_python(self):
         MOGWAI.load_scene(CORNELL_BOX)
