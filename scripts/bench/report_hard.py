@@ -149,11 +149,13 @@ def markdown_section(data):
                "reference's own noise adds, estimated from the halves and subtracted from every relMSE below "
                "(first-order: valid while the floor is small against the relMSE).")
     out.append("")
-    out.append("| scene | triangles | reference spp | relMSE floor | reference image-mean SE |")
-    out.append("|---|---:|---:|---:|---:|")
+    out.append("| scene | triangles (each mesh once) | lights | reference spp | relMSE floor | "
+               "reference image-mean SE |")
+    out.append("|---|---:|---:|---:|---:|---:|")
     for scene in s["scenes"]:
         ref = data["references"][scene]
-        out.append(f"| {scene} | {ref.get('triangles', 'n/a')} | {ref['sidecar']['samplesPerPixel']} | "
+        counts = [f"{ref[k]:,}" if k in ref else "n/a" for k in ("triangles", "lights")]
+        out.append(f"| {scene} | {counts[0]} | {counts[1]} | {ref['sidecar']['samplesPerPixel']} | "
                    f"{ref['relMSEFloor']:.5f} ± {1.96 * ref['relMSEFloorSE']:.5f} | "
                    f"{100 * math.sqrt(ref['meanVarianceRel']):.3f} % |")
     out.append("")
