@@ -103,7 +103,8 @@ def modes_section(data, main_res=None):
     w(f"`--suite {s['suite']}`: {', '.join(s['scenes'])} at {size}, ReSTIR modes "
       f"{' and '.join(modes)}, configurations {', '.join(c['name'] for c in s['configs'])}; {s['warmup']} warm-up "
       f"frames, restart, {last} measured frames, {s['seeds']} seed(s). The configurations of one scene and mode "
-      f"render round-robin and every ratio pairs them within that scene and mode. References (the relMSE floor): "
+      f"render round-robin and every ratio pairs them within that scene and mode. References (two halves each, whose "
+      f"noise floor is removed from every relMSE): "
       f"{refs}. Final rays: `shadowRays.final` per pixel; all rays: every stage (NoResampling has candidate and "
       f"final rays only). ms/frame ratio = cache / Full; the other columns as in the headline table "
       f"(`{data['csv']['frames']}`, column `mode`).")
@@ -442,10 +443,16 @@ def render(res, data, modes_data, pngs, doc_dir, report_seconds):
         sc = ref["sidecar"]
         extra = (f"; animated: the same {sc['frames']} clock frames as the measurement, so only relMSE after "
                  f"{last} frames compares like with like") if ref.get("animated") else ""
+        halves = (f"; the mean of two independent halves (seeds {s['referenceSeed']} and {s['referenceSeed'] + 1}), "
+                  f"relMSE floor {ref['relMSEFloor']:.5f} ± {1.96 * ref['relMSEFloorSE']:.5f}"
+                  if "relMSEFloor" in ref else "")
         w(f"  - {scene}: `{ref['path']}`, {sc['frames']} frames × {sc['samplesPerFrame']} samples per pixel, "
-          f"{sc['seconds']} s to render{extra}")
+          f"{sc['seconds']} s to render{halves}{extra}")
+    floor_text = ("minus the relMSE floor, the noise the reference itself adds (estimated from its halves, "
+                  "`scripts/bench/stats.py`; first-order, valid while it is small against the relMSE)"
+                  if s.get("halfReferences") else "it includes the reference's own noise (a floor)")
     w(f"- relMSE: mean over pixels and RGB of (a − b)² / (b² + ε), ε = {s['epsilon']}, of the mean of the first n "
-      f"measured frames against the reference; it includes the reference's own noise (a floor).")
+      f"measured frames against the reference; {floor_text}.")
     w(f"- ms/frame: host wall clock of a frame (`frameMs`: scene update, record, submit, wait, read-backs; the "
       f"ErrorMeasure and ToneMapper passes are in it for every configuration alike), mean over measured frames "
       f"{res.time_from}–{last} of every seed (frame 1 follows the restart's scene load). GPU ms: the `VisCache` + "
@@ -558,7 +565,7 @@ def render(res, data, modes_data, pngs, doc_dir, report_seconds):
         w("|---|---|---:|---:|---:|---:|")
         for r in data["grid"]:
             w(f"| {r['scene']} | {r['config']} | {r['budgetMs']:.0f} | {r['msPerFrame']:.1f} | {r['frames']} | "
-              f"{r['relMSE']:.4f} |")
+              f"{r['relMSE'] - res.floors.get(r['scene'], 0.0):.4f} |")
         w("")
         img("image_grid", "reference, Full, VisCache and None after equal render time")
 

@@ -70,26 +70,26 @@ ERROR_STATS = ["relMSE", "mse", "mae", "nonFinite", "biasMean", "biasWithinSigma
 SUITES = {
     "default": {"scenes": ["Pillars", "Blinds", "City", "Orbit"], "modes": ["Spatiotemporal"], "size": 128,
                 "frames": 32, "warmup": 2, "seeds": 2, "ref_spp": 1024, "configs": None, "grid_frames": 16,
-                "scaling": "default", "output_dir": os.path.join(RESULTS, "bench"), "half_references": False},
+                "scaling": "default", "output_dir": os.path.join(RESULTS, "bench")},
     "quick": {"scenes": ["Pillars"], "modes": ["Spatiotemporal"], "size": 48, "frames": 6, "warmup": 2, "seeds": 1,
               "ref_spp": 128, "configs": ["Full", "None", "VisCache", "VisCache+sel", "fixed_probability"],
-              "grid_frames": 4, "scaling": "quick", "output_dir": os.path.join(RESULTS, "bench"), "half_references": False},
+              "grid_frames": 4, "scaling": "quick", "output_dir": os.path.join(RESULTS, "bench")},
     # The ray-savings target at 256x256 with and without resampling: the cache is what decides
     # the final shadow rays in both, but Spatiotemporal reuse also changes which lights reach it.
     "modes256": {"scenes": ["Pillars", "Blinds", "City"], "modes": ["NoResampling", "Spatiotemporal"], "size": 256,
                  "frames": 32, "warmup": 2, "seeds": 1, "ref_spp": 1024,
                  "configs": ["Full", "None", "VisCache", "VisCache+sel"], "grid_frames": 0, "scaling": None,
-                 "output_dir": os.path.join(RESULTS, "bench-modes256"), "half_references": False},
+                 "output_dir": os.path.join(RESULTS, "bench-modes256")},
     # The hard scenes against unbiased Full: five round-robin repeats (independent seeds) give
-    # every ratio and bias its interval, and the reference is two independent halves whose
-    # difference measures the noise it adds to relMSE (removed from every relMSE reported).
+    # every ratio and bias its interval. (Every suite's reference is two independent halves
+    # whose difference measures the noise it adds to relMSE, removed from every relMSE reported.)
     "hard": {"scenes": HARD_SCENES, "modes": ["Spatiotemporal"], "size": 128, "frames": 32, "warmup": 2, "seeds": 5,
              "ref_spp": 1024, "configs": None, "grid_frames": 0, "scaling": None,
-             "output_dir": os.path.join(RESULTS, "bench-hard"), "half_references": True},
+             "output_dir": os.path.join(RESULTS, "bench-hard")},
     # The hard suite's harness test: every scene but Canopy (a million triangles), tiny.
     "hard_quick": {"scenes": ["NightCity", "Gratings", "Fans"], "modes": ["Spatiotemporal"], "size": 32, "frames": 4,
                    "warmup": 1, "seeds": 2, "ref_spp": 32, "configs": None, "grid_frames": 0, "scaling": None,
-                   "output_dir": os.path.join(RESULTS, "bench-hard"), "half_references": True},
+                   "output_dir": os.path.join(RESULTS, "bench-hard")},
 }
 # Scaling sweeps per suite: resolution on Pillars, light count on Pillars variants, City facade
 # detail (triangle count), table capacity (entries) on Pillars at the suite's size.
@@ -304,38 +304,31 @@ def tile_bias(bias, reference_mean, tile):
 
 
 def reference_for(scene, path, size, args, progress):
-    """Static scenes: ref_spp light samples per pixel, 64 per frame. Animated: the same clock
-    frames the measurement renders, ref_spp / frames samples each (the reference of the mean of
-    those frames)."""
-    if scene in ANIMATED_SCENES:
-        per_frame = max(1, args.ref_spp // args.frames)
-        spp, frames_needed = per_frame * args.frames, args.frames
-    else:
-        per_frame, spp, frames_needed = min(64, args.ref_spp), args.ref_spp, None
-        spp -= spp % per_frame
+    """The reference: two independent DirectLighting halves of ref_spp / 2 samples per pixel
+    (seeds REFERENCE_SEED and REFERENCE_SEED + 1) averaged, with the noise they measure
+    (combine_halves). Static scenes: up to 64 samples per frame. Animated: the same clock frames
+    the measurement renders, an equal share of the samples in each (the reference of the mean
+    of those frames)."""
+    frames_needed = args.frames if scene in ANIMATED_SCENES else None
+    half = args.ref_spp // 2
+    per_frame = min(64, half) if frames_needed is None else half // frames_needed
+    if per_frame < 1:
+        raise ValueError(f"--ref-spp {args.ref_spp}: each half reference needs a sample per pixel in each of "
+                         f"{frames_needed or 1} frame(s)")
+    half -= half % per_frame
     t = time.monotonic()
 
-    def render(samples, seed):
-        progress.note(f"reference {scene} {size}x{size}, {samples} spp ({per_frame} per frame, seed {seed}) ...")
-        exr, sidecar = make_references.make_reference(path, size, size, samples, per_frame, seed,
+    def render(seed):
+        progress.note(f"reference {scene} {size}x{size}, {half} spp ({per_frame} per frame, seed {seed}) ...")
+        exr, sidecar = make_references.make_reference(path, size, size, half, per_frame, seed,
                                                       args.references_dir, quiet=True)
         if frames_needed is not None and sidecar["frames"] != frames_needed:
             # The cache is keyed by samples per pixel; an animated reference also needs its frames.
-            exr, sidecar = make_references.make_reference(path, size, size, samples, per_frame, seed,
+            exr, sidecar = make_references.make_reference(path, size, size, half, per_frame, seed,
                                                           args.references_dir, force=True, quiet=True)
         return exr, sidecar
 
-    if not args.half_references:
-        exr, sidecar = render(spp, REFERENCE_SEED)
-        return {"path": os.path.relpath(exr, ROOT), "sidecar": sidecar, "animated": scene in ANIMATED_SCENES,
-                "secondsThisRun": round(time.monotonic() - t, 3)}
-    half = spp // 2
-    per_frame = min(per_frame, half) if frames_needed is None else half // max(1, frames_needed)
-    if per_frame < 1:
-        raise ValueError(f"--ref-spp {spp}: each half of an animated reference needs a sample in each of "
-                         f"{frames_needed} frames")
-    half -= half % per_frame
-    halves = [render(half, seed) for seed in (REFERENCE_SEED, REFERENCE_SEED + 1)]
+    halves = [render(seed) for seed in (REFERENCE_SEED, REFERENCE_SEED + 1)]
     name = make_references.reference_name(path, size, size, 2 * half)
     return combine_halves(falcor_module(), scene, halves, os.path.join(args.references_dir, name + ".halves.exr"),
                           args.epsilon, t)
@@ -724,7 +717,7 @@ def main(argv):
         "settings": {"suite": args.suite, "scenes": args.scenes, "modes": args.modes, "width": args.size, "height": args.size,
                      "frames": args.frames, "warmup": args.warmup, "seeds": args.seeds, "epsilon": args.epsilon,
                      "refSpp": args.ref_spp, "gridFrames": args.grid_frames, "referenceSeed": REFERENCE_SEED,
-                     "halfReferences": args.half_references,
+                     "halfReferences": True,
                      "animatedScenes": sorted(ANIMATED_SCENES & set(args.scenes)),
                      "configs": [{"name": n, "visibility": v, "preset": p, "biasCorrection": b,
                                   "properties": graphs.PRESETS.get(p, graphs.RESTIR_PRESETS.get(p, {})),

@@ -31,6 +31,9 @@ class Results:
         self.time_from = 2 if self.frames > 1 else 1
         self.animated = set(self.settings.get("animatedScenes", []))
         self.config_names = [c["name"] for c in self.settings["configs"]]
+        # The relMSE a reference's own noise adds (runs with half references measure it): every
+        # relMSE below has it subtracted unless a caller passes its own floor.
+        self.floors = {scene: float(ref.get("relMSEFloor", 0.0)) for scene, ref in data.get("references", {}).items()}
         self._rows = {}
         for r in data["frames"]:
             if r.get("mode", self.mode) != self.mode:
@@ -64,15 +67,18 @@ class Results:
     def rays(self, scene, config, stage=""):
         return self.mean(scene, config, f"shadowRays{'.' + stage if stage else ''}PerPixel")
 
-    def rel_curve(self, scene, config, seed=None, floor=0.0):
+    def rel_curve(self, scene, config, seed=None, floor=None):
         """relMSE after n frames, mean over seeds (or of one seed): {n: value}; `floor`, the
-        reference's own contribution (stats.reference_noise_floor), is subtracted."""
+        reference's own contribution (stats.reference_noise_floor; default: the run's measured
+        floor of the scene, 0 without half references), is subtracted."""
+        if floor is None:
+            floor = self.floors.get(scene, 0.0)
         by_frame = {}
         for r in self.rows(scene, config, seed):
             by_frame.setdefault(r["frame"], []).append(float(r["relMSE"]))
         return {n: statistics.fmean(v) - floor for n, v in sorted(by_frame.items())}
 
-    def rel_at(self, scene, config, n, seed=None, floor=0.0):
+    def rel_at(self, scene, config, n, seed=None, floor=None):
         """relMSE after a fractional n frames: log-log interpolation between the frames around
         it (nan where the floor-corrected relMSE is not positive: no log to interpolate)."""
         curve = self.rel_curve(scene, config, seed, floor)
@@ -88,7 +94,7 @@ class Results:
     def equal_frame_ratio(self, scene, config, base="Full"):
         return self.rel_curve(scene, config)[self.frames] / self.rel_curve(scene, base)[self.frames]
 
-    def equal_time_ratio(self, scene, config, base="Full", seed=None, floor=0.0):
+    def equal_time_ratio(self, scene, config, base="Full", seed=None, floor=None):
         """relMSE(config) / relMSE(base) after the same rendering time: the time the faster one
         takes for all measured frames; the slower one's relMSE is read at the fraction of its
         frames that fit (interpolated). For an animated scene only the last frame has its own
