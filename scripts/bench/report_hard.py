@@ -105,6 +105,10 @@ def scene_measures(res, data, scene):
             "equalTime": log_interval([res.equal_time_ratio(scene, config, BASE, s, floor) for s in seeds])
             if config != BASE else None,
             "bias": bias, "detectable": detectable_bias(bias[2], len(seeds) - 1), "repeats": len(seeds),
+            # The two parts of the bias test's variance: the repeats' (shrinks with more of them)
+            # and the reference's image mean (shrinks only with a longer reference).
+            "repeatVariance": bias[2] ** 2 - reference.get("meanVarianceRel", 0.0),
+            "referenceVariance": reference.get("meanVarianceRel", 0.0),
             "added": added,
         })
     return out
@@ -198,6 +202,20 @@ def markdown_section(data):
     return "\n".join(out).rstrip() + "\n"
 
 
+def repeats_for_target(variance_per_repeat, reference_variance, max_repeats=10000):
+    """What detects TARGET_DETECTABLE at 90 % power: the fewest repeats n (Student-t with n - 1
+    degrees of freedom) with the reference as it is, or else the shortest reference k times as
+    long (its variance / k) for which some n does."""
+    for k in (1, 2, 4, 8, 16, 32, 64):
+        for n in range(2, max_repeats):
+            se = math.sqrt(variance_per_repeat / n + reference_variance / k)
+            if detectable_bias(se, n - 1) <= TARGET_DETECTABLE:
+                return f"about {n} repeats" + (f" and a reference {k}× as long" if k > 1 else "")
+            if detectable_bias(math.sqrt(reference_variance / k), 10000) > TARGET_DETECTABLE:
+                break  # no number of repeats gets there with this reference
+    return "more than this model covers"
+
+
 def verdict_text(mean, rejected, p_adjusted):
     if rejected:
         return ("darker" if mean < 0 else "brighter") + f" (p_Holm {p_adjusted:.2g})"
@@ -218,14 +236,14 @@ def findings(scenes, measures, verdicts):
     full_biased = [scene for scene in scenes if verdicts.get((scene, BASE), (False,))[0]]
     lines.append(f"- Unbiased Full's own bias against the reference is detected on "
                  f"{', '.join(full_biased) if full_biased else 'no scene'}.")
-    # Power: the detectable bias shrinks as 1/sqrt(repeats) (the reference's share aside).
+    # Power: the repeats' share of the variance shrinks as 1/repeats, the reference's does not.
     needs = []
     for scene in scenes:
         m = by[scene].get(BASE)
         if m and math.isfinite(m["detectable"]) and m["detectable"] > 0:
             repeats = m["repeats"]
-            needs.append(f"{scene} {100 * m['detectable']:.2f} % (0.5 % needs about "
-                         f"{max(repeats, math.ceil(repeats * (m['detectable'] / TARGET_DETECTABLE) ** 2))} repeats)")
+            need = repeats_for_target(m["repeatVariance"] * repeats, m["referenceVariance"])
+            needs.append(f"{scene} {100 * m['detectable']:.2f} % (0.5 % needs {need})")
     lines.append(f"- Power: unbiased Full's detectable bias (90 % power) with these repeats: {'; '.join(needs)}.")
     for config in [c for c in by[scenes[0]] if c not in (BASE, "None")] if scenes else []:
         cells = []
