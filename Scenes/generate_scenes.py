@@ -826,6 +826,43 @@ def sun(scale=1.0):
     return builder
 
 
+def leaf_shapes(rng, count=1024):
+    """`count` leaf shapes (an equilateral triangle 5-9 cm across about its centre, randomly
+    turned), 9 floats each, reused by every leaf: generating a million leaves one frame at a
+    time would take minutes in Python."""
+    shapes = []
+    for _ in range(count):
+        z = 2.0 * rng.random() - 1.0
+        phi = 2.0 * math.pi * rng.random()
+        n = [math.sqrt(1.0 - z * z) * math.cos(phi), math.sqrt(1.0 - z * z) * math.sin(phi), z]
+        t = normalize(cross(n, [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0]))
+        b = cross(n, t)
+        theta = 2.0 * math.pi * rng.random()
+        radius = 0.025 + 0.02 * rng.random()
+        shapes.append([radius * (math.cos(theta + k * 2.0 * math.pi / 3) * t[i] +
+                                 math.sin(theta + k * 2.0 * math.pi / 3) * b[i]) for k in range(3) for i in range(3)])
+    return shapes
+
+
+def add_crown(rng, leaves, shapes, centre, radii, count):
+    """Appends `count` leaves (9 floats each) to the array('f') `leaves`, uniformly in the
+    ellipsoid of horizontal radius radii[0] and vertical radius radii[1] about `centre`, each a
+    random one of `shapes` (a power-of-two count)."""
+    x, cy, z = centre
+    rx, ry = radii
+    mask = len(shapes) - 1
+    placed = 0
+    while placed < count:
+        u, v, w = 2.0 * rng.random() - 1.0, 2.0 * rng.random() - 1.0, 2.0 * rng.random() - 1.0
+        if u * u + v * v + w * w > 1.0:
+            continue
+        px, py, pz = x + rx * u, cy + ry * v, z + rx * w
+        shape = shapes[int(len(shapes) * rng.random()) & mask]
+        leaves.extend((px + shape[0], py + shape[1], pz + shape[2], px + shape[3], py + shape[4],
+                       pz + shape[5], px + shape[6], py + shape[7], pz + shape[8]))
+        placed += 1
+
+
 def canopy(scale=1.0):
     """Canopy: a million high-frequency occluders. 144 trees whose crowns hold 1,000,080 leaf
     triangles (5-8 cm across, randomly turned: one 32-bit-indexed primitive, so one large
@@ -849,19 +886,7 @@ def canopy(scale=1.0):
 
     trees, spacing = 12, 3.6
     leaves_per_tree = -(-1_000_000 // (trees * trees))
-    # 1,024 leaf shapes (an equilateral triangle about its centre, randomly turned) reused by
-    # every leaf: generating a million frames one by one would take minutes in Python.
-    shapes = []
-    for _ in range(1024):
-        z = 2.0 * rng.random() - 1.0
-        phi = 2.0 * math.pi * rng.random()
-        n = [math.sqrt(1.0 - z * z) * math.cos(phi), math.sqrt(1.0 - z * z) * math.sin(phi), z]
-        t = normalize(cross(n, [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0]))
-        b = cross(n, t)
-        theta = 2.0 * math.pi * rng.random()
-        radius = 0.025 + 0.02 * rng.random()
-        shapes.append([radius * (math.cos(theta + k * 2.0 * math.pi / 3) * t[i] +
-                                 math.sin(theta + k * 2.0 * math.pi / 3) * b[i]) for k in range(3) for i in range(3)])
+    shapes = leaf_shapes(rng)
     leaves = array.array("f")
     trunk_parts = []
     for i in range(trees):
@@ -872,17 +897,7 @@ def canopy(scale=1.0):
             trunk_parts.append(transform_part(GltfBuilder.box((0.3, top, 0.3), bottom=False),
                                               translation=(x, 0.5 * top, z), yaw=math.pi * rng.random()))
             rx, ry = 2.6 + 0.6 * rng.random(), 1.6 + 0.5 * rng.random()
-            cy = top + 0.6 * ry
-            placed = 0
-            while placed < leaves_per_tree:
-                u, v, w = 2.0 * rng.random() - 1.0, 2.0 * rng.random() - 1.0, 2.0 * rng.random() - 1.0
-                if u * u + v * v + w * w > 1.0:
-                    continue
-                px, py, pz = x + rx * u, cy + ry * v, z + rx * w
-                shape = shapes[int(1024 * rng.random()) & 1023]
-                leaves.extend((px + shape[0], py + shape[1], pz + shape[2], px + shape[3], py + shape[4],
-                               pz + shape[5], px + shape[6], py + shape[7], pz + shape[8]))
-                placed += 1
+            add_crown(rng, leaves, shapes, (x, top + 0.6 * ry, z), (rx, ry), leaves_per_tree)
     leaf_count = len(leaves) // 9
     builder.add_node("Trunks", mesh=builder.add_mesh("Trunks", [GltfBuilder.merge(trunk_parts) + (bark,)]))
     # Leaves own their vertices and carry no NORMAL (the loader computes flat normals).
@@ -935,9 +950,12 @@ def grille(bars, pitch, bar_width, bar_depth):
 
 def gratings(scale=1.0):
     """Gratings: area lights seen through fine gratings. A closed hall lit by nine ceiling
-    panels, each behind a grille of crossed 4 mm bars at a 24 mm pitch (about 70 % of a panel
-    visible through it, in a different pattern from every point), and by four wall panels
-    behind vertical louvres; benches cast contact shadows into the striped light."""
+    tubes, each at the top of a 50 cm deep housing closed by a grille of crossed 4 mm bars at a
+    24 mm pitch, and by four wall panels behind vertical louvres; benches cast contact shadows
+    into the striped light. The grille hangs far enough below its tube that the bars' shadow of
+    one point of the tube repeats every pitch × 3.5 m / 0.5 m ≈ 17 cm on the floor, a few
+    pixels: whether a light sample is visible changes from pixel to pixel, so a sample reused
+    from a neighbour is often hidden here."""
     builder = GltfBuilder("Gratings", scale)
     white = builder.add_material("Plaster", base_color=(0.7, 0.7, 0.68), roughness=0.9)
     floor_material = builder.add_material("Floor", base_color=(0.45, 0.42, 0.4), roughness=0.7)
@@ -948,14 +966,29 @@ def gratings(scale=1.0):
 
     panel = builder.add_material("Panel", base_color=(0.0, 0.0, 0.0), roughness=1.0,
                                  emissive=(1.0, 0.96, 0.9), emissive_strength=8.0)
-    ceiling_panel = builder.add_quad("CeilingPanel", [-0.5, 0.0, -0.5], [1.0, 0, 0], [0, 0, 1.0], panel)  # faces -Y
-    ceiling_grille = builder.add_mesh("CeilingGrille", [grille(42, 0.024, 0.004, 0.004) + (metal,)])
+    # Each ceiling light is a 2 cm strip (a tube, as in a louvred troffer): narrow across, so the
+    # bars along it cast stripes on the floor (penumbra 2 cm × 3 m / 0.5 m = 12 cm, under the
+    # 17 cm period), while the bars across it blur into a partial shadow.
+    tube = builder.add_material("Tube", base_color=(0.0, 0.0, 0.0), roughness=1.0,
+                                emissive=(1.0, 0.96, 0.9), emissive_strength=400.0)
+    ceiling_panel = builder.add_quad("CeilingPanel", [-0.45, 0.0, -0.01], [0.9, 0, 0], [0, 0, 0.02], tube)  # faces -Y
+    # The housing: four 1 cm walls around the panel down to the grille, so every ray that leaves
+    # the panel downwards meets the grille. The grille (56 bars, 1.34 m) is turned against the
+    # housing by up to 0.4 rad and still covers its 1 m opening (cos 0.4 + sin 0.4 < 1.34).
+    depth = 0.5
+    walls = [transform_part(GltfBuilder.box((1.02, depth, 0.01)), translation=(0.0, -0.5 * depth, 0.505 * side))
+             for side in (-1.0, 1.0)]
+    walls += [transform_part(GltfBuilder.box((0.01, depth, 1.0)), translation=(0.505 * side, -0.5 * depth, 0.0))
+              for side in (-1.0, 1.0)]
+    housing = builder.add_mesh("Housing", [GltfBuilder.merge(walls) + (white,)])
+    ceiling_grille = builder.add_mesh("CeilingGrille", [grille(56, 0.024, 0.004, 0.004) + (metal,)])
     for row in range(3):
         for column in range(3):
             x, z = -3.0 + 3.0 * column, -3.0 + 3.0 * row
             builder.add_node("CeilingPanel%d_%d" % (row, column), mesh=ceiling_panel, translation=(x, height - 0.01, z))
+            builder.add_node("Housing%d_%d" % (row, column), mesh=housing, translation=(x, height - 0.01, z))
             builder.add_node("CeilingGrille%d_%d" % (row, column), mesh=ceiling_grille,
-                             translation=(x, height - 0.06, z), rotation=quaternion_about_y(0.2 * (row - column)))
+                             translation=(x, height - 0.01 - depth, z), rotation=quaternion_about_y(0.2 * (row - column)))
 
     # Wall panels behind vertical louvres (fins 3 mm thick, 30 mm deep, 20 mm apart, turned 30°).
     wall_panel = builder.add_quad("WallPanel", [0.0, 0.0, -0.6], [0, 1.0, 0], [0, 0, 1.2], panel)  # faces +X

@@ -36,7 +36,8 @@ class QuickBenchmark(unittest.TestCase):
         if cls.bench.returncode == 0:
             cls.report = run(REPORT, "--results", cls.results, "--modes-results", cls.results,
                              "-o", os.path.join(cls.tmp.name, "RESULTS.md"), "--no-dynamic",
-                             "--hard-results", os.path.join(cls.tmp.name, "no-hard-run"))
+                             "--hard-results", os.path.join(cls.tmp.name, "no-hard-run"),
+                             "--power-results", os.path.join(cls.tmp.name, "no-power-run"))
 
     @classmethod
     def tearDownClass(cls):
@@ -96,6 +97,8 @@ class QuickBenchmark(unittest.TestCase):
         self.assertIn("## Headline: Full vs VisCache", text)
         self.assertIn("Not measured yet: `PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite hard`",
                       text, "without a hard-suite run the section names the command")
+        self.assertIn("Not measured yet: `PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite "
+                      "hard_power`", text, "so does the full-power test's")
         self.assertIn("| Pillars | VisCache |", text)
         self.assertIn("final-ray savings", text)
         self.assertIn("## ReSTIR modes at 48×48", text)
@@ -151,9 +154,14 @@ class HardQuickBenchmark(unittest.TestCase):
         for scene, reference in data["references"].items():
             self.assertEqual(len(reference["halves"]), 2, scene)
             self.assertGreater(reference["relMSEFloor"], 0.0, scene)
+            # The box-filtered floor (not necessarily the smaller: a few bright, noisy pixels
+            # averaged into a dark block weigh more against the block's smaller value).
+            self.assertTrue(math.isfinite(reference["relMSEBoxFloor"]) and reference["relMSEBoxFloor"] > 0.0, scene)
             self.assertGreater(reference["meanVarianceRel"], 0.0, scene)
             self.assertTrue(os.path.exists(os.path.join(SOURCE_DIR, reference["path"])), reference["path"])
         self.assertEqual(sorted({r["seed"] for r in data["frames"]}), [0, 1])
+        for row in data["images"]:
+            self.assertTrue(math.isfinite(row["relMSEBox"]) and row["relMSEBox"] >= 0.0, row)
 
     def test_section_and_splice(self):
         report_path = os.path.join(self.tmp.name, "RESULTS.md")
@@ -165,6 +173,7 @@ class HardQuickBenchmark(unittest.TestCase):
         with open(report_path) as f:
             text = f.read()
         self.assertEqual(text.count("## Hard scenes against unbiased Full"), 1)
+        self.assertIn("| relMSE 4×4 | equal-frame ratio 4×4 |", text)
         self.assertLess(text.index("## Hard scenes"), text.index("## Settings"))
         self.assertIn("old settings", text)
         for scene in ("NightCity", "Gratings", "Fans"):
@@ -173,6 +182,18 @@ class HardQuickBenchmark(unittest.TestCase):
             self.assertIn(f"| {config} |", text)
         self.assertIn("Holm-corrected over all 39 bias tests", text)  # 3 scenes x (7 + 6 paired)
         self.assertIn("`None` (no final ray) has a larger relMSE than unbiased Full", text)
+        # The power section has markers of its own: spliced (here from the same run) beside the
+        # hard one, neither replaces the other.
+        r = run(REPORT, "--section", "power", "--power-results", self.results, "-o", report_path)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(report_path) as f:
+            text = f.read()
+        self.assertEqual(text.count("<!-- hard-power: begin -->"), 1)
+        self.assertEqual(text.count("<!-- hard-scenes: begin -->"), 1)
+        self.assertLess(text.index("<!-- hard-power: end -->"), text.index("## Settings"))
+        r = run(REPORT, "--section", "power", "--power-results", os.path.join(self.tmp.name, "none"), "-o", report_path)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("--suite hard_power", r.stderr)
 
 
 class BadInput(unittest.TestCase):

@@ -107,5 +107,30 @@ class ReferenceNoiseFloor(unittest.TestCase):
         self.assertAlmostEqual(float(np.var(means, ddof=1)) / 1.2207e-4, 1.0, delta=0.3)
 
 
+class BoxFilteredRelMSE(unittest.TestCase):
+    def test_the_box_filter_divides_noise_and_keeps_bias(self):
+        import numpy as np
+        rng = np.random.default_rng(11)
+        truth = np.ones((128, 128, 3))
+        noisy = truth + 0.25 * rng.standard_normal((128, 128, 1)) * np.ones(3)
+        leaky = truth.copy()
+        leaky[:, :64] *= 1.1  # a 10 % leak over half the image, no noise
+        epsilon = 0.01
+        per_pixel = [stats.relative_mse(x, truth, epsilon) for x in (noisy, leaky)]
+        filtered = [stats.relative_mse(stats.box_filter(x, 4), stats.box_filter(truth, 4), epsilon)
+                    for x in (noisy, leaky)]
+        self.assertGreater(per_pixel[0], 10 * per_pixel[1], "per pixel the noise hides the leak")
+        self.assertAlmostEqual(filtered[0] / per_pixel[0], 1.0 / 16.0, delta=0.01)
+        self.assertAlmostEqual(filtered[1], per_pixel[1], delta=1e-9)
+        self.assertLess(filtered[0], filtered[1], "after the filter the leak is the larger error")
+
+    def test_blocks_average_and_the_remainder_is_dropped(self):
+        import numpy as np
+        image = np.arange(5 * 6, dtype=np.float64).reshape(5, 6)
+        out = stats.box_filter(image, 2)
+        self.assertEqual(out.shape, (2, 3))
+        self.assertEqual(out[0, 0], (0 + 1 + 6 + 7) / 4)
+        self.assertEqual(out[1, 2], (16 + 17 + 22 + 23) / 4)
+
 if __name__ == "__main__":
     unittest.main()

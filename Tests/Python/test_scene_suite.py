@@ -225,8 +225,11 @@ class HardScenes(unittest.TestCase):
         panels = [n for n in gltf["nodes"] if n["name"].startswith("CeilingPanel")]
         grilles = [n for n in gltf["nodes"] if n["name"].startswith("CeilingGrille")]
         self.assertEqual(len(panels), len(grilles))
+        housings = [n for n in gltf["nodes"] if n["name"].startswith("Housing")]
+        self.assertEqual(len(housings), len(panels), "every tube has a housing down to its grille")
         for panel, grille_node in zip(panels, grilles):
-            self.assertLess(grille_node["translation"][1], panel["translation"][1], "the grille hangs below")
+            # Far enough below that a light point's bar shadow repeats within a few pixels.
+            self.assertLess(grille_node["translation"][1], panel["translation"][1] - 0.3, "the grille hangs well below")
         self.assertGreater(triangle_count({"accessors": gltf["accessors"], "meshes": [grille]}), 40 * 2 * 10,
                            "tens of bars each way")
         self.assertGreater(emissive_triangle_count(gltf), 0)

@@ -24,9 +24,12 @@ sys.path.insert(0, HERE)
 from summary import Results, fit_exponent, run_modes, sweep, sweep_ratio  # noqa: E402
 import report_hard  # noqa: E402
 
-# docs/RESULTS.md holds the hard-scene section between these markers, so that it can be
-# regenerated alone (--section hard) from its own run.
-HARD_BEGIN, HARD_END = "<!-- hard-scenes: begin -->", "<!-- hard-scenes: end -->"
+# docs/RESULTS.md holds the hard-scene section and the full-power unbiasedness test between
+# these markers, so that each can be regenerated alone (--section hard | power) from its own run.
+SECTIONS = {"hard": ("<!-- hard-scenes: begin -->", "<!-- hard-scenes: end -->", "Hard scenes against unbiased Full",
+                     report_hard.HARD_COMMAND),
+            "power": ("<!-- hard-power: begin -->", "<!-- hard-power: end -->", "Unbiasedness at full power",
+                      report_hard.POWER_COMMAND)}
 
 MODES_COMMAND = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite modes256"
 REPORT_COMMAND = "/usr/bin/python3 scripts/bench/report.py"
@@ -288,24 +291,27 @@ def main():
     parser.add_argument("--no-dynamic", action="store_true", help="leave out report_dynamic.py's sections")
     parser.add_argument("--hard-results", default=os.path.join(ROOT, "results", "bench-hard"),
                         help="run.py --suite hard's --output-dir (default results/bench-hard)")
-    parser.add_argument("--section", choices=["hard"],
+    parser.add_argument("--power-results", default=os.path.join(ROOT, "results", "bench-hard-power"),
+                        help="run.py --suite hard_power's --output-dir (default results/bench-hard-power)")
+    parser.add_argument("--section", choices=sorted(SECTIONS),
                         help="regenerate only this section of the existing output from its run (the others "
                              "stay as they were generated, each naming its own run)")
     args = parser.parse_args()
-    if args.section == "hard":
-        hard_json = os.path.join(args.hard_results, "run.json")
-        if not os.path.exists(hard_json):
-            sys.exit(f"error: {hard_json} does not exist (run `{report_hard.HARD_COMMAND}` first)")
+    section_results = {"hard": args.hard_results, "power": args.power_results}
+    if args.section:
+        run_json = os.path.join(section_results[args.section], "run.json")
+        if not os.path.exists(run_json):
+            sys.exit(f"error: {run_json} does not exist (run `{SECTIONS[args.section][3]}` first)")
         try:
             with open(args.output) as fh:
                 text = fh.read()
         except OSError as e:
             sys.exit(f"error: {args.output}: {e} (a full report.py run writes it first)")
-        text = splice_hard_section(text, hard_block(args.hard_results))
+        text = splice_section(text, args.section, section_block(args.section, section_results[args.section]))
         with open(args.output + ".tmp", "w") as fh:
             fh.write(text)
         os.replace(args.output + ".tmp", args.output)
-        print(f"wrote the hard-scene section of {os.path.relpath(args.output, ROOT)}")
+        print(f"wrote the section '{SECTIONS[args.section][2]}' of {os.path.relpath(args.output, ROOT)}")
         return
     data = load_run(os.path.join(args.results, "run.json"))
     modes_json = os.path.join(args.modes_results, "run.json")
@@ -322,7 +328,8 @@ def main():
     dynamic = None if args.no_dynamic else dynamic_sections()
     if dynamic:
         text += "\n" + dynamic.rstrip("\n") + "\n"
-    text = splice_hard_section(text, hard_block(args.hard_results))
+    for name in ("hard", "power"):
+        text = splice_section(text, name, section_block(name, section_results[name]))
     os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
     with open(args.output + ".tmp", "w") as fh:
         fh.write(text)
@@ -337,27 +344,30 @@ def bias_corrections(settings):
     return names[0] if len(names) == 1 else "/".join(names)
 
 
-def hard_block(results_dir):
-    """The hard-scene section between its markers, or a note naming the command that makes it."""
+def section_block(name, results_dir):
+    """A report_hard section (`name` of SECTIONS) between its markers, or a note naming the
+    command that makes it."""
+    begin, end, title, command = SECTIONS[name]
     path = os.path.join(results_dir, "run.json")
     if os.path.exists(path):
         with open(path) as fh:
             body = report_hard.markdown_section(json.load(fh))
     else:
-        body = (f"## Hard scenes against unbiased Full\n\nNot measured yet: `{report_hard.HARD_COMMAND}`, then "
-                f"`{REPORT_COMMAND} --section hard`.\n")
-    return f"{HARD_BEGIN}\n{body.rstrip()}\n{HARD_END}\n"
+        body = f"## {title}\n\nNot measured yet: `{command}`, then `{REPORT_COMMAND} --section {name}`.\n"
+    return f"{begin}\n{body.rstrip()}\n{end}\n"
 
 
-def splice_hard_section(text, block):
-    """Replaces the marked section, or puts it before "## Settings" (the hard scenes are the
-    experiment every later section's ratios are a smaller view of)."""
-    if HARD_BEGIN in text and HARD_END in text:
-        head, rest = text.split(HARD_BEGIN, 1)
-        return head + block + rest.split(HARD_END, 1)[1].lstrip("\n")
+def splice_section(text, name, block):
+    """Replaces the marked section, or puts it before "## Settings" (the hard scenes and their
+    power test are the experiment every later section's ratios are a smaller view of)."""
+    begin, end = SECTIONS[name][:2]
+    if begin in text and end in text:
+        head, rest = text.split(begin, 1)
+        return head + block + rest.split(end, 1)[1].lstrip("\n")
     marker = "\n## Settings\n"
     if marker not in text:
-        raise ValueError("the report has neither hard-scene markers nor a '## Settings' section to put them before")
+        raise ValueError(f"the report has neither the markers of '{SECTIONS[name][2]}' nor a '## Settings' "
+                         "section to put them before")
     head, rest = text.split(marker, 1)
     return head + "\n" + block + marker + rest
 
@@ -397,10 +407,11 @@ def render(res, data, modes_data, pngs, doc_dir, report_seconds):
     w("")
     w("Generated by `scripts/bench/report.py` from the files `scripts/bench/run.py` writes under "
       "`results/bench-hard/`, `results/bench/` and `results/bench-modes256/`; do not edit by hand, rerun these "
-      "instead (`report.py --section hard` regenerates the hard-scene section alone):")
+      "instead (`report.py --section hard` and `--section power` regenerate those sections alone):")
     w("")
     w("```")
     w(report_hard.HARD_COMMAND)
+    w(report_hard.POWER_COMMAND)
     w(data["command"])
     w(modes_data["command"] if modes_data else MODES_COMMAND)
     w(REPORT_COMMAND)

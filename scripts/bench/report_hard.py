@@ -36,6 +36,9 @@ import stats  # noqa: E402
 from summary import Results  # noqa: E402
 
 HARD_COMMAND = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite hard"
+TITLES = {"hard": "Hard scenes against unbiased Full", "hard_power": "Unbiasedness at full power",
+          "pmin": "pMin, the quality dial, against unbiased Full"}
+POWER_COMMAND = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite hard_power"
 BASE = "Full"
 STAGES = ["candidates", "temporal", "spatial", "final"]
 ALPHA = 0.05
@@ -81,6 +84,10 @@ def scene_measures(res, data, scene):
     base_rel = [res.rel_curve(scene, BASE, s, floor)[frames] for s in seeds]
     images = {(r["config"], r["seed"]): float(r["biasRel"]) for r in data["images"] if r["scene"] == scene}
     base_last = {s: images[(BASE, s)] for s in seeds}
+    box_floor = reference.get("relMSEBoxFloor", 0.0)
+    box = {(r["config"], r["seed"]): float(r["relMSEBox"]) - box_floor
+           for r in data["images"] if r["scene"] == scene and "relMSEBox" in r}
+    base_box = [box.get((BASE, s), float("nan")) for s in seeds]
     out = []
     for config in res.config_names:
         if not res.has(scene, config):
@@ -90,6 +97,7 @@ def scene_measures(res, data, scene):
         ms = [res.ms(scene, config, s) for s in seeds]
         rel = [res.rel_curve(scene, config, s, floor)[frames] for s in seeds]
         last = {s: images[(config, s)] for s in seeds}
+        rel_box = [box.get((config, s), float("nan")) for s in seeds]
         bias = stats.mean_interval([last[s] for s in seeds], extra_variance=reference.get("meanVarianceRel", 0.0))
         # Paired with Full in the same repeat: the reference's error and the shared noise cancel.
         added = stats.mean_interval([last[s] - base_last[s] for s in seeds]) if config != BASE else None
@@ -103,6 +111,10 @@ def scene_measures(res, data, scene):
             "equalFrame": log_interval([a / b if b > 0 else float("nan") for a, b in zip(rel, base_rel)])
             if config != BASE else None,
             "equalTime": log_interval([res.equal_time_ratio(scene, config, BASE, s, floor) for s in seeds])
+            if config != BASE else None,
+            # Runs written before images.csv had the column: n/a.
+            "relMSEBox": stats.mean_interval(rel_box)[:2] if all(map(math.isfinite, rel_box)) else (math.nan, math.nan),
+            "equalFrameBox": log_interval([a / b if b > 0 else float("nan") for a, b in zip(rel_box, base_box)])
             if config != BASE else None,
             "bias": bias, "detectable": detectable_bias(bias[2], len(seeds) - 1), "repeats": len(seeds),
             # The two parts of the bias test's variance: the repeats' (shrinks with more of them)
@@ -123,6 +135,9 @@ def markdown_section(data):
     s = data["settings"]
     frames, size = s["frames"], f"{s['width']}×{s['height']}"
     measures = {scene: scene_measures(res, data, scene) for scene in s["scenes"]}
+    box = data["references"][s["scenes"][0]].get("box", "n/a")
+    suite = s.get("suite", "hard")
+    power = suite == "hard_power"
     # Two families in one: each configuration against the reference, and each but Full against
     # Full (paired); Holm over all of them.
     tests, p_values = [], []
@@ -136,10 +151,21 @@ def markdown_section(data):
     rejected, adjusted = stats.holm(p_values, ALPHA)
     verdicts = {key: (rej, adj) for key, rej, adj in zip(tests, rejected, adjusted)}
 
-    out = ["## Hard scenes against unbiased Full", ""]
+    out = [f"## {TITLES.get(suite, TITLES['hard'])}", ""]
+    if suite == "pmin":
+        out.append("The shipped graph (the cache in the unbiased pipeline, no cacheSelection) at five values of "
+                   "VisCache's `pMin`, the lowest trace probability: where the cache is sure (µ near 0 or 1) a "
+                   "query traces with probability pMin and a traced ray weighs up to 1/pMin, so pMin sets both "
+                   "the largest saving (1 − pMin of the final rays) and the variance it costs.")
+        out.append("")
+    if power:
+        out.append(f"The unbiasedness test of unbiased Full and of the shipped graph (`VisCache`) on a static "
+                   f"and an animated hard scene, sized for the aim of {100 * TARGET_DETECTABLE:.1f} % of the image "
+                   f"mean at 90 % power (`None`, no final ray, is the configuration the test must find biased).")
+        out.append("")
     out.append(f"`{data['command']}`: {', '.join(s['scenes'])} at {size}, ReSTIR DI {', '.join(s['modes'])}; per "
                f"configuration and repeat {s['warmup']} warm-up frames, a restart, then {frames} measured frames; "
-               f"{s['seeds']} repeats (seeds 0…{s['seeds'] - 1}), in each of which every configuration of a scene "
+               f"{s['seeds']} repeats (seeds {s.get('firstSeed', 0)}…{s.get('firstSeed', 0) + s['seeds'] - 1}), in each of which every configuration of a scene "
                f"renders round-robin. Run time {data['seconds']:.0f} s on {data['machine']['cpu']} "
                f"({data['machine']['device']}); commit `{data['git']['commit'][:12]}`"
                + (f" with local changes to {', '.join(data['git']['dirtyFiles'])}" if data['git']['dirtyFiles'] else "")
@@ -153,20 +179,25 @@ def markdown_section(data):
                "reference's own noise adds, estimated from the halves and subtracted from every relMSE below "
                "(first-order: valid while the floor is small against the relMSE).")
     out.append("")
-    out.append("| scene | triangles (each mesh once) | lights | reference spp | relMSE floor | "
+    out.append(f"| scene | triangles (each mesh once) | lights | reference spp | relMSE floor | relMSE floor {box}×{box} | "
                "reference image-mean SE |")
-    out.append("|---|---:|---:|---:|---:|---:|")
+    out.append("|---|---:|---:|---:|---:|---:|---:|")
     for scene in s["scenes"]:
         ref = data["references"][scene]
         counts = [f"{ref[k]:,}" if k in ref else "n/a" for k in ("triangles", "lights")]
         out.append(f"| {scene} | {counts[0]} | {counts[1]} | {ref['sidecar']['samplesPerPixel']} | "
                    f"{ref['relMSEFloor']:.5f} ± {1.96 * ref['relMSEFloorSE']:.5f} | "
+                   + (f"{ref['relMSEBoxFloor']:.6f} ± {1.96 * ref['relMSEBoxFloorSE']:.6f} | " if "relMSEBoxFloor" in ref
+                      else "n/a | ") +
                    f"{100 * math.sqrt(ref['meanVarianceRel']):.3f} % |")
     out.append("")
     out.append(f"Columns: shadow rays per pixel per frame by stage (candidates / temporal / spatial / final) and "
                f"in all; ms/frame (host wall clock, frames 2–{frames}) mean ± 95 % half-width over repeats; "
                f"ms ratio, equal-frame and equal-time relMSE ratios against `Full`: geometric mean [95 % interval] "
-               f"over repeats (< 1: better than Full); relMSE after {frames} frames, floor removed; bias: relative "
+               f"over repeats (< 1: better than Full); relMSE after {frames} frames, floor removed; relMSE "
+               f"{box}×{box}: the same after a {box}×{box} box filter of image and reference (its own floor removed), "
+               f"the error a denoiser cannot remove: the filter divides noise by about {box}² and leaves a "
+               f"bias as it was; bias: relative "
                f"error of the image mean against the reference ± 95 % interval; detectable: the bias that test "
                f"finds with 90 % power; bias − Full's: the paired difference from unbiased Full in the same repeat "
                f"(the reference's error and much shared noise cancel, so it sees smaller biases); verdicts: "
@@ -178,9 +209,10 @@ def markdown_section(data):
                        f"relMSE after {frames} frames compares like with like; the equal-time ratio extrapolates "
                        f"the slower configuration's relMSE as 1/frames.")
             out.append("")
-        out.append("| config | rays/px cand / temp / spat / final | all rays/px | ms/frame | ms ratio | relMSE | "
-                   "equal-frame ratio | equal-time ratio | bias | detectable | verdict | bias − Full's | verdict |")
-        out.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---|")
+        out.append(f"| config | rays/px cand / temp / spat / final | all rays/px | ms/frame | ms ratio | relMSE | "
+                   f"equal-frame ratio | equal-time ratio | relMSE {box}×{box} | equal-frame ratio {box}×{box} | bias | "
+                   f"detectable | verdict | bias − Full's | verdict |")
+        out.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---|")
         for m in measures[scene]:
             mean, half = m["bias"][0], m["bias"][1]
             verdict = verdict_text(mean, *verdicts[(scene, m["config"])])
@@ -195,9 +227,11 @@ def markdown_section(data):
                        f"{interval_text(*m['relMSE'], digits=4)} | "
                        f"{ratio_text(*m['equalFrame']) if m['equalFrame'] else '1'} | "
                        f"{ratio_text(*m['equalTime']) if m['equalTime'] else '1'} | "
+                       f"{interval_text(*m['relMSEBox'], digits=5)} | "
+                       f"{ratio_text(*m['equalFrameBox']) if m['equalFrameBox'] else '1'} | "
                        f"{interval_text(mean, half, digits=2, scale=100, unit=' %')} | "
                        f"{100 * m['detectable']:.2f} % | {verdict} | {added} | {added_verdict} |")
-    out += ["", "### What the hard scenes show", ""]
+    out += ["", "### What the hard scenes show" if suite.startswith("hard") and not power else "### What it shows", ""]
     out += findings(s["scenes"], measures, verdicts)
     return "\n".join(out).rstrip() + "\n"
 
@@ -227,12 +261,21 @@ def findings(scenes, measures, verdicts):
     and where do the cache configurations stand at equal time."""
     lines = []
     by = {scene: {m["config"]: m for m in measures[scene]} for scene in scenes}
-    worse = [scene for scene in scenes if "None" in by[scene] and by[scene]["None"]["relMSE"][0] > by[scene][BASE]["relMSE"][0]]
+
+    def none_worse(key):
+        # Worse means the paired ratio's whole interval lies above 1, not just its mean.
+        return [scene for scene in scenes if "None" in by[scene] and by[scene]["None"][key]
+                and by[scene]["None"][key][1] > 1.0]
+
     detected = [scene for scene in scenes if verdicts.get((scene, "None"), (False,))[0]
                 or verdicts.get((scene, "None", BASE), (False,))[0]]
-    lines.append(f"- `None` (no final ray) has a larger relMSE than unbiased Full at equal frames on "
-                 f"{len(worse)} of {len(scenes)} hard scenes ({', '.join(worse) or 'none'}); its bias is detected "
-                 f"(Holm) on {len(detected)} of {len(scenes)} ({', '.join(detected) or 'none'}).")
+    worse, worse_box = none_worse("equalFrame"), none_worse("equalFrameBox")
+    if any("None" in by[scene] for scene in scenes):
+        lines.append(f"- `None` (no final ray) has a larger relMSE than unbiased Full at equal frames (the paired "
+                     f"ratio's 95 % interval above 1) on {len(worse)} of {len(scenes)} scenes "
+                     f"({', '.join(worse) or 'none'}) per pixel and on {len(worse_box)} of {len(scenes)} "
+                     f"({', '.join(worse_box) or 'none'}) after the box filter; its bias is detected (Holm) on "
+                     f"{len(detected)} of {len(scenes)} ({', '.join(detected) or 'none'}).")
     full_biased = [scene for scene in scenes if verdicts.get((scene, BASE), (False,))[0]]
     lines.append(f"- Unbiased Full's own bias against the reference is detected on "
                  f"{', '.join(full_biased) if full_biased else 'no scene'}.")

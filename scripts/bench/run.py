@@ -86,11 +86,27 @@ SUITES = {
     "hard": {"scenes": HARD_SCENES, "modes": ["Spatiotemporal"], "size": 128, "frames": 32, "warmup": 2, "seeds": 5,
              "ref_spp": 1024, "configs": None, "grid_frames": 0, "scaling": None,
              "output_dir": os.path.join(RESULTS, "bench-hard")},
+    # The unbiasedness test at full power (0.5 % of the image mean at 90 % power): unbiased
+    # Full, the shipped graph and None (whose bias the test must find) on a static and an
+    # animated hard scene, with the repeats and the reference length that power needs.
+    "hard_power": {"scenes": ["Gratings", "Fans"], "modes": ["Spatiotemporal"], "size": 128, "frames": 32,
+                   "warmup": 2, "seeds": 64, "ref_spp": 16384, "configs": ["Full", "None", "VisCache"],
+                   "grid_frames": 0, "scaling": None, "output_dir": os.path.join(RESULTS, "bench-hard-power")},
+    # pMin, the quality dial (docs/DESIGN.md): the shipped graph at five pMin against unbiased
+    # Full on the committed scenes where the cache's trade shows (a traced ray weighs up to 1/pMin).
+    "pmin": {"scenes": ["Pillars", "Blinds", "City"], "modes": ["Spatiotemporal"], "size": 128, "frames": 32,
+             "warmup": 2, "seeds": 3, "ref_spp": 1024, "configs": None, "grid_frames": 0, "scaling": None,
+             "output_dir": os.path.join(RESULTS, "bench-pmin")},
     # The hard suite's harness test: every scene but Canopy (a million triangles), tiny.
     "hard_quick": {"scenes": ["NightCity", "Gratings", "Fans"], "modes": ["Spatiotemporal"], "size": 32, "frames": 4,
                    "warmup": 1, "seeds": 2, "ref_spp": 32, "configs": None, "grid_frames": 0, "scaling": None,
                    "output_dir": os.path.join(RESULTS, "bench-hard")},
 }
+# The pmin suite's values of VisCache's pMin (0.2 is the default).
+PMIN_SWEEP = (0.05, 0.1, 0.2, 0.35, 0.5)
+# The side of the box filter before the second relMSE of images.csv (stats.box_filter): the error
+# a denoiser leaves, which a bias dominates where per-pixel relMSE is mostly noise.
+DENOISED_BLOCK = 4
 # Scaling sweeps per suite: resolution on Pillars, light count on Pillars variants, City facade
 # detail (triangle count), table capacity (entries) on Pillars at the suite's size.
 SCALING = {
@@ -123,6 +139,10 @@ def all_configs(graphs, suite="default"):
     bias correction, None, the cache without cacheSelection in the unbiased pipeline (the
     graph scripts/render.sh renders: the graph script's SHIPPED), with cacheSelection, and
     with cacheSelection under Basic (the cheapest cache pipeline, biased as Basic is)."""
+    if suite == "pmin":
+        return [("Full", "Full", "default", "RayTraced")] + [
+            (f"pMin{p:g}", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"], {"pMin": p})
+            for p in PMIN_SWEEP]
     if suite.startswith("hard"):
         return [("Full", "Full", "default", "RayTraced"), ("Full.Basic", "Full", "default", "Basic"),
                 ("Full.Pairwise", "Full", "default", "Pairwise"), ("None", "None", "default", "RayTraced"),
@@ -226,7 +246,9 @@ class Runner:
 
     def __init__(self, falcor, graphs, scene_path, size, config, seed, mode, reference=None, epsilon=0.01,
                  cache=None):
-        self.name, self.visibility, self.preset, self.bias_correction = config
+        # A fifth element holds VisCache properties over the preset's (the pmin suite's sweep).
+        self.name, self.visibility, self.preset, self.bias_correction, *overrides = config
+        cache = overrides[0] if overrides else cache
         self.scene_path, self.mode = scene_path, mode
         self.m = falcor.Mogwai(width=size, height=size)
         self.m.load_scene(scene_path)
@@ -349,6 +371,8 @@ def combine_halves(falcor, scene, halves, path, epsilon, start):
     rgba = np.concatenate([combined, np.ones(combined.shape[:2] + (1,), np.float32)], axis=2).astype(np.float32)
     falcor.write_exr(path, rgba.shape[1], rgba.shape[0], rgba.tobytes())
     floor, floor_se = stats.reference_noise_floor(a, b, epsilon)
+    floor_box, floor_box_se = stats.reference_noise_floor(stats.box_filter(a, DENOISED_BLOCK),
+                                                          stats.box_filter(b, DENOISED_BLOCK), epsilon)
     mean = float(combined[np.isfinite(combined).all(axis=2)].mean())
     sidecar = dict(a_side, samplesPerPixel=a_side["samplesPerPixel"] + b_side["samplesPerPixel"],
                    frames=a_side["frames"], seconds=round(a_side["seconds"] + b_side["seconds"], 3),
@@ -357,8 +381,15 @@ def combine_halves(falcor, scene, halves, path, epsilon, start):
             "secondsThisRun": round(time.monotonic() - start, 3),
             "halves": [os.path.relpath(a_path, ROOT), os.path.relpath(b_path, ROOT)],
             "relMSEFloor": floor, "relMSEFloorSE": floor_se, "imageMean": mean,
+            "relMSEBoxFloor": floor_box, "relMSEBoxFloorSE": floor_box_se, "box": DENOISED_BLOCK,
             # The variance of R's relative image-mean error: what a bias against R cannot resolve.
             "meanVarianceRel": stats.reference_mean_variance(a, b) / (mean * mean)}
+
+
+def captures_dir(args, scene):
+    """Where a scene's captures go: a scene given as a path captures under its file name (joining
+    an absolute path would replace the folder)."""
+    return os.path.join(args.output_dir, "captures", os.path.splitext(os.path.basename(scene))[0])
 
 
 def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out, properties):
@@ -369,10 +400,11 @@ def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out
     ref_abs = os.path.join(ROOT, reference["path"])
     ref_rgb = read_rgb(falcor, ref_abs)
     reference_mean = float(ref_rgb[np.isfinite(ref_rgb).all(axis=2)].mean())
-    captures = os.path.join(args.output_dir, "captures", scene)
+    captures = captures_dir(args, scene)
     os.makedirs(captures, exist_ok=True)
     tile = max(8, args.size // 4)
-    for mode, seed in [(mode, seed) for mode in args.modes for seed in range(args.seeds)]:
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    for mode, seed in [(mode, seed) for mode in args.modes for seed in seeds]:
         runners = [Runner(falcor, graphs, path, args.size, c, seed, mode, ref_abs, args.epsilon) for c in configs]
         reference.setdefault("triangles", runners[0].m.scene_triangle_count)
         reference.setdefault("lights", runners[0].m.scene_light_count)
@@ -405,11 +437,16 @@ def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out
             # weighted alike, as the reference weights them), not ErrorMeasure's bias output:
             # that averages the running means of the accumulated frames, which weights the first
             # frames most and so, in an animated scene, measures another mean than the reference.
-            error = read_rgb(falcor, image[0]) - ref_rgb
+            accumulated = read_rgb(falcor, image[0])
+            error = accumulated - ref_rgb
             finite = np.isfinite(error).all(axis=2)
+            box_rel = stats.relative_mse(stats.box_filter(accumulated, DENOISED_BLOCK),
+                                         stats.box_filter(ref_rgb, DENOISED_BLOCK), args.epsilon)
             out["images"].append({"scene": scene, "mode": mode, "config": r.name, "seed": seed,
                                   "frames": args.frames, "exr": os.path.relpath(image[0], ROOT),
                                   "biasRel": float(error[finite].mean() / reference_mean),
+                                  # relMSE of the accumulated image after a box filter (floor not removed)
+                                  "relMSEBox": box_rel,
                                   "nonFinitePixels": int((~finite).sum())})
             for i, value in enumerate(tile_bias(error, reference_mean, tile)):
                 out["tiles"].append({"scene": scene, "mode": mode, "config": r.name, "seed": seed, "tile": i,
@@ -436,7 +473,7 @@ def equal_time_grid(falcor, graphs, scene, configs, reference, args, progress, o
     mode = args.modes[0]
     ref_abs = os.path.join(ROOT, reference["path"])
     budget = args.grid_frames * mean_ms(out["frames"], scene, mode, "Full")
-    captures = os.path.join(args.output_dir, "captures", scene)
+    captures = captures_dir(args, scene)
     reference_npy = os.path.join(captures, "grid.reference.npy")
     np.save(reference_npy, read_rgb(falcor, ref_abs))
     for name in names:
@@ -618,7 +655,10 @@ def parse_args(argv):
     parser.add_argument("--size", type=int, help="width = height in pixels")
     parser.add_argument("--frames", type=int, help="measured frames per configuration and seed")
     parser.add_argument("--warmup", type=int, help="frames per configuration before measuring")
-    parser.add_argument("--seeds", type=int, help="independent runs (ReSTIRDI and VisCache seeds 0..S-1)")
+    parser.add_argument("--seeds", type=int, help="independent runs (ReSTIRDI and VisCache seeds F..F+S-1)")
+    parser.add_argument("--first-seed", type=int, default=0,
+                        help="F, the first seed (default 0): a replication with new seeds is independent of a run "
+                             "with the old ones")
     parser.add_argument("--ref-spp", type=int, help="reference light samples per pixel")
     parser.add_argument("--grid-frames", type=int, help="Full's frames in the equal-time image grid (0: no grid)")
     parser.add_argument("--epsilon", type=float, default=0.01, help="relMSE epsilon (default 0.01)")
@@ -654,8 +694,9 @@ def main(argv):
     graphs = load_graph_script()
     known = all_configs(graphs, args.suite)
     if args.list_configs:
-        for name, visibility, preset, bias_correction in known:
-            print(f"{name:<24} visibility {visibility:<9} preset {preset:<20} biasCorrection {bias_correction}")
+        for name, visibility, preset, bias_correction, *overrides in known:
+            print(f"{name:<24} visibility {visibility:<9} preset {preset:<20} biasCorrection {bias_correction}"
+                  + (f" properties {overrides[0]}" if overrides else ""))
         return
     if args.configs:
         unknown = [c for c in args.configs if c not in {k[0] for k in known}]
@@ -715,14 +756,16 @@ def main(argv):
         "loadAverage": {"before": load_before, "after": load_average()},
         "machine": machine_info(falcor.device().name), "git": git,
         "settings": {"suite": args.suite, "scenes": args.scenes, "modes": args.modes, "width": args.size, "height": args.size,
-                     "frames": args.frames, "warmup": args.warmup, "seeds": args.seeds, "epsilon": args.epsilon,
+                     "frames": args.frames, "warmup": args.warmup, "seeds": args.seeds, "firstSeed": args.first_seed,
+                     "epsilon": args.epsilon,
                      "refSpp": args.ref_spp, "gridFrames": args.grid_frames, "referenceSeed": REFERENCE_SEED,
                      "halfReferences": True,
                      "animatedScenes": sorted(ANIMATED_SCENES & set(args.scenes)),
                      "configs": [{"name": n, "visibility": v, "preset": p, "biasCorrection": b,
-                                  "properties": graphs.PRESETS.get(p, graphs.RESTIR_PRESETS.get(p, {})),
+                                  "properties": {**graphs.PRESETS.get(p, graphs.RESTIR_PRESETS.get(p, {})),
+                                                 **(o[0] if o else {})},
                                   "effectiveProperties": properties.get(n, {})}
-                                 for n, v, p, b in configs],
+                                 for n, v, p, b, *o in configs],
                      "scaling": sweeps},
         "references": references,
         "csv": {table: os.path.relpath(path, ROOT) for table, path in csvs.items()},

@@ -139,3 +139,23 @@ def reference_mean_variance(half_a, half_b):
     d = (half_a - half_b).mean(axis=-1).ravel()
     d = d[np.isfinite(d)]
     return float((0.25 * d * d).mean() / d.size)
+
+
+def box_filter(image, block):
+    """The mean of each block × block square of `image` (height, width, ...): an image `block`
+    times smaller each way (rows and columns beyond a multiple of `block` are dropped). relMSE
+    after it is the error a denoiser cannot remove: averaging 16 pixels divides independent
+    noise by about 16 but leaves a bias (a light leak, a missing shadow) as large as it was."""
+    import numpy as np
+    h, w = (image.shape[0] // block) * block, (image.shape[1] // block) * block
+    cropped = np.asarray(image)[:h, :w]
+    return cropped.reshape(h // block, block, w // block, block, *cropped.shape[2:]).mean(axis=(1, 3))
+
+
+def relative_mse(estimate, reference, epsilon):
+    """ErrorMeasure's relMSE: the mean over pixels and channels of (x - r)^2 / (r^2 + epsilon),
+    non-finite terms left out."""
+    import numpy as np
+    terms = ((estimate - reference) ** 2 / (reference ** 2 + epsilon)).ravel()
+    terms = terms[np.isfinite(terms)]
+    return float(terms.mean())
