@@ -127,7 +127,8 @@ class HardQuickBenchmark(unittest.TestCase):
     def setUpClass(cls):
         cls.tmp = tempfile.TemporaryDirectory(prefix="viscache-bench-hard-")
         cls.results = os.path.join(cls.tmp.name, "results")
-        cls.bench = run(RUN, "--suite", "hard_quick", "--output-dir", cls.results,
+        # Seeds 3 and 4, not 0 and 1: --first-seed must reach every runner and the report.
+        cls.bench = run(RUN, "--suite", "hard_quick", "--first-seed", "3", "--output-dir", cls.results,
                         "--references-dir", os.path.join(cls.tmp.name, "refs"))
 
     @classmethod
@@ -159,9 +160,23 @@ class HardQuickBenchmark(unittest.TestCase):
             self.assertTrue(math.isfinite(reference["relMSEBoxFloor"]) and reference["relMSEBoxFloor"] > 0.0, scene)
             self.assertGreater(reference["meanVarianceRel"], 0.0, scene)
             self.assertTrue(os.path.exists(os.path.join(SOURCE_DIR, reference["path"])), reference["path"])
-        self.assertEqual(sorted({r["seed"] for r in data["frames"]}), [0, 1])
+        self.assertEqual(sorted({r["seed"] for r in data["frames"]}), [3, 4])
+        self.assertEqual(sorted({r["seed"] for r in data["images"]}), [3, 4])
+        # relMSE after the box filter, recomputed here from the capture and the reference.
+        import numpy as np
+        sys.path.insert(0, os.path.join(SOURCE_DIR, "scripts", "bench"))
+        import falcor
+        import stats
+
+        def rgb(path):
+            width, height, texels = falcor.read_exr(os.path.join(SOURCE_DIR, path))
+            return np.frombuffer(texels, dtype=np.float32).reshape(height, width, 4)[..., :3]
+
         for row in data["images"]:
-            self.assertTrue(math.isfinite(row["relMSEBox"]) and row["relMSEBox"] >= 0.0, row)
+            reference = rgb(data["references"][row["scene"]]["path"])
+            expected = stats.relative_mse(stats.box_filter(rgb(row["exr"]), 4), stats.box_filter(reference, 4),
+                                          data["settings"]["epsilon"])
+            self.assertAlmostEqual(row["relMSEBox"], expected, delta=1e-6 * max(1.0, expected), msg=row)
 
     def test_section_and_splice(self):
         report_path = os.path.join(self.tmp.name, "RESULTS.md")
@@ -182,18 +197,27 @@ class HardQuickBenchmark(unittest.TestCase):
             self.assertIn(f"| {config} |", text)
         self.assertIn("Holm-corrected over all 39 bias tests", text)  # 3 scenes x (7 + 6 paired)
         self.assertIn("`None` (no final ray) has a larger relMSE than unbiased Full", text)
-        # The power section has markers of its own: spliced (here from the same run) beside the
-        # hard one, neither replaces the other.
-        r = run(REPORT, "--section", "power", "--power-results", self.results, "-o", report_path)
-        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("repeats (seeds 3…4)", text)
+        # The power section holds a hard_power run only, and a missing one is named.
+        for results in (self.results, os.path.join(self.tmp.name, "none")):
+            r = run(REPORT, "--section", "power", "--power-results", results, "-o", report_path)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("--suite hard_power", r.stderr)
         with open(report_path) as f:
-            text = f.read()
-        self.assertEqual(text.count("<!-- hard-power: begin -->"), 1)
-        self.assertEqual(text.count("<!-- hard-scenes: begin -->"), 1)
-        self.assertLess(text.index("<!-- hard-power: end -->"), text.index("## Settings"))
-        r = run(REPORT, "--section", "power", "--power-results", os.path.join(self.tmp.name, "none"), "-o", report_path)
-        self.assertNotEqual(r.returncode, 0)
-        self.assertIn("--suite hard_power", r.stderr)
+            self.assertEqual(f.read(), text, "a refused splice leaves the report as it was")
+
+    def test_sections_keep_their_own_markers(self):
+        sys.path.insert(0, os.path.join(SOURCE_DIR, "scripts", "bench"))
+        import report
+        text = "# Results\n\nintro\n\n## Settings\n\nold\n"
+        for _ in range(2):
+            for name in ("hard", "power"):
+                begin, end = report.SECTIONS[name][:2]
+                text = report.splice_section(text, name, f"{begin}\n## {name} body\n{end}\n")
+        self.assertEqual(text.count("## hard body"), 1)
+        self.assertEqual(text.count("## power body"), 1)
+        self.assertLess(text.index("## power body"), text.index("## Settings"))
+        self.assertIn("old", text)
 
 
 class BadInput(unittest.TestCase):

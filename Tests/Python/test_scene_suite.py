@@ -226,10 +226,14 @@ class HardScenes(unittest.TestCase):
         grilles = [n for n in gltf["nodes"] if n["name"].startswith("CeilingGrille")]
         self.assertEqual(len(panels), len(grilles))
         housings = [n for n in gltf["nodes"] if n["name"].startswith("Housing")]
-        self.assertEqual(len(housings), len(panels), "every tube has a housing down to its grille")
-        for panel, grille_node in zip(panels, grilles):
+        self.assertEqual(len(housings), len(panels), "every tube has a housing")
+        housing_mesh = gltf["meshes"][housings[0]["mesh"]]
+        housing_bottom = gltf["accessors"][housing_mesh["primitives"][0]["attributes"]["POSITION"]]["min"][1]
+        for panel, housing, grille_node in zip(panels, housings, grilles):
             # Far enough below that a light point's bar shadow repeats within a few pixels.
             self.assertLess(grille_node["translation"][1], panel["translation"][1] - 0.3, "the grille hangs well below")
+            # The housing's walls reach down to the grille: no ray leaves the tube beside it.
+            self.assertAlmostEqual(housing["translation"][1] + housing_bottom, grille_node["translation"][1], delta=0.01)
         self.assertGreater(triangle_count({"accessors": gltf["accessors"], "meshes": [grille]}), 40 * 2 * 10,
                            "tens of bars each way")
         self.assertGreater(emissive_triangle_count(gltf), 0)

@@ -135,6 +135,8 @@ def markdown_section(data):
     s = data["settings"]
     frames, size = s["frames"], f"{s['width']}×{s['height']}"
     measures = {scene: scene_measures(res, data, scene) for scene in s["scenes"]}
+    # Runs written before images.csv had relMSEBox get no 4×4 columns.
+    has_box = all("relMSEBox" in r for r in data["images"]) and bool(data["images"])
     box = data["references"][s["scenes"][0]].get("box", "n/a")
     suite = s.get("suite", "hard")
     power = suite == "hard_power"
@@ -159,14 +161,15 @@ def markdown_section(data):
                    "the largest saving (1 − pMin of the final rays) and the variance it costs.")
         out.append("")
     if power:
-        out.append(f"The unbiasedness test of unbiased Full and of the shipped graph (`VisCache`) on a static "
-                   f"and an animated hard scene, sized for the aim of {100 * TARGET_DETECTABLE:.1f} % of the image "
-                   f"mean at 90 % power (`None`, no final ray, is the configuration the test must find biased).")
+        kinds = ", ".join(f"{scene} ({'animated' if scene in res.animated else 'static'})" for scene in s["scenes"])
+        out.append(f"The unbiasedness test of unbiased Full and of the shipped graph (`VisCache`) on {kinds}, sized "
+                   f"for the aim of {100 * TARGET_DETECTABLE:.1f} % of the image mean at 90 % power (`None`, no "
+                   f"final ray, where measured, is the configuration the test must find biased).")
         out.append("")
     out.append(f"`{data['command']}`: {', '.join(s['scenes'])} at {size}, ReSTIR DI {', '.join(s['modes'])}; per "
                f"configuration and repeat {s['warmup']} warm-up frames, a restart, then {frames} measured frames; "
-               f"{s['seeds']} repeats (seeds {s.get('firstSeed', 0)}…{s.get('firstSeed', 0) + s['seeds'] - 1}), in each of which every configuration of a scene "
-               f"renders round-robin. Run time {data['seconds']:.0f} s on {data['machine']['cpu']} "
+               f"{s['seeds']} repeats (seeds {s.get('firstSeed', 0)}…{s.get('firstSeed', 0) + s['seeds'] - 1}), in "
+               f"each of which every configuration of a scene renders round-robin. Run time {data['seconds']:.0f} s on {data['machine']['cpu']} "
                f"({data['machine']['device']}); commit `{data['git']['commit'][:12]}`"
                + (f" with local changes to {', '.join(data['git']['dirtyFiles'])}" if data['git']['dirtyFiles'] else "")
                + ".")
@@ -179,25 +182,26 @@ def markdown_section(data):
                "reference's own noise adds, estimated from the halves and subtracted from every relMSE below "
                "(first-order: valid while the floor is small against the relMSE).")
     out.append("")
-    out.append(f"| scene | triangles (each mesh once) | lights | reference spp | relMSE floor | relMSE floor {box}×{box} | "
-               "reference image-mean SE |")
-    out.append("|---|---:|---:|---:|---:|---:|---:|")
+    out.append("| scene | triangles (each mesh once) | lights | reference spp | relMSE floor | "
+               + (f"relMSE floor {box}×{box} | " if has_box else "") + "reference image-mean SE |")
+    out.append("|---|---:|---:|---:|---:|" + ("---:|" if has_box else "") + "---:|")
     for scene in s["scenes"]:
         ref = data["references"][scene]
         counts = [f"{ref[k]:,}" if k in ref else "n/a" for k in ("triangles", "lights")]
         out.append(f"| {scene} | {counts[0]} | {counts[1]} | {ref['sidecar']['samplesPerPixel']} | "
                    f"{ref['relMSEFloor']:.5f} ± {1.96 * ref['relMSEFloorSE']:.5f} | "
-                   + (f"{ref['relMSEBoxFloor']:.6f} ± {1.96 * ref['relMSEBoxFloorSE']:.6f} | " if "relMSEBoxFloor" in ref
-                      else "n/a | ") +
+                   + ((f"{ref['relMSEBoxFloor']:.6f} ± {1.96 * ref['relMSEBoxFloorSE']:.6f} | "
+                       if "relMSEBoxFloor" in ref else "n/a | ") if has_box else "") +
                    f"{100 * math.sqrt(ref['meanVarianceRel']):.3f} % |")
     out.append("")
     out.append(f"Columns: shadow rays per pixel per frame by stage (candidates / temporal / spatial / final) and "
                f"in all; ms/frame (host wall clock, frames 2–{frames}) mean ± 95 % half-width over repeats; "
                f"ms ratio, equal-frame and equal-time relMSE ratios against `Full`: geometric mean [95 % interval] "
-               f"over repeats (< 1: better than Full); relMSE after {frames} frames, floor removed; relMSE "
-               f"{box}×{box}: the same after a {box}×{box} box filter of image and reference (its own floor removed), "
-               f"the error a denoiser cannot remove: the filter divides noise by about {box}² and leaves a "
-               f"bias as it was; bias: relative "
+               f"over repeats (< 1: better than Full); relMSE after {frames} frames, floor removed; "
+               + (f"relMSE {box}×{box}: the same after a {box}×{box} box filter of image and reference (its own "
+                  f"floor removed), the error a denoiser cannot remove: the filter divides independent noise by "
+                  f"about {box}² and leaves a bias as it was; " if has_box else "")
+               + f"bias: relative "
                f"error of the image mean against the reference ± 95 % interval; detectable: the bias that test "
                f"finds with 90 % power; bias − Full's: the paired difference from unbiased Full in the same repeat "
                f"(the reference's error and much shared noise cancel, so it sees smaller biases); verdicts: "
@@ -209,10 +213,12 @@ def markdown_section(data):
                        f"relMSE after {frames} frames compares like with like; the equal-time ratio extrapolates "
                        f"the slower configuration's relMSE as 1/frames.")
             out.append("")
-        out.append(f"| config | rays/px cand / temp / spat / final | all rays/px | ms/frame | ms ratio | relMSE | "
-                   f"equal-frame ratio | equal-time ratio | relMSE {box}×{box} | equal-frame ratio {box}×{box} | bias | "
-                   f"detectable | verdict | bias − Full's | verdict |")
-        out.append("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---|")
+        out.append("| config | rays/px cand / temp / spat / final | all rays/px | ms/frame | ms ratio | relMSE | "
+                   "equal-frame ratio | equal-time ratio | "
+                   + (f"relMSE {box}×{box} | equal-frame ratio {box}×{box} | " if has_box else "")
+                   + "bias | detectable | verdict | bias − Full's | verdict |")
+        out.append("|---|---|---:|---:|---:|---:|---:|---:|" + ("---:|---:|" if has_box else "")
+                   + "---:|---:|---|---:|---|")
         for m in measures[scene]:
             mean, half = m["bias"][0], m["bias"][1]
             verdict = verdict_text(mean, *verdicts[(scene, m["config"])])
@@ -227,12 +233,12 @@ def markdown_section(data):
                        f"{interval_text(*m['relMSE'], digits=4)} | "
                        f"{ratio_text(*m['equalFrame']) if m['equalFrame'] else '1'} | "
                        f"{ratio_text(*m['equalTime']) if m['equalTime'] else '1'} | "
-                       f"{interval_text(*m['relMSEBox'], digits=5)} | "
-                       f"{ratio_text(*m['equalFrameBox']) if m['equalFrameBox'] else '1'} | "
+                       + (f"{interval_text(*m['relMSEBox'], digits=5)} | "
+                          f"{ratio_text(*m['equalFrameBox']) if m['equalFrameBox'] else '1'} | " if has_box else "") +
                        f"{interval_text(mean, half, digits=2, scale=100, unit=' %')} | "
                        f"{100 * m['detectable']:.2f} % | {verdict} | {added} | {added_verdict} |")
     out += ["", "### What the hard scenes show" if suite.startswith("hard") and not power else "### What it shows", ""]
-    out += findings(s["scenes"], measures, verdicts)
+    out += findings(s["scenes"], measures, verdicts, has_box)
     return "\n".join(out).rstrip() + "\n"
 
 
@@ -256,7 +262,7 @@ def verdict_text(mean, rejected, p_adjusted):
     return f"no bias detected (p_Holm {p_adjusted:.2g})"
 
 
-def findings(scenes, measures, verdicts):
+def findings(scenes, measures, verdicts, has_box=True):
     """Sentences computed from the tables: does the metric see visibility (None against Full),
     and where do the cache configurations stand at equal time."""
     lines = []
@@ -273,8 +279,9 @@ def findings(scenes, measures, verdicts):
     if any("None" in by[scene] for scene in scenes):
         lines.append(f"- `None` (no final ray) has a larger relMSE than unbiased Full at equal frames (the paired "
                      f"ratio's 95 % interval above 1) on {len(worse)} of {len(scenes)} scenes "
-                     f"({', '.join(worse) or 'none'}) per pixel and on {len(worse_box)} of {len(scenes)} "
-                     f"({', '.join(worse_box) or 'none'}) after the box filter; its bias is detected (Holm) on "
+                     f"({', '.join(worse) or 'none'}) per pixel"
+                     + (f" and on {len(worse_box)} of {len(scenes)} ({', '.join(worse_box) or 'none'}) after the box "
+                        "filter" if has_box else "") + "; its bias is detected (Holm) on "
                      f"{len(detected)} of {len(scenes)} ({', '.join(detected) or 'none'}).")
     full_biased = [scene for scene in scenes if verdicts.get((scene, BASE), (False,))[0]]
     lines.append(f"- Unbiased Full's own bias against the reference is detected on "

@@ -248,7 +248,8 @@ class Runner:
                  cache=None):
         # A fifth element holds VisCache properties over the preset's (the pmin suite's sweep).
         self.name, self.visibility, self.preset, self.bias_correction, *overrides = config
-        cache = overrides[0] if overrides else cache
+        if overrides:
+            cache = {**(cache or {}), **overrides[0]}
         self.scene_path, self.mode = scene_path, mode
         self.m = falcor.Mogwai(width=size, height=size)
         self.m.load_scene(scene_path)
@@ -454,10 +455,10 @@ def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out
         del runners
 
 
-def mean_ms(rows, scene, mode, config):
-    """Mean frameMs of seed 0's measured frames from frame 2 on (frame 1 follows the restart's
+def mean_ms(rows, scene, mode, config, seed):
+    """Mean frameMs of one seed's measured frames from frame 2 on (frame 1 follows the restart's
     scene load, which rebuilds pipelines) -- report.py's timing rule too."""
-    rows = [r for r in rows if r["scene"] == scene and r["mode"] == mode and r["config"] == config and r["seed"] == 0]
+    rows = [r for r in rows if r["scene"] == scene and r["mode"] == mode and r["config"] == config and r["seed"] == seed]
     timed = [r["frameMs"] for r in rows if r["frame"] >= 2] or [r["frameMs"] for r in rows]
     return sum(timed) / len(timed)
 
@@ -472,16 +473,17 @@ def equal_time_grid(falcor, graphs, scene, configs, reference, args, progress, o
     pixels = args.size * args.size
     mode = args.modes[0]
     ref_abs = os.path.join(ROOT, reference["path"])
-    budget = args.grid_frames * mean_ms(out["frames"], scene, mode, "Full")
+    budget = args.grid_frames * mean_ms(out["frames"], scene, mode, "Full", args.first_seed)
     captures = captures_dir(args, scene)
     reference_npy = os.path.join(captures, "grid.reference.npy")
     np.save(reference_npy, read_rgb(falcor, ref_abs))
     for name in names:
-        ms = mean_ms(out["frames"], scene, mode, name)
+        ms = mean_ms(out["frames"], scene, mode, name, args.first_seed)
         # An animated scene's reference is the mean of exactly --frames clock frames: there the
         # grid compares equal frame counts instead.
         frames = args.frames if reference["animated"] else max(1, round(budget / ms))
-        r = Runner(falcor, graphs, scene_path(scene), args.size, by_name[name], 0, mode, ref_abs, args.epsilon)
+        r = Runner(falcor, graphs, scene_path(scene), args.size, by_name[name], args.first_seed, mode, ref_abs,
+                   args.epsilon)
         for _ in range(args.warmup):
             r.render(pixels)
             progress.step(f"{scene} equal-time {name} warm-up")
@@ -679,6 +681,8 @@ def parse_args(argv):
             parser.error(f"--{key.replace('_', '-')} must be at least 1, got {getattr(args, key)}")
     if args.grid_frames < 0:
         parser.error(f"--grid-frames must be at least 0 (0: no image grid), got {args.grid_frames}")
+    if args.first_seed < 0:
+        parser.error(f"--first-seed must be at least 0, got {args.first_seed}")
     if len(set(args.modes)) != len(args.modes):
         parser.error(f"--modes: a mode named twice in {' '.join(args.modes)}")
     for scene in args.scenes:
