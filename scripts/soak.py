@@ -54,7 +54,7 @@ def load_graph_function():
 
 
 def build_graph(preset):
-    g = load_graph_function()(preset)
+    g = load_graph_function()(preset, cache={"statistics": True, "fallback": False})  # the invariants read the counters
     # Both ends are measured: a NaN in either the frame's estimate or the running mean is a pixel
     # of ErrorMeasure's nonFinite count. Marking its output keeps the pass from being culled.
     g.create_pass("FiniteCheck", "ErrorMeasure", {})

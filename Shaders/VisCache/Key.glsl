@@ -98,8 +98,8 @@ VC_FUNC uvec3 quantizePosition(vec3 posW, float size, vec3 jitter) {
                  uint(quantizeCoordinate(posW.z, size, jitter.z)));
 }
 
-/// Octahedral map of a unit vector onto [0,1]^2 (Cigolle et al. 2014), binned res × res.
-VC_FUNC uint octahedralBin(vec3 v, uint res) {
+/// Octahedral map of a unit vector onto [0,1]^2 (Cigolle et al. 2014).
+VC_FUNC vec2 octahedralUv(vec3 v) {
     VC_PRECISE float l1 = (abs(v.x) + abs(v.y)) + abs(v.z);
     VC_PRECISE vec3 n = v / l1;
     VC_PRECISE vec2 e = vec2(n.x, n.y);
@@ -107,12 +107,20 @@ VC_FUNC uint octahedralBin(vec3 v, uint res) {
         e = vec2((1.0f - abs(n.y)) * (n.x >= 0.0f ? 1.0f : -1.0f), (1.0f - abs(n.x)) * (n.y >= 0.0f ? 1.0f : -1.0f));
     }
     VC_PRECISE vec2 uv = e * 0.5f + vec2(0.5f);
+    return uv;
+}
+
+/// The res × res bin of octahedral coordinates uv.
+VC_FUNC uint octahedralUvBin(vec2 uv, uint res) {
     VC_PRECISE float sx = max(uv.x, 0.0f) * float(res);
     VC_PRECISE float sy = max(uv.y, 0.0f) * float(res);
     uint ix = min(uint(sx), res - 1u);
     uint iy = min(uint(sy), res - 1u);
     return ix + iy * res;
 }
+
+/// octahedralUv binned res × res.
+VC_FUNC uint octahedralBin(vec3 v, uint res) { return octahedralUvBin(octahedralUv(v), res); }
 
 VC_FUNC uint directionResolution(uint level, VisCacheParams p) { return min(p.dirResolution << level, 256u); }
 
@@ -150,30 +158,62 @@ struct KeyFrame {
     float cellSize;
 };
 
-VC_FUNC KeyFrame makeKeyFrame(VisCacheQuery q, uint level, VisCacheParams p, vec3 jitter) {
-    int lod = distanceLod(q.posW, p);
+/// What a query's keys share at every level, computed once per query: a lookup walks up to
+/// kMaxLevels levels and a record writes as many, and the distance LOD (a square root and a
+/// division), the normal bin and the direction's octahedral coordinates do not depend on the
+/// level. Each level's key is then its quantization and a bin of dirUv (keyFrameAt), bit for bit
+/// the key makeKeyFrame always made.
+struct KeyBasis {
+    int lod;
+    uint header;   ///< mode, and the normal bin for PosNormDirDist (level and distance bin added per level)
+    vec2 dirUv;    ///< octahedral coordinates of the direction (PosNormDirDist)
+    vec3 jitter;   ///< the quantization offset in effect (0.5: no jitter)
+};
+
+VC_FUNC KeyBasis makeKeyBasis(VisCacheQuery q, VisCacheParams p, vec3 jitter) {
+    KeyBasis b;
+    b.lod = distanceLod(q.posW, p);
+    b.jitter = (p.flags & kFlagJitter) != 0u ? jitter : vec3(0.5f);
+    b.header = q.mode;
+    b.dirUv = vec2(0.0f);
+    if (q.mode != kModePosPos) {
+        b.header |= octahedralBin(q.normalW, p.normalResolution) << 6u;
+        b.dirUv = octahedralUv(q.dirW);
+    }
+    return b;
+}
+
+VC_FUNC KeyFrame keyFrameAt(KeyBasis b, VisCacheQuery q, uint level, VisCacheParams p) {
     KeyFrame f;
-    f.cellSize = cellSize(level, lod, p);
-    vec3 j = (p.flags & kFlagJitter) != 0u ? jitter : vec3(0.5f);
-    uvec3 cellA = quantizePosition(q.posW, f.cellSize, j);
-    f.key.lo = uvec4(q.mode | (level << 2u), cellA.x, cellA.y, cellA.z);
+    f.cellSize = cellSize(level, b.lod, p);
+    uvec3 cellA = quantizePosition(q.posW, f.cellSize, b.jitter);
+    f.key.lo = uvec4(b.header | (level << 2u), cellA.x, cellA.y, cellA.z);
     if (q.mode == kModePosPos) {
-        uvec3 cellB = quantizePosition(q.posB, f.cellSize, j);
-        f.key.hi = uvec4(cellB.x, cellB.y, cellB.z, uint(lod));
+        uvec3 cellB = quantizePosition(q.posB, f.cellSize, b.jitter);
+        f.key.hi = uvec4(cellB.x, cellB.y, cellB.z, uint(b.lod));
     } else {
-        uint normalBin = octahedralBin(q.normalW, p.normalResolution);
-        uint dirBin = octahedralBin(q.dirW, directionResolution(level, p));
-        f.key.lo.x |= normalBin << 6u;
-        f.key.hi = uvec4(dirBin, uint(lod), 0u, 0u);
+        f.key.hi = uvec4(octahedralUvBin(b.dirUv, directionResolution(level, p)), uint(b.lod), 0u, 0u);
     }
     return f;
 }
+
+VC_FUNC KeyFrame makeKeyFrame(VisCacheQuery q, uint level, VisCacheParams p, vec3 jitter) {
+    return keyFrameAt(makeKeyBasis(q, p, jitter), q, level, p);
+}
+
 
 /// Header bits 16..21 hold the distance bin (PosNormDirDist only).
 VC_FUNC VisCacheKey withDistanceBin(VisCacheKey k, uint bin) {
     VisCacheKey r = k;
     r.lo.x = (k.lo.x & ~(63u << 16u)) | (bin << 16u);
     return r;
+}
+
+/// The key of `level` (with its distance bin for PosNormDirDist) from the query's basis.
+VC_FUNC VisCacheKey keyAt(KeyBasis b, VisCacheQuery q, uint level, VisCacheParams p) {
+    KeyFrame f = keyFrameAt(b, q, level, p);
+    if (q.mode == kModePosPos) return f.key;
+    return withDistanceBin(f.key, distanceBin(q.distance, f.cellSize, p));
 }
 
 VC_FUNC VisCacheKey makeKey(VisCacheQuery q, uint level, VisCacheParams p, vec3 jitter) {

@@ -1,7 +1,17 @@
 // Counter slots of the statistics buffer (64-bit each). Threads count locally and flush once.
+//
+// Counting is compiled out of GLSL builds with VISCACHE_STATISTICS 0 (the render passes' default
+// unless the VisCache pass's `statistics` property asks for them): the per-thread array, its
+// updates and the flush (a subgroup sum and an atomic per counter) cost a cache-evaluating
+// shader more than its hash lookups on lavapipe (docs/DESIGN.md, "What the cache costs"). The
+// C++ build always counts (the CPU tests check the counters).
 #ifndef VISCACHE_STATISTICS_GLSL
 #define VISCACHE_STATISTICS_GLSL
 #include "VisCache/Params.glsl"
+
+#ifndef VISCACHE_STATISTICS
+#define VISCACHE_STATISTICS 1
+#endif
 
 VC_BEGIN_NAMESPACE
 
@@ -35,6 +45,21 @@ VC_FUNC VisCacheLocalStats makeLocalStats() {
     for (uint i = 0u; i < kStatCounterCount; ++i) s.counters[i] = 0u;
     return s;
 }
+
+#if VISCACHE_STATISTICS
+#define VC_STAT_ADD(stats, slot, n) stats.counters[slot] += (n)
+/// A lookup's outcome: the level that answered it, or a miss (level -1). The level is counted
+/// through constant indices only: one dynamically indexed update keeps a compiler from keeping
+/// the array in registers, and every other counter then goes through memory too.
+VC_FUNC void countLookupResult(VC_INOUT(VisCacheLocalStats) stats, int level) {
+    stats.counters[kStatMisses] += level < 0 ? 1u : 0u;
+    for (uint i = 0u; i < kMaxLevels; ++i) stats.counters[kStatHitsLevel0 + i] += level == int(i) ? 1u : 0u;
+}
+#define VC_STAT_ADD_LOOKUP_RESULT(stats, level) countLookupResult(stats, level)
+#else
+#define VC_STAT_ADD(stats, slot, n)
+#define VC_STAT_ADD_LOOKUP_RESULT(stats, level)
+#endif
 
 VC_END_NAMESPACE
 

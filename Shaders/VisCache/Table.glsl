@@ -3,8 +3,9 @@
 // one, else claims the FIRST empty slot (so racing inserts of one new key collide on the same
 // slot and the loser finds the winner's entry), else, under pressure, replaces the weakest
 // entry (fewest samples) with probability 1/total — strong entries survive a flood of new keys.
-// Each of these is one 64-bit compare-and-swap; a CAS that loses a race rescans, at most
-// maxCasRetries times, after which the update is dropped and counted (never a hang).
+// Each of these is one 64-bit compare-and-swap; a CAS that loses a race to an update of the same
+// key retries from the word it found, one that loses to another key rescans the bucket; at most
+// maxCasRetries retries, after which the update is dropped and counted (never a hang).
 #ifndef VISCACHE_TABLE_GLSL
 #define VISCACHE_TABLE_GLSL
 #include "VisCache/Entry.glsl"
@@ -14,7 +15,7 @@
 
 VC_BEGIN_NAMESPACE
 
-/// Where a key lives: its bucket and its fingerprint, from two independent hashes.
+/// Where a key lives: its bucket and its fingerprint, the two results of one hash (Hash.glsl).
 struct VisCacheSlot {
     uint bucket;
     uint fingerprint;
@@ -22,8 +23,9 @@ struct VisCacheSlot {
 
 VC_FUNC VisCacheSlot slotOfKey(VisCacheKey k, VisCacheParams p) {
     VisCacheSlot s;
-    s.bucket = mapToRange(hashKeyWords(k.lo, k.hi, kAddressSeed), p.bucketCount);
-    s.fingerprint = makeFingerprint(hashKeyWords(k.lo, k.hi, kFingerprintSeed));
+    uvec2 h = hashKeyWords(k.lo, k.hi);
+    s.bucket = mapToRange(h.x, p.bucketCount);
+    s.fingerprint = makeFingerprint(h.y);
     return s;
 }
 
@@ -33,11 +35,11 @@ VC_FUNC uint64_t findEntry(VC_TABLE_PARAM VisCacheSlot s, VC_INOUT(VisCacheLocal
     for (uint i = 0u; i < kBucketSize; ++i) {
         uint64_t e = VC_TABLE_LOAD(base + i);
         if (e != 0ul && entryFingerprint(e) == s.fingerprint) {
-            stats.counters[kStatProbeSlots] += i + 1u;
+            VC_STAT_ADD(stats, kStatProbeSlots, i + 1u);
             return e;
         }
     }
-    stats.counters[kStatProbeSlots] += kBucketSize;
+    VC_STAT_ADD(stats, kStatProbeSlots, kBucketSize);
     return 0ul;
 }
 
@@ -70,7 +72,7 @@ VC_FUNC uvec2 insertSamples(VC_TABLE_PARAM VisCacheSlot s, uint addVisible, uint
                 weakestTotal = entryTotal(e);
             }
         }
-        stats.counters[kStatProbeSlots] += match >= 0 ? uint(match) + 1u : kBucketSize;
+        VC_STAT_ADD(stats, kStatProbeSlots, match >= 0 ? uint(match) + 1u : kBucketSize);
 
         uint target;
         uint64_t expected;
@@ -89,8 +91,8 @@ VC_FUNC uvec2 insertSamples(VC_TABLE_PARAM VisCacheSlot s, uint addVisible, uint
             // Full bucket: a newcomer replaces the weakest entry with probability 1/total.
             bool evict = (p.flags & kFlagEviction) != 0u && weakest >= 0 && uEvict * float(weakestTotal) < 1.0f;
             if (!evict) {
-                stats.counters[kStatDroppedUpdates] += 1u;
-                stats.counters[kStatSamplesDropped] += addTotal;
+                VC_STAT_ADD(stats, kStatDroppedUpdates, 1u);
+                VC_STAT_ADD(stats, kStatSamplesDropped, addTotal);
                 return uvec2(0u, 0xffffffffu);
             }
             target = uint(weakest);
@@ -99,25 +101,38 @@ VC_FUNC uvec2 insertSamples(VC_TABLE_PARAM VisCacheSlot s, uint addVisible, uint
         }
         uint64_t desired = packEntry(s.fingerprint, counts.x, counts.y);
         uint64_t found = VC_TABLE_CAS(base + target, expected, desired);
+        // A CAS that lost to an update of this very key (another thread added samples, or
+        // claimed the slot for it first) continues from the word the CAS returned: no rescan,
+        // and no reload, which on a GPU with incoherent caches could return a stale word again.
+        while (found != expected && entryFingerprint(found) == s.fingerprint && attempt < p.maxCasRetries) {
+            VC_STAT_ADD(stats, kStatCasRetries, 1u);
+            ++attempt;
+            match = int(target); // the slot holds this key now: an update, not a claim or eviction
+            expected = found;
+            before = uvec2(entryVisible(found), entryTotal(found));
+            counts = addToCounts(before.x, before.y, addVisible, addTotal, p.maxHistory);
+            desired = packEntry(s.fingerprint, counts.x, counts.y);
+            found = VC_TABLE_CAS(base + target, expected, desired);
+        }
         if (found == expected) {
-            stats.counters[kStatInserts] += 1u;
-            stats.counters[kStatSamplesLanded] += addTotal;
-            if (match < 0 && firstEmpty >= 0) stats.counters[kStatClaims] += 1u;
-            if (match < 0 && firstEmpty < 0) stats.counters[kStatEvictions] += 1u;
+            VC_STAT_ADD(stats, kStatInserts, 1u);
+            VC_STAT_ADD(stats, kStatSamplesLanded, addTotal);
+            if (match < 0 && firstEmpty >= 0) VC_STAT_ADD(stats, kStatClaims, 1u);
+            if (match < 0 && firstEmpty < 0) VC_STAT_ADD(stats, kStatEvictions, 1u);
             return before;
         }
-        stats.counters[kStatCasRetries] += 1u;
+        VC_STAT_ADD(stats, kStatCasRetries, 1u);
     }
-    stats.counters[kStatDroppedUpdates] += 1u;
-    stats.counters[kStatSamplesDropped] += addTotal;
+    VC_STAT_ADD(stats, kStatDroppedUpdates, 1u);
+    VC_STAT_ADD(stats, kStatSamplesDropped, addTotal);
     return uvec2(0u, 0xffffffffu);
 }
 
 /// Ages one entry (decay sweep): both counts halve (visible rounded to nearest); an entry left
 /// with no sample is cleared. One CAS, retried a bounded number of times.
 VC_FUNC void decayEntry(VC_TABLE_PARAM uint index, VisCacheParams p, VC_INOUT(uint) decayed, VC_INOUT(uint) cleared) {
+    uint64_t e = VC_TABLE_LOAD(index);
     for (uint attempt = 0u; attempt <= p.maxCasRetries; ++attempt) {
-        uint64_t e = VC_TABLE_LOAD(index);
         if (e == 0ul) return;
         uint total = entryTotal(e);
         uint visible = entryVisible(e);
@@ -127,11 +142,13 @@ VC_FUNC void decayEntry(VC_TABLE_PARAM uint index, VisCacheParams p, VC_INOUT(ui
             uint halfVisible = min((2u * visible * halfTotal + total) / (2u * total), halfTotal);
             desired = packEntry(entryFingerprint(e), halfVisible, halfTotal);
         }
-        if (VC_TABLE_CAS(index, e, desired) == e) {
+        uint64_t found = VC_TABLE_CAS(index, e, desired);
+        if (found == e) {
             decayed += 1u;
             if (desired == 0ul) cleared += 1u;
             return;
         }
+        e = found; // continue from the word the CAS returned
     }
 }
 

@@ -38,15 +38,16 @@ VC_FUNC VisCacheLookupResult makeMiss() {
 VC_FUNC VisCacheLookupResult visCacheLookup(VC_TABLE_PARAM VisCacheQuery q, vec3 jitter, uint maxLevel, VisCacheParams p,
                                             VC_INOUT(VisCacheLocalStats) stats) {
     VisCacheLookupResult r = makeMiss();
-    stats.counters[kStatLookups] += 1u;
+    VC_STAT_ADD(stats, kStatLookups, 1u);
     if (!isCacheableQuery(q)) {
-        stats.counters[kStatRejectedNonFinite] += 1u;
+        VC_STAT_ADD(stats, kStatRejectedNonFinite, 1u);
         return r;
     }
     uint levels = min(p.levelCount, kMaxLevels);
     if (maxLevel < levels) levels = maxLevel + 1u; // (maxLevel + 1 would wrap for ~0u = "all levels")
+    KeyBasis basis = makeKeyBasis(q, p, jitter);
     for (uint level = 0u; level < levels; ++level) {
-        uint64_t e = findEntry(VC_TABLE_ARG slotOfKey(makeKey(q, level, p, jitter), p), stats);
+        uint64_t e = findEntry(VC_TABLE_ARG slotOfKey(keyAt(basis, q, level, p), p), stats);
         if (e == 0ul || entryTotal(e) < max(p.trustThreshold, 1u)) break;
         r.visible = entryVisible(e);
         r.total = entryTotal(e);
@@ -59,8 +60,7 @@ VC_FUNC VisCacheLookupResult visCacheLookup(VC_TABLE_PARAM VisCacheQuery q, vec3
             if (variance < p.refineVariance) break;
         }
     }
-    if (r.level >= 0) stats.counters[kStatHitsLevel0 + uint(r.level)] += 1u;
-    else stats.counters[kStatMisses] += 1u;
+    VC_STAT_ADD_LOOKUP_RESULT(stats, r.level);
     return r;
 }
 
@@ -77,14 +77,14 @@ VC_FUNC void applyDistanceMonotonicity(VC_TABLE_PARAM VisCacheQuery q, KeyFrame 
         for (uint b = distanceBin(hitT, f.cellSize, p) + 1u; b < kDistanceBinCount && budget > 0u; ++b) {
             if (b == queryBin) continue;
             visCacheInsert(VC_TABLE_ARG slotOfKey(withDistanceBin(f.key, b), p), 0u, 1u, uEvict, p, stats);
-            stats.counters[kStatMonotoneUpdates] += 1u;
+            VC_STAT_ADD(stats, kStatMonotoneUpdates, 1u);
             budget -= 1u;
         }
     } else {
         uint nearest = queryBin == kInfiniteDistanceBin ? kDistanceBinCount : queryBin;
         for (uint b = nearest; b > 0u && budget > 0u; --b) {
             visCacheInsert(VC_TABLE_ARG slotOfKey(withDistanceBin(f.key, b - 1u), p), 1u, 1u, uEvict, p, stats);
-            stats.counters[kStatMonotoneUpdates] += 1u;
+            VC_STAT_ADD(stats, kStatMonotoneUpdates, 1u);
             budget -= 1u;
         }
     }
@@ -97,14 +97,15 @@ VC_FUNC void applyDistanceMonotonicity(VC_TABLE_PARAM VisCacheQuery q, KeyFrame 
 VC_FUNC uint visCacheRecord(VC_TABLE_PARAM VisCacheQuery q, bool visible, float hitT, vec3 jitter, float uEvict,
                             VisCacheParams p, VC_INOUT(VisCacheLocalStats) stats) {
     if (!isCacheableQuery(q)) {
-        stats.counters[kStatRejectedNonFinite] += 1u;
+        VC_STAT_ADD(stats, kStatRejectedNonFinite, 1u);
         return 0u;
     }
     uint levels = min(p.levelCount, kMaxLevels);
     uint written = 0u;
     KeyFrame finest;
+    KeyBasis basis = makeKeyBasis(q, p, jitter);
     for (uint level = 0u; level < levels; ++level) {
-        KeyFrame f = makeKeyFrame(q, level, p, jitter);
+        KeyFrame f = keyFrameAt(basis, q, level, p);
         VisCacheKey key = q.mode == kModePosPos ? f.key : withDistanceBin(f.key, distanceBin(q.distance, f.cellSize, p));
         uvec2 before = visCacheInsert(VC_TABLE_ARG slotOfKey(key, p), visible ? 1u : 0u, 1u, uEvict, p, stats);
         written += 1u;

@@ -9,7 +9,11 @@
 #extension GL_KHR_shader_subgroup_shuffle : require
 #include "VisCache/Params.glsl"
 
-layout(std430) buffer VisCacheTable { uint64_t gVisCacheEntries[]; };
+// coherent: a thread's loads see other threads' compare-and-swaps of this dispatch. lavapipe
+// would forgive plain loads (its threads share the CPU's coherent caches); GPUs with per-core
+// caches that are not kept coherent do not, and a stale word there means a CAS bound to fail
+// or a fingerprint scan that misses an entry another thread just claimed.
+layout(std430) coherent buffer VisCacheTable { uint64_t gVisCacheEntries[]; };
 layout(std430) buffer VisCacheCounters { uint64_t gVisCacheCounters[]; };
 layout(std430) readonly buffer VisCacheParamsBuffer { VisCacheParams gVisCacheParams; };
 
@@ -46,7 +50,7 @@ uvec2 insertSamplesCombined(VisCacheSlot s, uint addVisible, uint addTotal, floa
     uvec2 result = uvec2(0u, 0xffffffffu);
     if (leader == self) {
         result = insertSamples(s, sumVisible, sumTotal, uEvict, p, stats);
-        stats.counters[kStatCombinedLanes] += lanes - 1u;
+        VC_STAT_ADD(stats, kStatCombinedLanes, lanes - 1u);
     }
     // Every lane learns what its entry held before (for variance-gated refinement).
     return uvec2(subgroupShuffle(result.x, leader), subgroupShuffle(result.y, leader));
@@ -56,10 +60,12 @@ uvec2 insertSamplesCombined(VisCacheSlot s, uint addVisible, uint addTotal, floa
 
 /// Adds this subgroup's statistics to the counters: one atomic per nonzero counter per subgroup.
 void flushVisCacheStats(VisCacheLocalStats s) {
+#if VISCACHE_STATISTICS
     for (uint i = 0u; i < kStatCounterCount; ++i) {
         uint sum = subgroupAdd(s.counters[i]);
         if (subgroupElect() && sum != 0u) atomicAdd(gVisCacheCounters[i], uint64_t(sum));
     }
+#endif
 }
 
 #endif

@@ -131,6 +131,22 @@ void RenderContext::dispatch(ComputeVars& vars, uvec3 threads) {
 void RenderContext::dispatchGroups(ComputeVars& vars, uvec3 groups) {
     if (!mRecording) throwError("RenderContext::dispatch outside begin()/submit()");
     if (groups.x == 0 || groups.y == 0 || groups.z == 0) return;
+    bindProgram(vars);
+    vkCmdDispatch(mCmd, groups.x, groups.y, groups.z);
+    barrier();
+}
+
+void RenderContext::dispatchIndirect(ComputeVars& vars, const std::shared_ptr<Buffer>& args, VkDeviceSize offset) {
+    if (!mRecording) throwError("RenderContext::dispatchIndirect outside begin()/submit()");
+    if (!args || offset % 4 != 0 || offset + 3 * sizeof(uint32_t) > args->size())
+        throwError("RenderContext::dispatchIndirect: the arguments need 12 bytes at a 4-byte aligned offset inside the buffer");
+    bindProgram(vars);
+    mFrameReferences.push_back(args);
+    vkCmdDispatchIndirect(mCmd, args->vk(), offset);
+    barrier();
+}
+
+void RenderContext::bindProgram(ComputeVars& vars) {
     const ComputeProgram& program = vars.program();
     const ProgramReflection& refl = program.reflection();
     VkDescriptorSet set = allocateSet(program.setLayout());
@@ -185,8 +201,6 @@ void RenderContext::dispatchGroups(ComputeVars& vars, uvec3 groups) {
     mFrameReferences.push_back(vars.programPtr());
     vkCmdBindPipeline(mCmd, VK_PIPELINE_BIND_POINT_COMPUTE, program.pipeline());
     vkCmdBindDescriptorSets(mCmd, VK_PIPELINE_BIND_POINT_COMPUTE, program.layout(), 0, 1, &set, 0, nullptr);
-    vkCmdDispatch(mCmd, groups.x, groups.y, groups.z);
-    barrier();
 }
 
 void RenderContext::barrier() {
@@ -194,10 +208,12 @@ void RenderContext::barrier() {
     VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
     mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_ACCELERATION_STRUCTURE_WRITE_BIT_KHR;
     mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT |
-                       VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_ACCELERATION_STRUCTURE_READ_BIT_KHR;
+                       VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_ACCELERATION_STRUCTURE_READ_BIT_KHR |
+                       VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
     VkPipelineStageFlags stages = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT |
                                   VK_PIPELINE_STAGE_ACCELERATION_STRUCTURE_BUILD_BIT_KHR;
-    vkCmdPipelineBarrier(mCmd, stages, stages, 0, 1, &mb, 0, nullptr, 0, nullptr);
+    // Indirect dispatch arguments are read at the draw-indirect stage.
+    vkCmdPipelineBarrier(mCmd, stages, stages | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
 }
 
 void RenderContext::clearTexture(const Texture& texture, vec4 value) {

@@ -30,6 +30,9 @@ public:
     /// followed by a full compute barrier so the next dispatch sees all writes.
     void dispatch(ComputeVars& vars, uvec3 threads);
     void dispatchGroups(ComputeVars& vars, uvec3 groups);
+    /// A dispatch whose group counts the GPU wrote: three uints at `offset` in `args` (a buffer
+    /// created with VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT), e.g. by a shader that compacted work.
+    void dispatchIndirect(ComputeVars& vars, const std::shared_ptr<Buffer>& args, VkDeviceSize offset = 0);
     /// Makes all earlier writes (shader, transfer, AS build) visible to later reads.
     void barrier();
     void clearTexture(const Texture& texture, vec4 value);
@@ -47,6 +50,8 @@ public:
     double timing(const std::string& name) const;
 
 private:
+    /// Writes vars' descriptor set and binds it with the program's pipeline.
+    void bindProgram(ComputeVars& vars);
     VkDescriptorSet allocateSet(VkDescriptorSetLayout layout);
     VkDeviceSize writeUniforms(const std::vector<uint8_t>& data);
 
@@ -77,6 +82,9 @@ public:
     ComputeProgram& program() { return *mProgram; }
     void execute(RenderContext& ctx, uint32_t threadsX, uint32_t threadsY = 1, uint32_t threadsZ = 1) {
         ctx.dispatch(*mVars, uvec3(threadsX, threadsY, threadsZ));
+    }
+    void executeIndirect(RenderContext& ctx, const std::shared_ptr<Buffer>& args, VkDeviceSize offset = 0) {
+        ctx.dispatchIndirect(*mVars, args, offset);
     }
 
 private:

@@ -290,6 +290,7 @@ struct ConfigurationCase {
     bool cache;             ///< VisCache final visibility
     bool cacheSelection;    ///< the RIS target weighted by the cache's µ
     bool unbiased;
+    const char* tracing = "Compacted"; ///< VisCache `tracing` (the default: Compacted)
 };
 
 class ReSTIRDIConfigurationTest : public ReSTIRDIConvergenceTest, public testing::WithParamInterface<ConfigurationCase> {};
@@ -307,7 +308,9 @@ TEST_P(ReSTIRDIConfigurationTest, ConvergesToTheReferenceOrReportsItsBias) {
     if (c.animated)
         for (size_t f = 0; f < times.size(); ++f) times[f] = 0.75 + 0.1 * double(f);
     json props = spatiotemporal(c.biasCorrection);
-    json cacheProps = json{{"seed", 3}};
+    // fallback off: Pillars and Orbit are small enough that the shipped graph traces every ray
+    // (tested below as FallbackToTracing); here the cache itself is under test.
+    json cacheProps = json{{"seed", 3}, {"fallback", false}, {"tracing", c.tracing}};
     if (c.cache) {
         props["visibility"] = "VisCache";
         props["cacheSelection"] = c.cacheSelection;
@@ -333,6 +336,11 @@ INSTANTIATE_TEST_SUITE_P(
                     ConfigurationCase{"UnbiasedFull", "Orbit", true, "RayTraced", false, false, true},
                     ConfigurationCase{"ShippedDefault", "Pillars", false, "RayTraced", true, false, true},
                     ConfigurationCase{"ShippedDefault", "Orbit", true, "RayTraced", true, false, true},
+                    // The other tracing modes: one number per subgroup (the lanes' decisions are
+                    // correlated, each stays unbiased) and per lane, traced inline.
+                    ConfigurationCase{"SubgroupTracing", "Pillars", false, "RayTraced", true, false, true, "Subgroup"},
+                    ConfigurationCase{"SubgroupTracing", "Orbit", true, "RayTraced", true, false, true, "Subgroup"},
+                    ConfigurationCase{"PerLaneTracing", "Pillars", false, "RayTraced", true, false, true, "PerLane"},
                     ConfigurationCase{"RayTracedVisCacheSelection", "Pillars", false, "RayTraced", true, true, true},
                     ConfigurationCase{"RayTracedVisCacheSelection", "Orbit", true, "RayTraced", true, true, true},
                     ConfigurationCase{"BasicVisCacheSelection", "Pillars", false, "Basic", true, true, false},

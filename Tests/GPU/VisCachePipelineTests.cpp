@@ -27,6 +27,10 @@ protected:
         auto g = RenderGraph::create(device, "VisCachePipeline");
         g->createPass("GBufferRT", "GBufferRT");
         cacheProperties["seed"] = seed;
+        cacheProperties["statistics"] = true; // the tests compare the cache's counters with ReSTIRDI's
+        // The test scenes are small enough for the default fallback to tracing: unless a test asks
+        // for it, the cache itself is under test.
+        if (!cacheProperties.contains("fallback")) cacheProperties["fallback"] = false;
         if (withCache) g->createPass("VisCache", "VisCache", Properties(cacheProperties));
         g->createPass("ReSTIRDI", "ReSTIRDI",
                       Properties(Properties::json{{"mode", "NoResampling"}, {"candidateVisibility", false}, {"seed", seed},
@@ -88,6 +92,30 @@ TEST_F(VisCachePipelineTest, WithoutAVisCachePassReSTIRFallsBackToFullRaysAndSay
     size_t first = err.find("needs a VisCache pass in the graph");
     ASSERT_NE(first, std::string::npos) << err;
     EXPECT_EQ(err.find("needs a VisCache pass in the graph", first + 1), std::string::npos) << "warned more than once:\n" << err;
+}
+
+// Pillars has 770 triangles, below the default fallbackTriangles: the shipped VisCache pass
+// traces every final ray (the same rays as Full, frame for frame) and says so; with the
+// threshold at 0 it caches.
+TEST_F(VisCachePipelineTest, FallsBackToTracingEveryRayWhereTheSceneIsTooSmallForTheCacheToPay) {
+    auto scene = pillars();
+    auto full = makeGraph(scene, "Full", false, 5);
+    auto fallback = makeGraph(scene, "VisCache", true, 5, false, kDims, {{"fallback", true}});
+    auto caching = makeGraph(scene, "VisCache", true, 5, false, kDims, {{"fallback", true}, {"fallbackTriangles", 0}});
+    double fullRays = 0, fallbackRays = 0, cachingRays = 0;
+    for (int frame = 0; frame < 8; ++frame) {
+        fullRays = renderFrame(*full);
+        fallbackRays = renderFrame(*fallback);
+        cachingRays = renderFrame(*caching);
+        EXPECT_EQ(fallbackRays, fullRays) << "frame " << frame;
+    }
+    EXPECT_LT(cachingRays, fullRays) << "with fallbackTriangles 0 the cache skips rays";
+    EXPECT_EQ(fallback->getStatistics().at("VisCache").at("fallback"), 1.0);
+    EXPECT_EQ(fallback->getStatistics().at("ReSTIRDI").at("cacheFallback"), 1.0);
+    EXPECT_EQ(caching->getStatistics().at("VisCache").at("fallback"), 0.0);
+    EXPECT_EQ(caching->getStatistics().at("ReSTIRDI").at("cacheFallback"), 0.0);
+    EXPECT_EQ(fallback->getStatistics().at("VisCache").count("lookups"), 1u) << "statistics on: the counters are reported";
+    EXPECT_EQ(fallback->getStatistics().at("VisCache").at("lookups"), 0.0) << "nothing looks the cache up";
 }
 
 // ---- Unbiasedness of the whole pipeline ---------------------------------------------------------

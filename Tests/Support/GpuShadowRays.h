@@ -27,6 +27,7 @@ public:
     /// order[bvhIndex] = soup triangle index (identity when not presorted).
     const std::vector<uint32_t>& order() const { return mOrder; }
     double blasBuildMs() const { return mBlas->buildMs(); }
+    const std::shared_ptr<TopLevelAS>& tlas() const { return mTlas; }
 
 private:
     std::shared_ptr<Device> mDevice;

@@ -52,7 +52,7 @@ VISCACHE_STATS = ["lookups", "traced", "skipped", "misses", "inserts", "eviction
 
 def default_graph(preset):
     """The default render graph (scripts/graphs/ReSTIRDI_VisCache.py) with the debug outputs marked."""
-    g = load_graph_script().render_graph_ReSTIRDI_VisCache(preset)
+    g = load_graph_script().render_graph_ReSTIRDI_VisCache(preset, cache={"statistics": True, "fallback": False})
     for output in DEBUG_OUTPUTS:
         g.mark_output(output)
     return g

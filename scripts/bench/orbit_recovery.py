@@ -107,7 +107,7 @@ def build_graph(falcor, name, setup, visibility, viscache_properties, references
     g.create_pass("GBufferRT", "GBufferRT", {})
     restir = dict(SETUPS[setup], visibility=visibility, cacheSelection=visibility == "VisCache")
     if visibility == "VisCache":
-        g.create_pass("VisCache", "VisCache", viscache_properties)
+        g.create_pass("VisCache", "VisCache", {**viscache_properties, "statistics": True, "fallback": False})
     g.create_pass("ReSTIRDI", "ReSTIRDI", restir)
     for channel in GBUFFER_CHANNELS:
         g.add_edge("GBufferRT." + channel, "ReSTIRDI." + channel)

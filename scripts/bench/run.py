@@ -245,17 +245,22 @@ class Runner:
     """One configuration of one scene and seed: its own Mogwai, scene and graph."""
 
     def __init__(self, falcor, graphs, scene_path, size, config, seed, mode, reference=None, epsilon=0.01,
-                 cache=None):
+                 cache=None, restir=None):
         # A fifth element holds VisCache properties over the preset's (the pmin suite's sweep).
         self.name, self.visibility, self.preset, self.bias_correction, *overrides = config
         if overrides:
             cache = {**(cache or {}), **overrides[0]}
+        if self.visibility == "VisCache":
+            # The benchmark studies the cache itself: on every scene, small ones included (no
+            # fallback to tracing), with its counters (hit levels, occupancy), whose cost is in
+            # these timings. scripts/bench/cost.py times the shipped graph, which does neither.
+            cache = {"statistics": True, "fallback": False, **(cache or {})}
         self.scene_path, self.mode = scene_path, mode
         self.m = falcor.Mogwai(width=size, height=size)
         self.m.load_scene(scene_path)
         graph_name = f"{self.name}.{mode}.s{seed}".replace("+", "_")
         g = graphs.render_graph_ReSTIRDI_VisCache(self.preset, self.visibility, seed, graph_name, cache, mode,
-                                                  self.bias_correction)
+                                                  self.bias_correction, restir)
         if reference:
             g.create_pass("ErrorMeasure", "ErrorMeasure", {"referenceImagePath": reference, "epsilon": epsilon})
             g.add_edge("AccumulatePass.output", "ErrorMeasure.source")

@@ -49,11 +49,13 @@ SHIPPED = {"preset": "no_cache_selection", "bias_correction": "RayTraced"}
 
 
 def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, name="ReSTIRDI_VisCache", cache=None,
-                                   mode="Spatiotemporal", bias_correction="RayTraced"):
+                                   mode="Spatiotemporal", bias_correction="RayTraced", restir=None):
     """visibility "Full" or "None" builds the same pipeline without the cache (the baselines the
     presets are measured against); seed goes to ReSTIRDI and VisCache (independent runs); cache
     holds further VisCache properties, applied over the preset's (e.g. a table capacity); mode is
-    ReSTIRDI's resampling mode; bias_correction ReSTIRDI's biasCorrection."""
+    ReSTIRDI's resampling mode; bias_correction ReSTIRDI's biasCorrection; restir holds further
+    ReSTIRDI properties, applied last (cacheSelection True with visibility "Full" is Full
+    visibility with the cache steering selection: the graph then has a VisCache pass)."""
     preset = preset or os.environ.get("VISCACHE_PRESET", "default")
     if preset not in PRESETS and preset not in RESTIR_PRESETS:
         raise ValueError(f"unknown VisCache preset '{preset}'; known: {', '.join(sorted([*PRESETS, *RESTIR_PRESETS]))}")
@@ -63,7 +65,8 @@ def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, n
         raise ValueError(f"ReSTIR mode '{mode}': expected one of {', '.join(RESTIR_MODES)}")
     if bias_correction not in BIAS_CORRECTIONS:
         raise ValueError(f"bias correction '{bias_correction}': expected one of {', '.join(BIAS_CORRECTIONS)}")
-    cached = visibility == "VisCache"
+    restir_overrides = dict(restir or {})
+    cached = visibility == "VisCache" or bool(restir_overrides.get("cacheSelection", False))
     if not cached and (preset != "default" or cache):
         raise ValueError(f"preset '{preset}' and cache properties configure the cache; visibility '{visibility}' has none")
     g = RenderGraph(name)
@@ -73,6 +76,7 @@ def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, n
     restir = {"mode": mode, "biasCorrection": bias_correction, "visibility": visibility, "cacheSelection": cached,
               "seed": seed}
     restir.update(RESTIR_PRESETS.get(preset, {}))
+    restir.update(restir_overrides)
     g.create_pass("ReSTIRDI", "ReSTIRDI", restir)
     g.create_pass("AccumulatePass", "AccumulatePass", {"enabled": True})
     g.create_pass("ToneMapper", "ToneMapper", {"exposure": 0.0, "autoExposure": False})

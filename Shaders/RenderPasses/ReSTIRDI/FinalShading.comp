@@ -2,7 +2,8 @@
 #extension GL_GOOGLE_include_directive : require
 // Stage 6 of ReSTIR DI: shading with the pixel's final reservoir, L = Le + f(y)·V(y)·W
 // (Bitterli et al. 2020, Eq. 6/Alg. 3: the RIS estimator with one visibility evaluation), and
-// the surface history the next frame's temporal reuse compares against.
+// the surface history the next frame's temporal reuse compares against. With compacted cache
+// tracing the final rays it decides to trace are traced by FinalTrace.comp.
 #define RESTIRDI_SURFACE_HISTORY
 #include "RenderPasses/ReSTIRDI/SurfaceData.glsl"
 
@@ -41,6 +42,9 @@ void main() {
             if (isFiniteVec(contribution) && any(greaterThan(contribution, vec3(0.0)))) {
                 SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamFinal);
                 L += contribution * finalVisibilityEstimate(s, lp, contribution, sampleNext2D(sg), rays);
+#ifdef RESTIRDI_FINAL_TRACE_QUEUE
+                gFinalTraceRequest.pixelU.x = pixel.x | (pixel.y << 16u);
+#endif
             }
         }
     }
@@ -53,5 +57,6 @@ void main() {
 #endif
     }
     countRays(kCounterFinal, rays, ip, inside, false);
+    submitFinalTraceRequest(); // compacted tracing: the rays this stage decided to trace
     visCacheEndInvocation();
 }

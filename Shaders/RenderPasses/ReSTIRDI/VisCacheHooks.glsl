@@ -18,6 +18,13 @@
 #ifndef RESTIRDI_CACHE_SELECTION
 #define RESTIRDI_CACHE_SELECTION 0
 #endif
+// Values of RESTIRDI_VISCACHE_TRACING (VisCacheTable.h, VisCacheTracing).
+#define RESTIRDI_VISCACHE_TRACING_PER_LANE 0
+#define RESTIRDI_VISCACHE_TRACING_SUBGROUP 1
+#define RESTIRDI_VISCACHE_TRACING_COMPACTED 2
+#ifndef RESTIRDI_VISCACHE_TRACING
+#define RESTIRDI_VISCACHE_TRACING RESTIRDI_VISCACHE_TRACING_SUBGROUP
+#endif
 #ifndef RESTIRDI_VISCACHE_KEY_MODE
 #define RESTIRDI_VISCACHE_KEY_MODE 1
 #endif
@@ -42,21 +49,81 @@ vec3 visCacheFrameJitter() {
     return vec3(float(h >> 8u), float(h2 >> 8u), float(h3 >> 8u)) * (1.0 / 16777216.0);
 }
 
+/// One uniform number per subgroup, per frame and per use (the final visibility decision): a
+/// hash of the frame, the seed and the subgroup's position, so it depends neither on the table
+/// nor on any pixel's other random numbers. Each lane traces iff this u < its own p: every
+/// lane's estimate stays unbiased, and the lanes that skip skip together.
+float visCacheSubgroupUniform() {
+    uint group = gl_WorkGroupID.x + gl_NumWorkGroups.x * (gl_WorkGroupID.y + gl_NumWorkGroups.y * gl_WorkGroupID.z);
+    uint h = pcgHashVc(group * gl_NumSubgroups + gl_SubgroupID);
+    h = pcgHashVc(h ^ pcgHashVc(gVisCacheParams.frameIndex ^ pcgHashVc(gVisCacheParams.seed ^ 0x53554247u)));
+    return float(h >> 8u) * (1.0 / 16777216.0);
+}
+
 /// The cache query of a shadow ray from s toward lp. PosPos keys need a finite light point;
 /// directional lights always use PosNormDirDist (their infinite distance bin).
-VisCacheQuery visCacheShadowQuery(Surface s, LightPoint lp) {
+/// `lightDistance` is LightPoint.distance (FLT_MAX for a directional light).
+VisCacheQuery visCacheQueryOf(vec3 posW, vec3 N, vec3 dir, float lightDistance) {
     VisCacheQuery q;
-    q.posW = s.posW;
-    q.normalW = s.N;
-    q.dirW = lp.dir;
-    q.distance = lp.distance >= FLT_MAX ? kInfiniteDistance : lp.distance;
-    q.posB = s.posW + lp.dir * (lp.distance >= FLT_MAX ? 0.0 : lp.distance);
-    q.mode = RESTIRDI_VISCACHE_KEY_MODE == 2 && lp.distance < FLT_MAX ? kModePosPos : kModePosNormDirDist;
+    q.posW = posW;
+    q.normalW = N;
+    q.dirW = dir;
+    q.distance = lightDistance >= FLT_MAX ? kInfiniteDistance : lightDistance;
+    q.posB = posW + dir * (lightDistance >= FLT_MAX ? 0.0 : lightDistance);
+    q.mode = RESTIRDI_VISCACHE_KEY_MODE == 2 && lightDistance < FLT_MAX ? kModePosPos : kModePosNormDirDist;
     return q;
 }
+
+VisCacheQuery visCacheShadowQuery(Surface s, LightPoint lp) { return visCacheQueryOf(s.posW, s.N, lp.dir, lp.distance); }
 #else
 void visCacheBeginInvocation() {}
 void visCacheEndInvocation() {}
+#endif
+
+#if RESTIRDI_VISIBILITY == RESTIRDI_VISIBILITY_VISCACHE && RESTIRDI_VISCACHE_TRACING == RESTIRDI_VISCACHE_TRACING_COMPACTED
+// Compacted tracing: the shading pass decides every pixel's final ray and shades it with µ;
+// the rays it decided to trace are appended to a dense queue, and FinalTrace.comp traces them
+// (an indirect dispatch of exactly that many threads), records them and adds the correction
+// (V - µ)/p·f·W. Rays then cost what tracing them costs: inline, a subgroup in which any lane
+// traces pays the whole traversal (lavapipe: 8 lanes), and skipped rays save little.
+#define RESTIRDI_FINAL_TRACE_QUEUE 1
+struct FinalTraceRequest {
+    vec4 originTMax;  ///< ray origin (offset off the surface), ray length
+    vec4 dirDistance; ///< unit direction toward the light, LightPoint.distance (FLT_MAX: directional)
+    vec4 posMu;       ///< shading point, µ
+    vec4 normalP;     ///< shading normal, p
+    vec4 weight;      ///< the unshadowed contribution f·W (rgb)
+    uvec4 pixelU;     ///< x | y << 16, the eviction number's float bits
+};
+layout(std430) buffer FinalTraceQueue { FinalTraceRequest gFinalTraceQueue[]; };
+/// Indirect dispatch arguments (groups of 64 requests, written by FinalTraceArgs.comp from the
+/// count) and the request count; zero at the start of the frame's final stage.
+layout(std430) buffer FinalTraceArgs {
+    uint gFinalTraceGroupsX;
+    uint gFinalTraceGroupsY;
+    uint gFinalTraceGroupsZ;
+    uint gFinalTraceCount;
+};
+const uint kFinalTraceGroupSize = 64u; // = 8 × 8, the local size of the ReSTIR DI shaders
+
+bool gFinalTraceWanted = false;
+FinalTraceRequest gFinalTraceRequest;
+
+/// Appends this lane's request, if it has one: one atomic per subgroup, lanes in order. Call from
+/// uniform control flow at the end of the shading pass.
+/// (The group count is not maintained here with an atomicMax per subgroup: on lavapipe that
+/// second contended atomic cost as much as the first, about 1 ms per 256x256 frame.)
+void submitFinalTraceRequest() {
+    uvec4 ballot = subgroupBallot(gFinalTraceWanted);
+    uint n = subgroupBallotBitCount(ballot);
+    if (n == 0u) return;
+    uint base = 0u;
+    if (subgroupElect()) base = atomicAdd(gFinalTraceCount, n);
+    base = subgroupBroadcastFirst(base);
+    if (gFinalTraceWanted) gFinalTraceQueue[base + subgroupBallotExclusiveBitCount(ballot)] = gFinalTraceRequest;
+}
+#else
+void submitFinalTraceRequest() {}
 #endif
 
 /// Hook 1: the visibility factor of the RIS target.
@@ -81,20 +148,36 @@ float finalVisibilityEstimate(Surface s, LightPoint lp, vec3 contribution, vec2 
     VisCacheQuery q = visCacheShadowQuery(s, lp);
     vec3 jitter = visCacheFrameJitter();
     VisCacheLookupResult r = visCacheLookup(q, jitter, kMaxLevels - 1u, gVisCacheParams, gVisCacheStats);
+#if RESTIRDI_VISCACHE_TRACING == RESTIRDI_VISCACHE_TRACING_SUBGROUP
+    u.x = visCacheSubgroupUniform();
+#endif
     VisCacheDecision d = visCacheDecide(r.visible, r.total, luminance(contribution), u.x, gVisCacheParams);
+    gVisCacheDebugValue = vec4(float(r.level + 1), d.mu, d.p, d.trace ? 1.0 : 0.0);
     float V = 0.0;
     if (d.trace) {
+        VC_STAT_ADD(gVisCacheStats, kStatTraced, 1u);
+        float tMax = shadowRayLength(lp);
+        vec3 origin = offsetRayOrigin(s.posW, s.Ng);
+#ifdef RESTIRDI_FINAL_TRACE_QUEUE
+        // Deferred: shaded with µ now, corrected by FinalTrace.comp (which counts the ray).
+        gFinalTraceWanted = true;
+        gFinalTraceRequest.originTMax = vec4(origin, tMax);
+        gFinalTraceRequest.dirDistance = vec4(lp.dir, lp.distance);
+        gFinalTraceRequest.posMu = vec4(q.posW, d.mu);
+        gFinalTraceRequest.normalP = vec4(q.normalW, d.p);
+        gFinalTraceRequest.weight = vec4(contribution, 0.0);
+        gFinalTraceRequest.pixelU = uvec4(0u, floatBitsToUint(u.y), 0u, 0u); // pixel: set by the caller
+        return d.mu;
+#else
         ++rays;
-        gVisCacheStats.counters[kStatTraced] += 1u;
-        float tMax = lp.distance == FLT_MAX ? FLT_MAX : lp.distance * (1.0 - 1e-4);
-        float hitT = traceOcclusionDistance(offsetRayOrigin(s.posW, s.Ng), lp.dir, tMax);
+        float hitT = traceOcclusionDistance(origin, lp.dir, tMax);
         bool visible = hitT < 0.0;
         V = visible ? 1.0 : 0.0;
         visCacheRecord(q, visible, hitT, jitter, u.y, gVisCacheParams, gVisCacheStats);
+#endif
     } else {
-        gVisCacheStats.counters[kStatSkipped] += 1u;
+        VC_STAT_ADD(gVisCacheStats, kStatSkipped, 1u);
     }
-    gVisCacheDebugValue = vec4(float(r.level + 1), d.mu, d.p, d.trace ? 1.0 : 0.0);
     return visCacheEstimate(d, V);
 #else
     ++rays;

@@ -24,7 +24,7 @@ void main() {
         uint t = gFirstThread + local;
         uint k = syntheticKeyIndex(t, gKeyCount, gRandomKeys != 0u, gKeySalt);
         gFound[local] = findEntry(slotOfKey(syntheticKey(k, gKeySalt), gVisCacheParams), stats);
-        stats.counters[kStatLookups] += 1u;
+        VC_STAT_ADD(stats, kStatLookups, 1u);
     }
     flushVisCacheStats(stats);
 }

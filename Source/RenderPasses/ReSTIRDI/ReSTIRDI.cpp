@@ -31,7 +31,10 @@ enum CounterSlot : uint32_t { kCandidates = 0, kTemporal, kSpatial, kFinal, kBrd
 constexpr uint32_t kNoLight = 0xffffffffu;
 constexpr uint32_t kMaxSpatialSamples = 32; // = kMaxSpatialSamples in SpatialResampling.comp
 
-enum StageIndex : size_t { kStageCandidates = 0, kStageTemporal, kStageSpatial, kStageFinal };
+enum StageIndex : size_t { kStageCandidates = 0, kStageTemporal, kStageSpatial, kStageFinal, kStageFinalTrace };
+constexpr const char* kFinalTraceStage = "finalTrace";
+// FinalTraceRequest in Shaders/RenderPasses/ReSTIRDI/VisCacheHooks.glsl (std430: six 16-byte vectors).
+constexpr VkDeviceSize kFinalTraceRequestBytes = 96;
 
 const char* toString(ReSTIRDI::Mode mode) {
     switch (mode) {
@@ -107,7 +110,8 @@ ReSTIRDI::ReSTIRDI(std::shared_ptr<Device> device, const Properties& props) : Re
     mStages = {Stage{"candidates", "RenderPasses/ReSTIRDI/InitialCandidates.comp", nullptr},
                Stage{"temporal", "RenderPasses/ReSTIRDI/TemporalResampling.comp", nullptr},
                Stage{"spatial", "RenderPasses/ReSTIRDI/SpatialResampling.comp", nullptr},
-               Stage{"final", "RenderPasses/ReSTIRDI/FinalShading.comp", nullptr}};
+               Stage{"final", "RenderPasses/ReSTIRDI/FinalShading.comp", nullptr},
+               Stage{kFinalTraceStage, "RenderPasses/ReSTIRDI/FinalTrace.comp", nullptr}};
     mCounters = Buffer::create(mDevice, 8 * sizeof(uint64_t), MemoryUsage::Readback);
 }
 
@@ -240,13 +244,20 @@ void ReSTIRDI::execute(RenderContext& ctx, const RenderData& renderData) {
                    " needs a VisCache pass in the graph (ordered before this pass by an execution edge); using full shadow rays");
         mWarnedNoCache = true;
     }
-    mCacheTable = wantsCache ? binding.table : nullptr;
+    // Where the VisCache pass fell back (a scene too small for the cache to pay), trace as Full.
+    mCacheTable = wantsCache && !binding.fallback ? binding.table : nullptr;
     Visibility visibility = mVisibility == Visibility::VisCache && !mCacheTable ? Visibility::Full : mVisibility;
+    mFallback = wantsCache && binding.table && binding.fallback;
     defines["RESTIRDI_VISIBILITY"] = std::to_string(uint32_t(visibility));
     defines["RESTIRDI_CACHE_SELECTION"] = mCacheSelection && mCacheTable ? "1" : "0";
     defines["RESTIRDI_VISCACHE_KEY_MODE"] = std::to_string(binding.keyMode);
+    defines["VISCACHE_STATISTICS"] = binding.statistics ? "1" : "0";
+    defines["RESTIRDI_VISCACHE_TRACING"] = std::to_string(uint32_t(binding.tracing));
+    const bool compacted = visibility == Visibility::VisCache && binding.tracing == VisCacheTracing::Compacted;
     if (defines != mStageDefines) {
-        for (auto& stage : mStages) stage.pass = ComputePass::create(mDevice, stage.shaderFile, defines);
+        for (auto& stage : mStages)
+            stage.pass = stage.name == kFinalTraceStage && !compacted ? nullptr : ComputePass::create(mDevice, stage.shaderFile, defines);
+        mFinalTraceArgsPass = compacted ? ComputePass::create(mDevice, "RenderPasses/ReSTIRDI/FinalTraceArgs.comp", defines) : nullptr;
         mStageDefines = defines;
     }
 
@@ -280,7 +291,28 @@ void ReSTIRDI::execute(RenderContext& ctx, const RenderData& renderData) {
     Stage& shading = mStages[kStageFinal];
     bindStage(shading, renderData, dims);
     shading.pass->vars().setBuffer("ReservoirsIn", finalReservoirs);
+    if (compacted) {
+        // FinalShading appends the rays it decides to trace; FinalTrace traces exactly those.
+        const VkDeviceSize queueBytes = std::max<VkDeviceSize>(1, VkDeviceSize(dims.x) * dims.y) * kFinalTraceRequestBytes;
+        if (!mFinalTraceQueue || mFinalTraceQueue->size() < queueBytes) mFinalTraceQueue = Buffer::create(mDevice, queueBytes);
+        if (!mFinalTraceArgs) mFinalTraceArgs = Buffer::create(mDevice, 4 * sizeof(uint32_t));
+        ctx.clearBuffer(*mFinalTraceArgs, 0);
+        shading.pass->vars().setBuffer("FinalTraceQueue", mFinalTraceQueue);
+        shading.pass->vars().setBuffer("FinalTraceArgs", mFinalTraceArgs);
+    }
     runStage(ctx, shading, dims);
+    if (compacted) {
+        Stage& trace = mStages[kStageFinalTrace];
+        bindStage(trace, renderData, dims);
+        trace.pass->vars().setBuffer("FinalTraceQueue", mFinalTraceQueue);
+        trace.pass->vars().setBuffer("FinalTraceArgs", mFinalTraceArgs);
+        const std::string timer = std::string(kType) + "." + trace.name;
+        ctx.beginTimer(timer);
+        mFinalTraceArgsPass->vars().setBuffer("FinalTraceArgs", mFinalTraceArgs);
+        mFinalTraceArgsPass->execute(ctx, 1);
+        trace.pass->executeIndirect(ctx, mFinalTraceArgs);
+        ctx.endTimer(timer);
+    }
     ++mFrameCount;
     mExecuted = true;
 }
@@ -300,7 +332,8 @@ PassStatistics ReSTIRDI::getStatistics() const {
             {"shadowRays.temporal", temporal},
             {"shadowRays.spatial", spatial},
             {"shadowRays.final", final},
-            {"brdfRays", double(mLastCounts[kBrdfRays])}};
+            {"brdfRays", double(mLastCounts[kBrdfRays])},
+            {"cacheFallback", mFallback ? 1.0 : 0.0}};
 }
 
 } // namespace viscache

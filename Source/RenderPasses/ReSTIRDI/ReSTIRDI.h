@@ -77,10 +77,11 @@ private:
     Visibility mVisibility = Visibility::Full;
     bool mCacheSelection = false;
     bool mWarnedNoCache = false;
+    bool mFallback = false; ///< the VisCache pass fell back to tracing (reported as statistic cacheFallback)
     std::shared_ptr<VisCacheTable> mCacheTable; ///< this frame's, when the cache is in use
 
     std::shared_ptr<Scene> mScene;
-    std::array<Stage, 4> mStages;
+    std::array<Stage, 5> mStages;
     DefineList mStageDefines;
     uvec2 mDims{0, 0};
     std::shared_ptr<Buffer> mInitialReservoirs;   ///< candidates' output
@@ -90,6 +91,9 @@ private:
     std::shared_ptr<Texture> mFallbackInput;
     std::shared_ptr<Buffer> mEmissiveInstanceBase;
     std::shared_ptr<Buffer> mCounters; ///< uint64 per CounterSlot
+    std::shared_ptr<Buffer> mFinalTraceQueue; ///< compacted cache tracing: the final rays to trace
+    std::shared_ptr<Buffer> mFinalTraceArgs;  ///< its indirect dispatch arguments and count
+    std::shared_ptr<ComputePass> mFinalTraceArgsPass; ///< turns the count into the dispatch arguments
     uint32_t mFrameCount = 0;      ///< executions since the history was last invalidated
     bool mExecuted = false;
     std::array<uint64_t, 5> mLastCounts{};

@@ -32,6 +32,19 @@ uint32_t parseKeyMode(const std::string& name) {
 
 const char* keyModeName(uint32_t mode) { return mode == kModePosPos ? "PosPos" : "PosNormDirDist"; }
 
+const char* tracingName(VisCacheTracing t) {
+    return t == VisCacheTracing::PerLane ? "PerLane" : t == VisCacheTracing::Subgroup ? "Subgroup" : "Compacted";
+}
+
+VisCacheTracing parseTracing(const std::string& name) {
+    for (VisCacheTracing t : {VisCacheTracing::PerLane, VisCacheTracing::Subgroup, VisCacheTracing::Compacted})
+        if (name == tracingName(t)) return t;
+    throwError(VisCache::kType, ": property 'tracing' must be \"PerLane\", \"Subgroup\" or \"Compacted\", got \"", name, "\"");
+}
+
+/// Counters the VisCache pass's own decay sweep maintains: reported with statistics off too.
+bool isDecayCounter(uint32_t counter) { return counter == kStatDecayed || counter == kStatDecayCleared; }
+
 
 } // namespace
 
@@ -63,6 +76,10 @@ VisCache::VisCache(std::shared_ptr<Device> device, const Properties& props) : Re
     mCapacityEntries = props.get<uint64_t>("capacity", 0);
     mKeyMode = parseKeyMode(props.get<std::string>("keyMode", "PosNormDirDist"));
     mSeed = props.get<uint32_t>("seed", 0);
+    mStatistics = props.get<bool>("statistics", false);
+    mTracing = parseTracing(props.get<std::string>("tracing", tracingName(mTracing)));
+    mFallbackEnabled = props.get<bool>("fallback", mFallbackEnabled);
+    mFallbackTriangles = props.get<uint64_t>("fallbackTriangles", mFallbackTriangles);
     props.warnUnknownKeys(kType);
 }
 
@@ -86,6 +103,10 @@ Properties VisCache::getProperties() const {
     p.set("capacity", mCapacityEntries);
     p.set("keyMode", keyModeName(mKeyMode));
     p.set("seed", mSeed);
+    p.set("statistics", mStatistics);
+    p.set("tracing", std::string(tracingName(mTracing)));
+    p.set("fallback", mFallbackEnabled);
+    p.set("fallbackTriangles", mFallbackTriangles);
     return p;
 }
 
@@ -98,6 +119,11 @@ RenderPassReflection VisCache::reflect(const CompileData&) {
 void VisCache::setScene(RenderContext&, const std::shared_ptr<Scene>& scene) {
     mScene = scene;
     mClearPending = true; // predictions of another scene are meaningless here
+    // A deterministic decision (the scene's size, never a timer), so images stay reproducible.
+    mFallback = mFallbackEnabled && scene && scene->triangleCount() < mFallbackTriangles;
+    if (mFallback)
+        logInfo(kType, ": the scene has ", scene->triangleCount(), " triangles (fewer than fallbackTriangles = ", mFallbackTriangles,
+                "): its shadow rays cost less than caching them, so every final ray is traced (statistics: fallback = 1)");
     mFramesSinceMotion = UINT32_MAX;
 }
 
@@ -141,7 +167,7 @@ void VisCache::execute(RenderContext& ctx, const RenderData& renderData) {
     if (mFramesSinceMotion != UINT32_MAX) ++mFramesSinceMotion;
     mTable->decay(ctx, renderData.getFrameIndex(), period);
 
-    renderData.getDictionary().set(kVisCacheDictionaryKey, VisCacheBinding{mTable, mTable->params(), mKeyMode});
+    renderData.getDictionary().set(kVisCacheDictionaryKey, VisCacheBinding{mTable, mTable->params(), mKeyMode, mStatistics, mTracing, mFallback});
     mExecuted = true;
 }
 
@@ -156,7 +182,11 @@ void VisCache::endFrame(RenderContext&) {
 
 PassStatistics VisCache::getStatistics() const {
     PassStatistics s;
+    s["statistics"] = mStatistics ? 1.0 : 0.0;
+    s["fallback"] = mFallback ? 1.0 : 0.0;
     for (uint32_t i = 0; i < kStatCounterCount; ++i) {
+        // Without `statistics` the consumers count nothing: no zeros that would read as "no lookups".
+        if (!mStatistics && !isDecayCounter(i)) continue;
         s[visCacheCounterName(i)] = double(mFrameCounters[i]);
         s[std::string("total.") + visCacheCounterName(i)] = double(mTotalCounters[i]);
     }

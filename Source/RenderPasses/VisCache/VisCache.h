@@ -16,6 +16,10 @@ class VisCache : public RenderPass {
 public:
     static constexpr const char* kType = "VisCache";
     static constexpr const char* kDesc = "Multilevel spatial hash cache of shadow-ray visibility (owner of the table)";
+    /// Below this many triangles a shadow ray costs less than the cache's work for it (measured
+    /// on lavapipe: docs/DESIGN.md, "What the cache costs"), so by default the pass falls back
+    /// to tracing every ray.
+    static constexpr uint64_t kDefaultFallbackTriangles = 16384;
 
     static std::shared_ptr<VisCache> create(std::shared_ptr<Device> device, const Properties& props);
 
@@ -39,6 +43,11 @@ private:
     uint64_t mCapacityEntries = 0;    ///< 0 = defaultEntryCount(frame, levels)
     uint32_t mKeyMode = shader::kModePosNormDirDist;
     uint32_t mSeed = 0;
+    bool mStatistics = false;         ///< consumers count (VISCACHE_STATISTICS); off: only the decay sweep counts
+    VisCacheTracing mTracing = VisCacheTracing::Compacted;
+    bool mFallbackEnabled = true;     ///< trace everything where the scene is smaller than mFallbackTriangles
+    uint64_t mFallbackTriangles = kDefaultFallbackTriangles;
+    bool mFallback = false;           ///< in effect for the current scene
     std::shared_ptr<Scene> mScene;
     std::shared_ptr<VisCacheTable> mTable;
     uvec2 mTableFrameDims{0, 0};
