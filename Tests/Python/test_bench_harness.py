@@ -16,6 +16,7 @@ from mogwai_test_support import SOURCE_DIR
 
 RUN = os.path.join(SOURCE_DIR, "scripts", "bench", "run.py")
 REPORT = os.path.join(SOURCE_DIR, "scripts", "bench", "report.py")
+COST = os.path.join(SOURCE_DIR, "scripts", "bench", "cost.py")
 # The first mode is the one the headline, the grid and the scaling study measure.
 MODES = ["Spatiotemporal", "NoResampling"]
 PLOTS = ["relmse_vs_time", "relmse_vs_rays", "ray_savings", "ablations", "image_grid", "scaling", "capacity"]
@@ -37,7 +38,8 @@ class QuickBenchmark(unittest.TestCase):
             cls.report = run(REPORT, "--results", cls.results, "--modes-results", cls.results,
                              "-o", os.path.join(cls.tmp.name, "RESULTS.md"), "--no-dynamic",
                              "--hard-results", os.path.join(cls.tmp.name, "no-hard-run"),
-                             "--power-results", os.path.join(cls.tmp.name, "no-power-run"))
+                             "--power-results", os.path.join(cls.tmp.name, "no-power-run"),
+                             "--cost-results", os.path.join(cls.tmp.name, "no-cost-run"))
 
     @classmethod
     def tearDownClass(cls):
@@ -211,13 +213,66 @@ class HardQuickBenchmark(unittest.TestCase):
         import report
         text = "# Results\n\nintro\n\n## Settings\n\nold\n"
         for _ in range(2):
-            for name in ("hard", "power"):
+            for name in report.SECTIONS:
                 begin, end = report.SECTIONS[name][:2]
                 text = report.splice_section(text, name, f"{begin}\n## {name} body\n{end}\n")
-        self.assertEqual(text.count("## hard body"), 1)
-        self.assertEqual(text.count("## power body"), 1)
-        self.assertLess(text.index("## power body"), text.index("## Settings"))
+        for name in report.SECTIONS:
+            self.assertEqual(text.count(f"## {name} body"), 1, name)
+            self.assertLess(text.index(f"## {name} body"), text.index("## Settings"))
         self.assertIn("old", text)
+
+
+class CostBenchmark(unittest.TestCase):
+    """scripts/bench/cost.py --suite quick, tiny: every configuration's per-stage times, the
+    ratios and the final-stage share with their intervals, and its RESULTS.md section."""
+
+    def test_quick_run_and_its_section(self):
+        with tempfile.TemporaryDirectory(prefix="viscache-cost-") as tmp:
+            out = os.path.join(tmp, "bench-cost-tracing")
+            r = run(COST, "--suite", "quick", "--size", "24", "--frames", "2", "--warmup", "1", "--repeats", "2",
+                    "--output-dir", out)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(os.path.join(out, "cost.json")) as f:
+                data = json.load(f)
+            self.assertEqual(data["suite"], "quick")
+            self.assertEqual(data["triangles"], {"Pillars": 770})
+            pillars = data["summary"]["Pillars"]
+            self.assertEqual(sorted(pillars), sorted(["Full", "None", "VisCache", "VisCache.cache", "Full+sel"]))
+            # The shipped graph falls back to tracing on Pillars (770 triangles); .cache does not.
+            self.assertTrue(pillars["VisCache"]["fallback"])
+            self.assertFalse(pillars["VisCache.cache"]["fallback"])
+            self.assertEqual(pillars["VisCache"]["ms"]["ReSTIRDI.finalTrace"], 0.0)
+            for name, entry in pillars.items():
+                for timer, ms in entry["ms"].items():
+                    self.assertTrue(math.isfinite(ms) and ms >= 0.0, (name, timer, ms))
+            self.assertGreater(pillars["VisCache.cache"]["ms"]["ReSTIRDI.finalTrace"], 0.0, "compacted tracing ran")
+            self.assertEqual(pillars["Full"]["ms"]["ReSTIRDI.finalTrace"], 0.0)
+            low, high = pillars["VisCache.cache"]["finalShare"][1:]
+            self.assertLessEqual(low, high)
+            self.assertNotIn("finalShare", pillars["Full+sel"], "F is a share of the cache's final visibility only")
+            with open(os.path.join(out, "cost.csv")) as f:
+                self.assertEqual(len(list(csv.DictReader(f))), 5 * 2)  # configurations x repeats
+            report_path = os.path.join(tmp, "RESULTS.md")
+            with open(report_path, "w") as f:
+                f.write("# Results\n\n## Settings\n\nold\n")
+            r = run(REPORT, "--section", "cost-tracing", "--cost-results", tmp, "-o", report_path)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            with open(report_path) as f:
+                text = f.read()
+            self.assertIn("## What the cache costs: quick suite", text)
+            self.assertIn("| Pillars (770) | `Full` |", text)
+            self.assertIn("`VisCache.cache`", text)
+
+    def test_bad_arguments_are_named(self):
+        r = run(COST, "--repeats", "1")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("--repeats must be at least 2", r.stderr)
+        r = run(COST, "--scenes", "NoSuchScene")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("NoSuchScene", r.stderr)
+        r = run(COST, "--configs", "None")
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("must be measured", r.stderr)
 
 
 class BadInput(unittest.TestCase):

@@ -362,6 +362,9 @@ class BadGraphInput(unittest.TestCase):
             (lambda: g.create_pass("V", "VisCache", {"keyMode": "Foo"}),
              "RenderGraph 'Bad': cannot create pass 'V' of type 'VisCache': VisCache: property 'keyMode' must be "
              "\"PosNormDirDist\" or \"PosPos\", got \"Foo\""),
+            (lambda: g.create_pass("V", "VisCache", {"tracing": "Inline"}),
+             "RenderGraph 'Bad': cannot create pass 'V' of type 'VisCache': VisCache: property 'tracing' must be "
+             "\"PerLane\", \"Subgroup\" or \"Compacted\", got \"Inline\""),
             (lambda: g.create_pass("R", "ReSTIRDI", {"mode": "Foo"}),
              "RenderGraph 'Bad': cannot create pass 'R' of type 'ReSTIRDI': ReSTIRDI: property 'mode' must be one of "
              "\"NoResampling\", \"Temporal\", \"Spatial\", \"Spatiotemporal\", got \"Foo\""),

@@ -56,7 +56,7 @@ SUITES = {
     # The shipped graph on every benchmark scene, beside the cache without its fallback.
     "shipped": {"scenes": ["Pillars", "Blinds", "City", "Orbit", *run.HARD_SCENES],
                 "configs": ["Full", "None", "VisCache"]},
-    "quick": {"scenes": ["Pillars"], "configs": ["Full", "None", "VisCache.cache", "Full+sel"]},
+    "quick": {"scenes": ["Pillars"], "configs": ["Full", "None", "VisCache", "VisCache.cache", "Full+sel"]},
 }
 STAGES = ["candidates", "temporal", "spatial", "final", "finalTrace"]
 TIMERS = ["frame", "VisCache", "ReSTIRDI"] + [f"ReSTIRDI.{s}" for s in STAGES]
@@ -73,7 +73,10 @@ def measure_scene(falcor, graphs, scene, configs, args, log):
     for name in configs:
         visibility, preset, restir, cache = CONFIGS[name]
         config = (name, visibility, preset, "RayTraced", cache)
-        runners.append(run.Runner(falcor, graphs, path, args.size, config, args.seed, "Spatiotemporal", restir=restir))
+        # cache_study False: the VisCache properties are the configuration's own (no statistics,
+        # the fallback as shipped unless the configuration turns it off).
+        runners.append(run.Runner(falcor, graphs, path, args.size, config, args.seed, "Spatiotemporal", restir=restir,
+                                  cache_study=False))
     pixels = args.size * args.size
     rows = []
     for repeat in range(args.repeats):
@@ -118,7 +121,8 @@ def summarize(rows):
         full, none = by.get("Full"), by.get("None")
         for name, reps in by.items():
             entry = {"ms": {t: sum(r[f"ms.{t}"] for r in reps) / len(reps) for t in TIMERS},
-                     "finalRaysPerPixel": sum(r["finalRaysPerPixel"] for r in reps) / len(reps)}
+                     "finalRaysPerPixel": sum(r["finalRaysPerPixel"] for r in reps) / len(reps),
+                     "fallback": any(r["vc.fallback"] == 1.0 for r in reps)}
             if full and name != "Full" and len(reps) >= 2:
                 entry["frameRatio"] = stats.ratio_interval([r["ms.frame"] for r in reps], [r["ms.frame"] for r in full])
                 entry["restirRatio"] = stats.ratio_interval([r["ms.ReSTIRDI"] for r in reps],
@@ -135,7 +139,7 @@ def summarize(rows):
 def print_summary(summary):
     for scene, configs in summary.items():
         print(f"\n{scene}")
-        print(f"  {'config':<14}{'frame ms':>10}{'cand':>8}{'temp':>8}{'spat':>8}{'final':>8}{'trace':>8}  "
+        print(f"  {'config (* fallback)':<18}{'frame':>6}{'cand':>8}{'temp':>8}{'spat':>8}{'final':>8}{'trace':>8}  "
               f"{'frame/Full [95 %]':<24}{'final share F [95 %]':<24}rays/px")
         for name, e in configs.items():
             ms = e["ms"]
@@ -145,7 +149,7 @@ def print_summary(summary):
                     return ""
                 m, lo, hi = e[key]
                 return f"{m:.3f} [{lo:.3f}, {hi:.3f}]"
-            print(f"  {name:<14}{ms['frame']:>10.1f}" + "".join(f"{ms['ReSTIRDI.' + s]:>8.1f}" for s in STAGES) +
+            print(f"  {name + (' *' if e.get('fallback') else ''):<18}{ms['frame']:>6.1f}" + "".join(f"{ms['ReSTIRDI.' + s]:>8.1f}" for s in STAGES) +
                   f"  {ci('frameRatio'):<24}{ci('finalShare'):<24}{e['finalRaysPerPixel']:.3f}")
 
 
@@ -241,7 +245,8 @@ def markdown_section(data):
         label = f"{scene} ({tri:,})" if tri else scene
         for name, e in configs.items():
             ms = e["ms"]
-            cells = [label, f"`{name}`", f"{ms['frame']:.1f}"] + [f"{ms['ReSTIRDI.' + st]:.1f}" for st in STAGES]
+            shown = f"`{name}`" + (" (falls back)" if e.get("fallback") else "")
+            cells = [label, shown, f"{ms['frame']:.1f}"] + [f"{ms['ReSTIRDI.' + st]:.1f}" for st in STAGES]
             cells += [fmt_interval(e["frameRatio"]) if "frameRatio" in e else "—",
                       fmt_interval(e["restirRatio"]) if "restirRatio" in e else "—",
                       fmt_interval(e["finalShare"]) if "finalShare" in e else "—", f"{e['finalRaysPerPixel']:.3f}"]
@@ -251,11 +256,4 @@ def markdown_section(data):
 
 
 if __name__ == "__main__":
-    try:
-        from falcor import FalcorError
-    except ImportError as e:
-        sys.exit(f"error: cannot import the falcor module ({e}); set PYTHONPATH=<build>/bin")
-    try:
-        main(sys.argv[1:])
-    except (OSError, ValueError, RuntimeError, FalcorError) as e:
-        sys.exit(f"error: {e}")
+    run.run_main(main)

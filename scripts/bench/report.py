@@ -23,15 +23,21 @@ ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, HERE)
 from summary import Results, fit_exponent, run_modes, sweep, sweep_ratio  # noqa: E402
 import report_hard  # noqa: E402
+import cost  # noqa: E402
 
-# docs/RESULTS.md holds the hard-scene section and the full-power unbiasedness test between
-# these markers, so that each can be regenerated alone (--section hard | power) from its own run.
+# docs/RESULTS.md holds the hard-scene section, the full-power unbiasedness test and the cache's
+# cost between these markers, so that each can be regenerated alone (--section NAME) from its own
+# run: (begin, end, title, command, the file of the run, the suites it may hold, its renderer).
 SECTIONS = {"hard": ("<!-- hard-scenes: begin -->", "<!-- hard-scenes: end -->", "Hard scenes against unbiased Full",
-                     report_hard.HARD_COMMAND),
+                     report_hard.HARD_COMMAND, "run.json", ("hard", "hard_quick"), report_hard.markdown_section),
             "power": ("<!-- hard-power: begin -->", "<!-- hard-power: end -->", "Unbiasedness at full power",
-                      report_hard.POWER_COMMAND)}
-# The run.py suites whose runs each section may hold.
-SECTION_SUITES = {"hard": ("hard", "hard_quick"), "power": ("hard_power",)}
+                      report_hard.POWER_COMMAND, "run.json", ("hard_power",), report_hard.markdown_section),
+            "cost-tracing": ("<!-- cost-tracing: begin -->", "<!-- cost-tracing: end -->",
+                             "What the cache costs: tracing suite", cost.COST_COMMAND + " --suite tracing", "cost.json",
+                             ("tracing", "quick"), cost.markdown_section),
+            "cost-shipped": ("<!-- cost-shipped: begin -->", "<!-- cost-shipped: end -->",
+                             "What the cache costs: shipped suite", cost.COST_COMMAND + " --suite shipped", "cost.json",
+                             ("shipped", "quick"), cost.markdown_section)}
 
 MODES_COMMAND = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite modes256"
 REPORT_COMMAND = "/usr/bin/python3 scripts/bench/report.py"
@@ -295,13 +301,17 @@ def main():
                         help="run.py --suite hard's --output-dir (default results/bench-hard)")
     parser.add_argument("--power-results", default=os.path.join(ROOT, "results", "bench-hard-power"),
                         help="run.py --suite hard_power's --output-dir (default results/bench-hard-power)")
+    parser.add_argument("--cost-results", default=os.path.join(ROOT, "results"),
+                        help="the folder holding cost.py's bench-cost-<suite> folders (default results)")
     parser.add_argument("--section", choices=sorted(SECTIONS),
                         help="regenerate only this section of the existing output from its run (the others "
                              "stay as they were generated, each naming its own run)")
     args = parser.parse_args()
-    section_results = {"hard": args.hard_results, "power": args.power_results}
+    section_results = {"hard": args.hard_results, "power": args.power_results,
+                       "cost-tracing": os.path.join(args.cost_results, "bench-cost-tracing"),
+                       "cost-shipped": os.path.join(args.cost_results, "bench-cost-shipped")}
     if args.section:
-        run_json = os.path.join(section_results[args.section], "run.json")
+        run_json = os.path.join(section_results[args.section], SECTIONS[args.section][4])
         if not os.path.exists(run_json):
             sys.exit(f"error: {run_json} does not exist (run `{SECTIONS[args.section][3]}` first)")
         try:
@@ -330,7 +340,7 @@ def main():
     dynamic = None if args.no_dynamic else dynamic_sections()
     if dynamic:
         text += "\n" + dynamic.rstrip("\n") + "\n"
-    for name in ("hard", "power"):
+    for name in SECTIONS:
         text = splice_section(text, name, section_block(name, section_results[name]))
     os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
     with open(args.output + ".tmp", "w") as fh:
@@ -347,18 +357,18 @@ def bias_corrections(settings):
 
 
 def section_block(name, results_dir):
-    """A report_hard section (`name` of SECTIONS) between its markers, or a note naming the
-    command that makes it."""
-    begin, end, title, command = SECTIONS[name]
-    path = os.path.join(results_dir, "run.json")
+    """A section (`name` of SECTIONS) between its markers, or a note naming the command that
+    makes it."""
+    begin, end, title, command, filename, suites, renderer = SECTIONS[name]
+    path = os.path.join(results_dir, filename)
     if os.path.exists(path):
         with open(path) as fh:
             data = json.load(fh)
-        suite = data.get("settings", {}).get("suite")
-        if suite not in SECTION_SUITES[name]:
+        suite = data.get("settings", {}).get("suite", data.get("suite"))
+        if suite not in suites:
             sys.exit(f"error: {path}: a run of --suite {suite}; the section '{title}' holds a run of "
-                     f"--suite {' or '.join(SECTION_SUITES[name])}")
-        body = report_hard.markdown_section(data)
+                     f"--suite {' or '.join(suites)}")
+        body = renderer(data)
     else:
         body = f"## {title}\n\nNot measured yet: `{command}`, then `{REPORT_COMMAND} --section {name}`.\n"
     return f"{begin}\n{body.rstrip()}\n{end}\n"

@@ -245,15 +245,15 @@ class Runner:
     """One configuration of one scene and seed: its own Mogwai, scene and graph."""
 
     def __init__(self, falcor, graphs, scene_path, size, config, seed, mode, reference=None, epsilon=0.01,
-                 cache=None, restir=None):
+                 cache=None, restir=None, cache_study=True):
         # A fifth element holds VisCache properties over the preset's (the pmin suite's sweep).
         self.name, self.visibility, self.preset, self.bias_correction, *overrides = config
         if overrides:
             cache = {**(cache or {}), **overrides[0]}
-        if self.visibility == "VisCache":
+        if self.visibility == "VisCache" and cache_study:
             # The benchmark studies the cache itself: on every scene, small ones included (no
             # fallback to tracing), with its counters (hit levels, occupancy), whose cost is in
-            # these timings. scripts/bench/cost.py times the shipped graph, which does neither.
+            # these timings. scripts/bench/cost.py (cache_study False) times the graph as shipped.
             cache = {"statistics": True, "fallback": False, **(cache or {})}
         self.scene_path, self.mode = scene_path, mode
         self.m = falcor.Mogwai(width=size, height=size)
@@ -789,13 +789,19 @@ def main(argv):
           f"{os.path.relpath(json_path, ROOT)} ({seconds:.1f} s)")
 
 
-if __name__ == "__main__":
+def run_main(main_function):
+    """A benchmark script's entry point: main(argv), with the falcor module's absence and every
+    expected failure turned into one `error:` line and a non-zero exit."""
     try:
         from falcor import FalcorError
     except ImportError as e:
         sys.exit(f"error: cannot import the falcor module ({e}); set PYTHONPATH=<build>/bin")
     try:
-        main(sys.argv[1:])
+        main_function(sys.argv[1:])
     except (OSError, ValueError, RuntimeError, subprocess.CalledProcessError, FalcorError) as e:
         print(file=sys.stderr)
         sys.exit(f"error: {e}")
+
+
+if __name__ == "__main__":
+    run_main(main)
