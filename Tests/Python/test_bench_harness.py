@@ -123,7 +123,8 @@ class HardQuickBenchmark(unittest.TestCase):
     references with a measured noise floor, every configuration against unbiased Full, Holm
     verdicts; then report.py --section hard splices it into an existing RESULTS.md."""
 
-    CONFIGS = ["Full", "Full.Basic", "Full.Pairwise", "None", "VisCache", "VisCache+sel", "VisCache.Basic+sel"]
+    CONFIGS = ["Full", "Full.Basic", "Full.Pairwise", "None", "VisCache", "VisCache.Subgroup", "VisCache+sel",
+               "VisCache.Basic+sel"]
 
     @classmethod
     def setUpClass(cls):
@@ -197,7 +198,7 @@ class HardQuickBenchmark(unittest.TestCase):
             self.assertIn(f"### {scene}", text)
         for config in self.CONFIGS:
             self.assertIn(f"| {config} |", text)
-        self.assertIn("Holm-corrected over all 39 bias tests", text)  # 3 scenes x (7 + 6 paired)
+        self.assertIn("Holm-corrected over all 45 bias tests", text)  # 3 scenes x (8 + 7 paired)
         self.assertIn("`None` (no final ray) has a larger relMSE than unbiased Full", text)
         self.assertIn("repeats (seeds 3…4)", text)
         # The power section holds a hard_power run only, and a missing one is named.

@@ -137,8 +137,10 @@ def all_configs(graphs, suite="default"):
     The hard suites: unbiased Full (RayTraced, history rays against the previous frame's
     acceleration structure; every ratio is against it), Full with Basic and with Pairwise
     bias correction, None, the cache without cacheSelection in the unbiased pipeline (the
-    graph scripts/render.sh renders: the graph script's SHIPPED), with cacheSelection, and
-    with cacheSelection under Basic (the cheapest cache pipeline, biased as Basic is)."""
+    graph scripts/render.sh renders: the graph script's SHIPPED, here without its fallback to
+    tracing on small scenes, as every configuration of this benchmark), the same with one
+    decision number per subgroup, with cacheSelection, and with cacheSelection under Basic (the
+    cheapest cache pipeline, biased as Basic is)."""
     if suite == "pmin":
         return [("Full", "Full", "default", "RayTraced")] + [
             (f"pMin{p:g}", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"], {"pMin": p})
@@ -147,6 +149,10 @@ def all_configs(graphs, suite="default"):
         return [("Full", "Full", "default", "RayTraced"), ("Full.Basic", "Full", "default", "Basic"),
                 ("Full.Pairwise", "Full", "default", "Pairwise"), ("None", "None", "default", "RayTraced"),
                 ("VisCache", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"]),
+                # One decision number per subgroup: what its correlated decisions do to the noise,
+                # per pixel and after the 4x4 box filter (the shipped graph traces compacted).
+                ("VisCache.Subgroup", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"],
+                 {"tracing": "Subgroup"}),
                 ("VisCache+sel", "VisCache", "default", "RayTraced"),
                 ("VisCache.Basic+sel", "VisCache", "default", "Basic")]
     configs = [("Full", "Full", "default", "RayTraced"), ("None", "None", "default", "RayTraced"),
