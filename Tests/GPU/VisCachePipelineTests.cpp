@@ -114,8 +114,8 @@ TEST_F(VisCachePipelineTest, FallsBackToTracingEveryRayWhereTheSceneIsTooSmallFo
     EXPECT_EQ(fallback->getStatistics().at("ReSTIRDI").at("cacheFallback"), 1.0);
     EXPECT_EQ(caching->getStatistics().at("VisCache").at("fallback"), 0.0);
     EXPECT_EQ(caching->getStatistics().at("ReSTIRDI").at("cacheFallback"), 0.0);
-    EXPECT_EQ(fallback->getStatistics().at("VisCache").count("lookups"), 1u) << "statistics on: the counters are reported";
     EXPECT_EQ(fallback->getStatistics().at("VisCache").at("lookups"), 0.0) << "nothing looks the cache up";
+    EXPECT_EQ(fallback->getStatistics().at("VisCache").count("tableBytes"), 0u) << "a pass that falls back keeps no table";
 }
 
 // ---- Unbiasedness of the whole pipeline ---------------------------------------------------------

@@ -239,7 +239,7 @@ void ReSTIRDI::execute(RenderContext& ctx, const RenderData& renderData) {
     // by an execution edge). Without it, visibility falls back to full shadow rays, said once.
     const bool wantsCache = mVisibility == Visibility::VisCache || mCacheSelection;
     VisCacheBinding binding = renderData.getDictionary().getOr<VisCacheBinding>(kVisCacheDictionaryKey, VisCacheBinding{});
-    if (wantsCache && !binding.table && !mWarnedNoCache) {
+    if (wantsCache && !binding.table && !binding.fallback && !mWarnedNoCache) {
         logWarning(kType, " '", getName(), "': visibility '", toString(mVisibility), "'", mCacheSelection ? " with cacheSelection" : "",
                    " needs a VisCache pass in the graph (ordered before this pass by an execution edge); using full shadow rays");
         mWarnedNoCache = true;
@@ -247,7 +247,7 @@ void ReSTIRDI::execute(RenderContext& ctx, const RenderData& renderData) {
     // Where the VisCache pass fell back (a scene too small for the cache to pay), trace as Full.
     mCacheTable = wantsCache && !binding.fallback ? binding.table : nullptr;
     Visibility visibility = mVisibility == Visibility::VisCache && !mCacheTable ? Visibility::Full : mVisibility;
-    mFallback = wantsCache && binding.table && binding.fallback;
+    mFallback = wantsCache && binding.fallback;
     defines["RESTIRDI_VISIBILITY"] = std::to_string(uint32_t(visibility));
     defines["RESTIRDI_CACHE_SELECTION"] = mCacheSelection && mCacheTable ? "1" : "0";
     defines["RESTIRDI_VISCACHE_KEY_MODE"] = std::to_string(binding.keyMode);

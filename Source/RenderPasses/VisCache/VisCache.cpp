@@ -121,6 +121,11 @@ void VisCache::setScene(RenderContext&, const std::shared_ptr<Scene>& scene) {
     mClearPending = true; // predictions of another scene are meaningless here
     // A deterministic decision (the scene's size, never a timer), so images stay reproducible.
     mFallback = mFallbackEnabled && scene && scene->triangleCount() < mFallbackTriangles;
+    if (mFallback) {
+        mTable = nullptr; // its memory is not needed; a larger scene later makes a new one
+        mFrameCounters.fill(0);
+        mTotalCounters.fill(0);
+    }
     if (mFallback)
         logInfo(kType, ": the scene has ", scene->triangleCount(), " triangles (fewer than fallbackTriangles = ", mFallbackTriangles,
                 "): its shadow rays cost less than caching them, so every final ray is traced (statistics: fallback = 1)");
@@ -138,6 +143,14 @@ void VisCache::createTable(uvec2 frameDims) {
 }
 
 void VisCache::execute(RenderContext& ctx, const RenderData& renderData) {
+    if (mFallback) {
+        // Nothing to keep: no table, no decay, no counters; consumers trace every ray.
+        VisCacheBinding binding{};
+        binding.keyMode = mKeyMode;
+        binding.fallback = true;
+        renderData.getDictionary().set(kVisCacheDictionaryKey, binding);
+        return;
+    }
     uvec2 dims = renderData.getDefaultTextureDims();
     // The default capacity follows the frame size; an explicit capacity does not.
     if (!mTable || (mCapacityEntries == 0 && dims != mTableFrameDims)) createTable(dims);
