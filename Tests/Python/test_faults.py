@@ -198,7 +198,8 @@ class TableTooLarge(unittest.TestCase):
     def test_capacity_beyond_the_largest_storage_buffer_is_an_error_naming_both(self):
         for capacity in (2 ** 40, 2 ** 64 - 1):
             with self.subTest(capacity=capacity):
-                self.m.add_graph(self.graph(name="Huge", cache={"capacity": capacity}))
+                # fallback off: on the Cornell box the pass would fall back to tracing and make no table.
+                self.m.add_graph(self.graph(name="Huge", cache={"capacity": capacity, "fallback": False}))
                 with self.assertRaises(falcor.FalcorError) as caught:
                     self.m.render_frame()
                 self.assertRegex(
