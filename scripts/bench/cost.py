@@ -5,6 +5,7 @@ timed per ReSTIR stage (the GPU timer regions of m.stats["timings"]).
 
     PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/cost.py --suite tracing   # Pillars, City: every configuration
     PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/cost.py --suite shipped   # every benchmark scene
+    PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/cost.py --suite capacity  # table size, combining
     /usr/bin/python3 scripts/bench/report.py --section cost-tracing    # (and cost-shipped) -> docs/RESULTS.md
 
 For every scene it prints, with 95 % intervals over --repeats paired repeats (each repeat: every
@@ -47,7 +48,14 @@ CONFIGS = {
     "VisCache.PerLane": ("VisCache", "no_cache_selection", {}, {**CACHE, "tracing": "PerLane"}),
     "VisCache+sel": ("VisCache", "default", {}, CACHE),
     "Full+sel": ("Full", "default", {"cacheSelection": True}, CACHE),
+    # The table's size and subgroup combining (the capacity suite): "capacityScale" is a share of
+    # the default capacity, width x height x levels x 4 entries (VisCacheConfig.cpp).
+    "VisCache.cap/4": ("VisCache", "no_cache_selection", {}, {**CACHE, "capacityScale": 1 / 4}),
+    "VisCache.cap/16": ("VisCache", "no_cache_selection", {}, {**CACHE, "capacityScale": 1 / 16}),
+    "VisCache.nocombine": ("VisCache", "no_cache_selection", {}, {**CACHE, "subgroupCombining": False}),
 }
+DEFAULT_LEVELS = 4      # VisCacheConfig.h: the levels the default capacity is sized for
+BUCKET_ENTRIES = 8      # Params.glsl kBucketSize
 SUITES = {
     # How the kept rays are traced, and what cacheSelection costs: the committed scenes where the
     # cache's work and the rays it skips are both large (Pillars: 770 triangles, cheap rays;
@@ -57,6 +65,11 @@ SUITES = {
     "shipped": {"scenes": ["Pillars", "Blinds", "City", "Orbit", *run.HARD_SCENES],
                 "configs": ["Full", "None", "VisCache"]},
     "quick": {"scenes": ["Pillars"], "configs": ["Full", "None", "VisCache", "VisCache.cache", "Full+sel"]},
+    # The table's capacity and subgroup combining where the cache pays (the default capacity is
+    # sized per pixel; these scenes fill it least or most), with each capacity's occupancy.
+    "capacity": {"scenes": ["City", "NightCity", "Canopy"],
+                 "configs": ["Full", "None", "VisCache.cache", "VisCache.cap/4", "VisCache.cap/16", "VisCache.nocombine"],
+                 "occupancy": True},
 }
 STAGES = ["candidates", "temporal", "spatial", "final", "finalTrace"]
 TIMERS = ["frame", "VisCache", "ReSTIRDI"] + [f"ReSTIRDI.{s}" for s in STAGES]
@@ -67,16 +80,53 @@ def final_ms(row):
     return row["ms.ReSTIRDI.final"] + row["ms.ReSTIRDI.finalTrace"]
 
 
-def measure_scene(falcor, graphs, scene, configs, args, log):
-    path = run.scene_path(scene)
-    runners = []
+def cache_properties(name, size, extra=None):
+    """The VisCache properties of a configuration, its capacityScale made a capacity in entries."""
+    cache = dict(CONFIGS[name][3])
+    scale = cache.pop("capacityScale", None)
+    if scale is not None:
+        entries = int(size * size * DEFAULT_LEVELS * 4 * scale)
+        cache["capacity"] = max(BUCKET_ENTRIES, entries // BUCKET_ENTRIES * BUCKET_ENTRIES)
+    return {**cache, **(extra or {})}
+
+
+def make_runner(falcor, graphs, scene, name, args, extra_cache=None):
+    visibility, preset, restir, _ = CONFIGS[name]
+    config = (name, visibility, preset, "RayTraced", cache_properties(name, args.size, extra_cache))
+    # cache_study False: the VisCache properties are the configuration's own (no statistics,
+    # the fallback as shipped unless the configuration turns it off).
+    r = run.Runner(falcor, graphs, run.scene_path(scene), args.size, config, args.seed, "Spatiotemporal", restir=restir,
+                   cache_study=False)
+    if "capacityScale" in CONFIGS[name][3] and r.properties()["VisCache"]["levels"] != DEFAULT_LEVELS:
+        raise RuntimeError(f"{name}: capacityScale assumes {DEFAULT_LEVELS} levels, the graph has "
+                           f"{r.properties()['VisCache']['levels']}")
+    return r
+
+
+def measure_occupancy(falcor, graphs, scene, configs, args):
+    """Per cache configuration: the table after warm-up + measured frames, counted by a second
+    runner with statistics on (counting costs time, so the timed runners count nothing)."""
+    out = {}
     for name in configs:
-        visibility, preset, restir, cache = CONFIGS[name]
-        config = (name, visibility, preset, "RayTraced", cache)
-        # cache_study False: the VisCache properties are the configuration's own (no statistics,
-        # the fallback as shipped unless the configuration turns it off).
-        runners.append(run.Runner(falcor, graphs, path, args.size, config, args.seed, "Spatiotemporal", restir=restir,
-                                  cache_study=False))
+        if CONFIGS[name][0] != "VisCache":
+            continue
+        r = make_runner(falcor, graphs, scene, name, args, {"statistics": True})
+        for _ in range(args.warmup + args.frames):
+            r.m.render_frame()
+        vc = r.m.stats["passes"]["VisCache"]
+        if vc.get("fallback") == 1.0:
+            continue
+        frames = args.warmup + args.frames
+        out[name] = {"entries": int(vc["tableEntries"]),
+                     "occupancy": (vc["total.claims"] - vc["total.decayCleared"]) / vc["tableEntries"],
+                     "evictionsPerFrame": vc.get("total.evictions", 0.0) / frames,
+                     "droppedPerFrame": vc.get("total.droppedUpdates", 0.0) / frames}
+        del r
+    return out
+
+
+def measure_scene(falcor, graphs, scene, configs, args, log):
+    runners = [make_runner(falcor, graphs, scene, name, args) for name in configs]
     pixels = args.size * args.size
     rows = []
     for repeat in range(args.repeats):
@@ -150,14 +200,16 @@ def print_summary(summary):
                 m, lo, hi = e[key]
                 return f"{m:.3f} [{lo:.3f}, {hi:.3f}]"
             print(f"  {name + (' *' if e.get('fallback') else ''):<18}{ms['frame']:>6.1f}" + "".join(f"{ms['ReSTIRDI.' + s]:>8.1f}" for s in STAGES) +
-                  f"  {ci('frameRatio'):<24}{ci('finalShare'):<24}{e['finalRaysPerPixel']:.3f}")
+                  f"  {ci('frameRatio'):<24}{ci('finalShare'):<24}{e['finalRaysPerPixel']:.3f}" +
+                  (f"  {e['table']['entries']:,} entries, occupancy {100 * e['table']['occupancy']:.1f} %, "
+                   f"{e['table']['evictionsPerFrame']:.0f} evictions/frame" if "table" in e else ""))
 
 
 def main(argv):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--suite", choices=sorted(SUITES), default="tracing",
                         help="scenes and configurations (tracing: Pillars and City, every configuration; "
-                             "shipped: every benchmark scene, the shipped graph; quick: a smoke run)")
+                             "shipped: every benchmark scene, the shipped graph; capacity: the table's size and subgroup combining, with occupancy; quick: a smoke run)")
     parser.add_argument("--scenes", nargs="+", help="override the suite's scenes")
     parser.add_argument("--configs", nargs="+", choices=sorted(CONFIGS), help="override the suite's configurations")
     parser.add_argument("--size", type=int, default=256)
@@ -187,7 +239,7 @@ def main(argv):
     graphs = run.load_graph_script()
     start = time.monotonic()
     load_before = run.load_average()
-    rows, triangles = [], {}
+    rows, triangles, occupancy = [], {}, {}
 
     def log(text):
         print(f"[{run.fmt_s(time.monotonic() - start)}] {text}", file=sys.stderr, flush=True)
@@ -197,7 +249,13 @@ def main(argv):
         triangles[scene] = m.scene_triangle_count
         del m
         rows += measure_scene(falcor, graphs, scene, args.configs, args, log)
+        if SUITES[args.suite].get("occupancy"):
+            occupancy[scene] = measure_occupancy(falcor, graphs, scene, args.configs, args)
+            log(f"{scene}: occupancy counted")
     summary = summarize(rows)
+    for scene, per_config in occupancy.items():
+        for name, o in per_config.items():
+            summary[scene][name]["table"] = o
     print_summary(summary)
     os.makedirs(args.output_dir, exist_ok=True)
     with open(os.path.join(args.output_dir, "cost.csv"), "w", newline="") as f:
@@ -225,6 +283,7 @@ def fmt_interval(value):
 def markdown_section(data):
     """The RESULTS.md section of one cost.py run (report.py --section cost-<suite>)."""
     s = data["settings"]
+    tables = any("table" in e for configs in data["summary"].values() for e in configs.values())
     lines = [f"## What the cache costs: {data['suite']} suite", "",
              f"`{data['command']}` — {s['size']}×{s['size']}, the configurations round-robin in one process, "
              f"{s['warmup']} warm-up frames then {s['frames']} measured, {s['repeats']} paired repeats "
@@ -236,10 +295,11 @@ def markdown_section(data):
              "costs as a share of what tracing every final ray costs (T_final counts every dispatch final visibility "
              "uses: with compacted tracing, the shading stage and `finalTrace`). `VisCache` is the shipped graph "
              "(it falls back to tracing below `fallbackTriangles`); `.cache` and the other cache rows keep the cache "
-             "on every scene.", "",
+             "on every scene." + (" Table entries, occupancy (live entries / capacity) and evictions per frame: the "
+             "same configuration rendered once more, its warm-up and measured frames, with statistics on." if tables else ""), "",
              "| scene (triangles) | config | ms/frame | candidates | temporal | spatial | final | finalTrace | "
-             "frame / Full | ReSTIRDI / Full | F | final rays/px |",
-             "|---|---|---:|---:|---:|---:|---:|---:|---|---|---|---:|"]
+             "frame / Full | ReSTIRDI / Full | F | final rays/px |" + (" table entries | occupancy | evictions/frame |" if tables else ""),
+             "|---|---|---:|---:|---:|---:|---:|---:|---|---|---|---:|" + ("---:|---:|---:|" if tables else "")]
     for scene, configs in data["summary"].items():
         tri = data.get("triangles", {}).get(scene)
         label = f"{scene} ({tri:,})" if tri else scene
@@ -250,6 +310,9 @@ def markdown_section(data):
             cells += [fmt_interval(e["frameRatio"]) if "frameRatio" in e else "—",
                       fmt_interval(e["restirRatio"]) if "restirRatio" in e else "—",
                       fmt_interval(e["finalShare"]) if "finalShare" in e else "—", f"{e['finalRaysPerPixel']:.3f}"]
+            if tables:
+                t = e.get("table")
+                cells += [f"{t['entries']:,}", f"{100 * t['occupancy']:.1f} %", f"{t['evictionsPerFrame']:.0f}"] if t else ["—"] * 3
             lines.append("| " + " | ".join(cells) + " |")
             label = ""
     return "\n".join(lines) + "\n"

@@ -37,7 +37,10 @@ SECTIONS = {"hard": ("<!-- hard-scenes: begin -->", "<!-- hard-scenes: end -->",
                              ("tracing", "quick"), cost.markdown_section),
             "cost-shipped": ("<!-- cost-shipped: begin -->", "<!-- cost-shipped: end -->",
                              "What the cache costs: shipped suite", cost.COST_COMMAND + " --suite shipped", "cost.json",
-                             ("shipped", "quick"), cost.markdown_section)}
+                             ("shipped", "quick"), cost.markdown_section),
+            "cost-capacity": ("<!-- cost-capacity: begin -->", "<!-- cost-capacity: end -->",
+                              "What the cache costs: capacity suite", cost.COST_COMMAND + " --suite capacity", "cost.json",
+                              ("capacity",), cost.markdown_section)}
 
 MODES_COMMAND = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite modes256"
 REPORT_COMMAND = "/usr/bin/python3 scripts/bench/report.py"
@@ -308,8 +311,7 @@ def main():
                              "stay as they were generated, each naming its own run)")
     args = parser.parse_args()
     section_results = {"hard": args.hard_results, "power": args.power_results,
-                       "cost-tracing": os.path.join(args.cost_results, "bench-cost-tracing"),
-                       "cost-shipped": os.path.join(args.cost_results, "bench-cost-shipped")}
+                       **{name: os.path.join(args.cost_results, "bench-" + name) for name in SECTIONS if name.startswith("cost-")}}
     if args.section:
         run_json = os.path.join(section_results[args.section], SECTIONS[args.section][4])
         if not os.path.exists(run_json):
