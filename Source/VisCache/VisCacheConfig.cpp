@@ -71,7 +71,7 @@ shader::VisCacheParams makeShaderParams(const VisCacheConfig& c, const VisCacheV
 }
 
 uint64_t defaultEntryCount(uvec2 frameDims, uint32_t levels) {
-    uint64_t entries = uint64_t(frameDims.x) * frameDims.y * std::max(levels, 1u) * 4;
+    uint64_t entries = uint64_t(frameDims.x) * frameDims.y * std::max(levels, 1u);
     return (entries + shader::kBucketSize - 1) / shader::kBucketSize * shader::kBucketSize;
 }
 

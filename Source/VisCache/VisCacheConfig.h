@@ -40,9 +40,11 @@ struct VisCacheView {
 shader::VisCacheParams makeShaderParams(const VisCacheConfig& config, const VisCacheView& view, uint32_t bucketCount,
                                         uint32_t seed, uint32_t frameIndex);
 
-/// Entries a frame needs by default: every pixel touches `levels` entries per query plus
-/// monotone neighbours; this asks for four queries' worth per pixel and level, rounded up to
-/// whole buckets. (Callers cap it by what the device can address.)
+/// Entries a frame needs by default: one per pixel and level, rounded up to whole buckets. A
+/// pixel's queries touch up to `levels` entries each, but neighbouring pixels share them: on the
+/// benchmark scenes this size is 25-46 % occupied with a handful of evictions per frame, and four
+/// times as many entries were no faster (docs/DESIGN.md, "What the cache costs"). (Callers cap it
+/// by what the device can address.)
 uint64_t defaultEntryCount(uvec2 frameDims, uint32_t levels);
 
 } // namespace viscache

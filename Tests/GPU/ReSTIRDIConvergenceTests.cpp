@@ -291,6 +291,8 @@ struct ConfigurationCase {
     bool cacheSelection;    ///< the RIS target weighted by the cache's µ
     bool unbiased;
     const char* tracing = "Compacted"; ///< VisCache `tracing` (the default: Compacted)
+    const char* visibility = "Full";   ///< ReSTIRDI `visibility` where the cache is not used
+    bool discardInvisibleSamples = false;
 };
 
 class ReSTIRDIConfigurationTest : public ReSTIRDIConvergenceTest, public testing::WithParamInterface<ConfigurationCase> {};
@@ -311,6 +313,8 @@ TEST_P(ReSTIRDIConfigurationTest, ConvergesToTheReferenceOrReportsItsBias) {
     // fallback off: Pillars and Orbit are small enough that the shipped graph traces every ray
     // (tested below as FallbackToTracing); here the cache itself is under test.
     json cacheProps = json{{"seed", 3}, {"fallback", false}, {"tracing", c.tracing}};
+    props["visibility"] = c.visibility;
+    props["discardInvisibleSamples"] = c.discardInvisibleSamples;
     if (c.cache) {
         props["visibility"] = "VisCache";
         props["cacheSelection"] = c.cacheSelection;
@@ -344,7 +348,16 @@ INSTANTIATE_TEST_SUITE_P(
                     ConfigurationCase{"RayTracedVisCacheSelection", "Pillars", false, "RayTraced", true, true, true},
                     ConfigurationCase{"RayTracedVisCacheSelection", "Orbit", true, "RayTraced", true, true, true},
                     ConfigurationCase{"BasicVisCacheSelection", "Pillars", false, "Basic", true, true, false},
-                    ConfigurationCase{"BasicVisCacheSelection", "Orbit", true, "Basic", true, true, false}),
+                    ConfigurationCase{"BasicVisCacheSelection", "Orbit", true, "Basic", true, true, false},
+                    // The competitors' rules: discardInvisibleSamples empties a reservoir whose final
+                    // ray found its sample occluded, which ray-traced bias correction accounts for
+                    // (the history's target carries its visibility), with Full and with the cache;
+                    // RTXDI's final-visibility reuse is biased by design, its bias printed.
+                    ConfigurationCase{"DiscardInvisible", "Pillars", false, "RayTraced", false, false, true, "Compacted", "Full", true},
+                    ConfigurationCase{"DiscardInvisible", "Orbit", true, "RayTraced", false, false, true, "Compacted", "Full", true},
+                    ConfigurationCase{"DiscardInvisibleVisCache", "Orbit", true, "RayTraced", true, false, true, "Compacted", "Full", true},
+                    ConfigurationCase{"ReuseFinalVisibility", "Pillars", false, "RayTraced", false, false, false, "Compacted", "Reuse", true},
+                    ConfigurationCase{"ReuseFinalVisibility", "Orbit", true, "RayTraced", false, false, false, "Compacted", "Reuse", true}),
     [](const testing::TestParamInfo<ConfigurationCase>& info) {
         return std::string(info.param.name) + "_" + info.param.scene + (info.param.animated ? "_InMotion" : "");
     });

@@ -147,10 +147,32 @@ TEST_F(ReSTIRDITest, NoResamplingTracesOneFinalRayPerPixel) {
 }
 
 TEST_F(ReSTIRDITest, CandidateVisibilityAddsOneRayPerPixel) {
-    Frame f = renderUnoccluded(props({{"mode", "NoResampling"}, {"candidateVisibility", true}}), 1);
+    Frame f = renderUnoccluded(props({{"mode", "NoResampling"}, {"candidateVisibility", true}, {"sameFrameSkip", false}}), 1);
     EXPECT_EQ(f.stats.at("shadowRays.candidates"), kPixels);
     EXPECT_EQ(f.stats.at("shadowRays.final"), kPixels);
     EXPECT_EQ(f.stats.at("shadowRays"), 2 * kPixels);
+    EXPECT_EQ(f.stats.at("sameFrameSkips"), 0.0);
+}
+
+// Without resampling every final sample is the pixel's own candidate, which its candidate test
+// has just traced: the same-frame skip answers every final evaluation and traces none. With reuse
+// only the pixels that kept their own candidate skip: a sample from the history (which outweighs
+// the new candidate about 20 : 1 on this still plane) or from a neighbour was tested elsewhere.
+TEST_F(ReSTIRDITest, SameFrameSkipAnswersOnlyWhereThePixelKeptItsOwnCandidate) {
+    Frame f = renderUnoccluded(props({{"mode", "NoResampling"}, {"candidateVisibility", true}}), 1);
+    EXPECT_EQ(f.stats.at("shadowRays.candidates"), kPixels);
+    EXPECT_EQ(f.stats.at("shadowRays.final"), 0.0);
+    EXPECT_EQ(f.stats.at("sameFrameSkips"), kPixels);
+    Frame untested = renderUnoccluded(props({{"mode", "NoResampling"}, {"candidateVisibility", false}}), 1);
+    EXPECT_EQ(untested.stats.at("shadowRays.final"), kPixels) << "no candidate test, nothing to skip";
+    EXPECT_EQ(untested.stats.at("sameFrameSkips"), 0.0);
+    for (const char* mode : {"Temporal", "Spatial"}) {
+        Frame reused = renderUnoccluded(props({{"mode", mode}, {"candidateVisibility", true}, {"spatialSamples", 4},
+                                               {"spatialRadius", 4.0}}), 6);
+        EXPECT_EQ(reused.stats.at("shadowRays.final") + reused.stats.at("sameFrameSkips"), kPixels) << mode;
+        EXPECT_GT(reused.stats.at("sameFrameSkips"), 0.0) << mode;
+        EXPECT_LT(reused.stats.at("sameFrameSkips"), 0.5 * kPixels) << mode;
+    }
 }
 
 TEST_F(ReSTIRDITest, BrdfCandidateTracesOneRayPerPixelAndNoShadowRay) {
@@ -169,7 +191,8 @@ TEST_F(ReSTIRDITest, BasicBiasCorrectionTracesNoReuseRays) {
         props({{"mode", "Spatiotemporal"}, {"biasCorrection", "Basic"}, {"candidateVisibility", true}, {"spatialSamples", 3}}), 3);
     EXPECT_EQ(f.stats.at("shadowRays.temporal"), 0.0);
     EXPECT_EQ(f.stats.at("shadowRays.spatial"), 0.0);
-    EXPECT_EQ(f.stats.at("shadowRays"), 2 * kPixels);
+    EXPECT_EQ(f.stats.at("shadowRays.candidates"), kPixels);
+    EXPECT_EQ(f.stats.at("shadowRays.final") + f.stats.at("sameFrameSkips"), kPixels);
 }
 
 TEST_F(ReSTIRDITest, RayTracedTemporalAddsOneRayPerPixelOnceHistoryExists) {
@@ -195,7 +218,7 @@ TEST_F(ReSTIRDITest, RayTracedSpatialAddsOneRayPerNeighbourPerPixel) {
         EXPECT_EQ(f.stats.at("shadowRays.candidates"), kPixels);
         EXPECT_EQ(f.stats.at("shadowRays.spatial"), samples * kPixels) << samples << " spatial samples";
         EXPECT_EQ(f.stats.at("shadowRays.temporal"), 0.0);
-        EXPECT_EQ(f.stats.at("shadowRays.final"), kPixels);
+        EXPECT_EQ(f.stats.at("shadowRays.final") + f.stats.at("sameFrameSkips"), kPixels);
     }
 }
 
@@ -209,8 +232,71 @@ TEST_F(ReSTIRDITest, RayTracedSpatiotemporalCountsEveryStage) {
     EXPECT_EQ(f.stats.at("shadowRays.candidates"), kPixels);
     EXPECT_EQ(f.stats.at("shadowRays.temporal"), kPixels);
     EXPECT_EQ(f.stats.at("shadowRays.spatial"), 2 * kPixels);
-    EXPECT_EQ(f.stats.at("shadowRays.final"), kPixels);
-    EXPECT_EQ(f.stats.at("shadowRays"), 5 * kPixels);
+    EXPECT_EQ(f.stats.at("shadowRays.final") + f.stats.at("sameFrameSkips"), kPixels);
+}
+
+// Visibility "Reuse" (RTXDI's final-visibility reuse): a final visibility stored in the reservoir
+// answers while it is 1..finalVisibilityMaxAge frames old (temporal reuse ages it) and spatial
+// reuse has moved it less than finalVisibilityMaxDistance pixels; otherwise the ray is traced and
+// stored with age 0. On the unoccluded plane every pixel evaluates one final sample per frame.
+TEST_F(ReSTIRDITest, ReuseAnswersFromAStoredVisibilityOnlyWhileItIsRecentAndNear) {
+    auto reused = [&](const char* mode, Properties::json extra) {
+        Properties::json j = {{"mode", mode}, {"candidateVisibility", false}, {"visibility", "Reuse"}, {"spatialRadius", 4.0}};
+        if (extra.is_object()) j.update(extra);
+        Frame f = renderUnoccluded(props(j), 8);
+        EXPECT_EQ(f.stats.at("shadowRays.final") + f.stats.at("reusedVisibility"), kPixels) << mode << " " << extra.dump();
+        return f.stats.at("reusedVisibility");
+    };
+    EXPECT_EQ(renderUnoccluded(props({{"mode", "Temporal"}, {"candidateVisibility", false}, {"visibility", "Reuse"}}), 1)
+                  .stats.at("shadowRays.final"),
+              kPixels)
+        << "the first frame has nothing stored";
+    // A still camera keeps the history's sample in most pixels: traced once, then reused for up to
+    // maxAge frames.
+    const double ageFour = reused("Temporal", {});
+    const double ageOne = reused("Temporal", {{"finalVisibilityMaxAge", 1}});
+    EXPECT_GT(ageFour, 0.5 * kPixels);
+    EXPECT_LT(ageOne, ageFour);
+    EXPECT_GT(ageOne, 0.0);
+    EXPECT_EQ(reused("Temporal", {{"finalVisibilityMaxDistance", 0.0}}), 0.0) << "no distance is below 0";
+    EXPECT_EQ(reused("Spatial", {}), 0.0) << "without temporal reuse no stored visibility ages past 0";
+    // A sample taken from a neighbour has moved at least a pixel: below that only samples that
+    // stayed put are reused.
+    const double near = reused("Spatiotemporal", {{"finalVisibilityMaxDistance", 0.5}});
+    EXPECT_GT(near, 0.0);
+    EXPECT_LT(near, reused("Spatiotemporal", {}));
+}
+
+// The skip is exact: the final ray it saves is the candidate test's own ray, so the image is the
+// same bit for bit, frame after frame, with the skipped rays counted. An occluded scene with all
+// light types, a moving camera, every stage and ray-traced bias correction: samples arrive from
+// the history and from neighbours (never skipped) as well as from the pixel itself.
+TEST_F(ReSTIRDITest, SameFrameSkipLeavesTheImageBitForBitAndSavesOnlyRepeatedRays) {
+    auto scene = Scene::create(device, makeSceneData({true, true}));
+    Properties::json base = {{"mode", "Spatiotemporal"}, {"biasCorrection", "RayTraced"}, {"candidateVisibility", true},
+                             {"spatialSamples", 2}, {"spatialRadius", 4.0}, {"seed", 5}};
+    Properties::json noSkip = base;
+    noSkip["sameFrameSkip"] = false;
+    auto skipping = makeGraph(props(base), scene, kDims);
+    auto tracing = makeGraph(props(noSkip), scene, kDims);
+    double skipped = 0;
+    for (int frame = 0; frame < 6; ++frame) {
+        Frame a = renderFrame(*skipping), b = renderFrame(*tracing);
+        ASSERT_EQ(a.color, b.color) << "frame " << frame;
+        EXPECT_EQ(a.stats.at("shadowRays.final") + a.stats.at("sameFrameSkips"), b.stats.at("shadowRays.final")) << "frame " << frame;
+        EXPECT_EQ(a.stats.at("shadowRays.candidates"), b.stats.at("shadowRays.candidates"));
+        EXPECT_EQ(b.stats.at("sameFrameSkips"), 0.0);
+        skipped += a.stats.at("sameFrameSkips");
+        if (frame > 0) {
+            EXPECT_LT(a.stats.at("sameFrameSkips"), 0.9 * kPixels) << "history and neighbours are never skipped";
+        }
+        // The camera moves, so last frame's test at the reprojected pixel was from another point:
+        // a history that kept its "tested here" mark would skip rays that are occluded now.
+        scene->camera().position += vec3(0.12f, 0.0f, 0.08f);
+        scene->camera().target += vec3(0.12f, 0.0f, 0.08f);
+        scene->updateCamera();
+    }
+    EXPECT_GT(skipped, 0.0);
 }
 
 // ---- Unbiasedness of the RIS estimator --------------------------------------------------------
@@ -333,6 +419,7 @@ TEST_F(ReSTIRDITest, PropertiesRoundTrip) {
                            {"initialLightSamples", 16},
                            {"initialBrdfSamples", 0},
                            {"candidateVisibility", false},
+                           {"sameFrameSkip", false},
                            {"biasCorrection", "RayTraced"},
                            {"maxHistoryLength", 10.0},
                            {"spatialSamples", 3},
@@ -341,6 +428,9 @@ TEST_F(ReSTIRDITest, PropertiesRoundTrip) {
                            {"normalThreshold", 0.9},
                            {"seed", 7},
                            {"visibility", "None"},
+                           {"finalVisibilityMaxAge", 2},
+                           {"finalVisibilityMaxDistance", 8.0},
+                           {"discardInvisibleSamples", true},
                            {"cacheSelection", true}});
     auto graph = RenderGraph::create(device, "Props");
     auto pass = graph->createPass("ReSTIRDI", "ReSTIRDI", in);
@@ -353,9 +443,10 @@ TEST_F(ReSTIRDITest, PropertiesRoundTrip) {
     std::vector<std::string> keys;
     for (auto it = defaultJson.begin(); it != defaultJson.end(); ++it) keys.push_back(it.key());
     EXPECT_EQ(keys, (std::vector<std::string>{"mode", "lightSampler", "initialLightSamples", "initialBrdfSamples",
-                                              "candidateVisibility", "biasCorrection", "maxHistoryLength", "spatialSamples",
+                                              "candidateVisibility", "sameFrameSkip", "biasCorrection", "maxHistoryLength", "spatialSamples",
                                               "spatialRadius", "depthThreshold", "normalThreshold", "seed",
-                                              "visibility", "cacheSelection"}));
+                                              "visibility", "finalVisibilityMaxAge", "finalVisibilityMaxDistance",
+                                              "discardInvisibleSamples", "cacheSelection"}));
     EXPECT_EQ(defaultJson["mode"], "Spatiotemporal");
     EXPECT_EQ(defaultJson["biasCorrection"], "Basic");
     EXPECT_EQ(defaultJson["initialLightSamples"], 8);
@@ -378,7 +469,9 @@ TEST_F(ReSTIRDITest, InvalidPropertyValuesAreRejectedByName) {
     auto graph = RenderGraph::create(device, "Props");
     for (auto j : {Properties::json{{"mode", "Sideways"}}, Properties::json{{"biasCorrection", "Talbot"}},
                    Properties::json{{"initialLightSamples", 0}}, Properties::json{{"initialBrdfSamples", 2}},
-                   Properties::json{{"spatialSamples", 33}}, Properties::json{{"lightSampler", "Random"}}}) {
+                   Properties::json{{"spatialSamples", 33}}, Properties::json{{"lightSampler", "Random"}},
+                   Properties::json{{"visibility", "Sometimes"}}, Properties::json{{"finalVisibilityMaxAge", 0}},
+                   Properties::json{{"finalVisibilityMaxAge", 256}}, Properties::json{{"finalVisibilityMaxDistance", -1.0}}}) {
         const std::string key = j.begin().key();
         try {
             graph->createPass("Bad", "ReSTIRDI", Properties(j));

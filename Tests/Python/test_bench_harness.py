@@ -123,8 +123,8 @@ class HardQuickBenchmark(unittest.TestCase):
     references with a measured noise floor, every configuration against unbiased Full, Holm
     verdicts; then report.py --section hard splices it into an existing RESULTS.md."""
 
-    CONFIGS = ["Full", "Full.Basic", "Full.Pairwise", "None", "VisCache", "VisCache.Subgroup", "VisCache+sel",
-               "VisCache.Basic+sel"]
+    CONFIGS = ["Full", "Full.skip", "Full.Basic", "Full.Pairwise", "None", "Reuse", "Reuse+discard", "VisCache",
+               "VisCache+sel", "VisCache.Basic+sel"]
 
     @classmethod
     def setUpClass(cls):
@@ -149,6 +149,13 @@ class HardQuickBenchmark(unittest.TestCase):
         by_name = {c["name"]: c for c in data["settings"]["configs"]}
         self.assertEqual(by_name["Full"]["biasCorrection"], "RayTraced")
         self.assertEqual(by_name["VisCache.Basic+sel"]["biasCorrection"], "Basic")
+        # Unbiased Full traces every final ray; every other configuration has the same-frame skip.
+        restir = {name: c["effectiveProperties"]["Spatiotemporal"]["ReSTIRDI"] for name, c in by_name.items()}
+        self.assertFalse(restir["Full"]["sameFrameSkip"])
+        self.assertTrue(all(r["sameFrameSkip"] for name, r in restir.items() if name != "Full"))
+        self.assertEqual((restir["Reuse"]["visibility"], restir["Reuse"]["discardInvisibleSamples"]), ("Reuse", False))
+        self.assertEqual((restir["Reuse+discard"]["visibility"], restir["Reuse+discard"]["discardInvisibleSamples"]),
+                         ("Reuse", True))
         # The cache configuration of the shipped graph (scripts/render.sh) is among those measured.
         vc = by_name["VisCache"]["effectiveProperties"]["Spatiotemporal"]["ReSTIRDI"]
         self.assertEqual((vc["biasCorrection"], vc["cacheSelection"]), ("RayTraced", False))
@@ -198,7 +205,7 @@ class HardQuickBenchmark(unittest.TestCase):
             self.assertIn(f"### {scene}", text)
         for config in self.CONFIGS:
             self.assertIn(f"| {config} |", text)
-        self.assertIn("Holm-corrected over all 45 bias tests", text)  # 3 scenes x (8 + 7 paired)
+        self.assertIn("Holm-corrected over all 57 bias tests", text)  # 3 scenes x (10 + 9 paired)
         self.assertIn("`None` (no final ray) has a larger relMSE than unbiased Full", text)
         self.assertIn("repeats (seeds 3…4)", text)
         # The power section holds a hard_power run only, and a missing one is named.

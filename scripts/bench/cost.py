@@ -48,27 +48,30 @@ CONFIGS = {
     "VisCache.PerLane": ("VisCache", "no_cache_selection", {}, {**CACHE, "tracing": "PerLane"}),
     "VisCache+sel": ("VisCache", "default", {}, CACHE),
     "Full+sel": ("Full", "default", {"cacheSelection": True}, CACHE),
-    # The table's size and subgroup combining (the capacity suite): "capacityScale" is a share of
-    # the default capacity, width x height x levels x 4 entries (VisCacheConfig.cpp).
-    "VisCache.cap/4": ("VisCache", "no_cache_selection", {}, {**CACHE, "capacityScale": 1 / 4}),
-    "VisCache.cap/16": ("VisCache", "no_cache_selection", {}, {**CACHE, "capacityScale": 1 / 16}),
+    # The table's size and subgroup combining (the capacity suite): "entriesPerPixelLevel" sets the
+    # capacity to width x height x levels x that many entries (the default is 1: VisCacheConfig.cpp).
+    "VisCache.cap4": ("VisCache", "no_cache_selection", {}, {**CACHE, "entriesPerPixelLevel": 4}),
+    "VisCache.cap1": ("VisCache", "no_cache_selection", {}, {**CACHE, "entriesPerPixelLevel": 1}),
+    "VisCache.cap0.25": ("VisCache", "no_cache_selection", {}, {**CACHE, "entriesPerPixelLevel": 1 / 4}),
     "VisCache.nocombine": ("VisCache", "no_cache_selection", {}, {**CACHE, "subgroupCombining": False}),
 }
-DEFAULT_LEVELS = 4      # VisCacheConfig.h: the levels the default capacity is sized for
+DEFAULT_LEVELS = 4      # VisCacheConfig.h: the levels a query walks by default
 BUCKET_ENTRIES = 8      # Params.glsl kBucketSize
 SUITES = {
     # How the kept rays are traced, and what cacheSelection costs: the committed scenes where the
     # cache's work and the rays it skips are both large (Pillars: 770 triangles, cheap rays;
     # City: 110k triangles).
-    "tracing": {"scenes": ["Pillars", "City"], "configs": list(CONFIGS)},
+    "tracing": {"scenes": ["Pillars", "City"],
+                "configs": ["Full", "None", "VisCache", "VisCache.cache", "VisCache.Subgroup", "VisCache.PerLane",
+                            "VisCache+sel", "Full+sel"]},
     # The shipped graph on every benchmark scene, beside the cache without its fallback.
     "shipped": {"scenes": ["Pillars", "Blinds", "City", "Orbit", *run.HARD_SCENES],
                 "configs": ["Full", "None", "VisCache"]},
     "quick": {"scenes": ["Pillars"], "configs": ["Full", "None", "VisCache", "VisCache.cache", "Full+sel"]},
-    # The table's capacity and subgroup combining where the cache pays (the default capacity is
-    # sized per pixel; these scenes fill it least or most), with each capacity's occupancy.
+    # The table's capacity (4, 1 and 1/4 entries per pixel and level) and subgroup combining where
+    # the cache pays, with each capacity's occupancy.
     "capacity": {"scenes": ["City", "NightCity", "Canopy"],
-                 "configs": ["Full", "None", "VisCache.cache", "VisCache.cap/4", "VisCache.cap/16", "VisCache.nocombine"],
+                 "configs": ["Full", "None", "VisCache.cap4", "VisCache.cap1", "VisCache.cap0.25", "VisCache.nocombine"],
                  "occupancy": True},
 }
 STAGES = ["candidates", "temporal", "spatial", "final", "finalTrace"]
@@ -81,11 +84,11 @@ def final_ms(row):
 
 
 def cache_properties(name, size, extra=None):
-    """The VisCache properties of a configuration, its capacityScale made a capacity in entries."""
+    """The VisCache properties of a configuration, its entriesPerPixelLevel made a capacity in entries."""
     cache = dict(CONFIGS[name][3])
-    scale = cache.pop("capacityScale", None)
+    scale = cache.pop("entriesPerPixelLevel", None)
     if scale is not None:
-        entries = int(size * size * DEFAULT_LEVELS * 4 * scale)
+        entries = int(size * size * DEFAULT_LEVELS * scale)
         cache["capacity"] = max(BUCKET_ENTRIES, entries // BUCKET_ENTRIES * BUCKET_ENTRIES)
     return {**cache, **(extra or {})}
 
@@ -97,8 +100,8 @@ def make_runner(falcor, graphs, scene, name, args, extra_cache=None):
     # the fallback as shipped unless the configuration turns it off).
     r = run.Runner(falcor, graphs, run.scene_path(scene), args.size, config, args.seed, "Spatiotemporal", restir=restir,
                    cache_study=False)
-    if "capacityScale" in CONFIGS[name][3] and r.properties()["VisCache"]["levels"] != DEFAULT_LEVELS:
-        raise RuntimeError(f"{name}: capacityScale assumes {DEFAULT_LEVELS} levels, the graph has "
+    if "entriesPerPixelLevel" in CONFIGS[name][3] and r.properties()["VisCache"]["levels"] != DEFAULT_LEVELS:
+        raise RuntimeError(f"{name}: entriesPerPixelLevel assumes {DEFAULT_LEVELS} levels, the graph has "
                            f"{r.properties()['VisCache']['levels']}")
     return r
 
@@ -295,7 +298,7 @@ def markdown_section(data):
              "costs as a share of what tracing every final ray costs (T_final counts every dispatch final visibility "
              "uses: with compacted tracing, the shading stage and `finalTrace`). `VisCache` is the shipped graph "
              "(it falls back to tracing below `fallbackTriangles`); `.cache` and the other cache rows keep the cache "
-             "on every scene." + (" Table entries, occupancy (live entries / capacity) and evictions per frame: the "
+             "on every scene." + (f" ({data['relabelled']}.)" if data.get("relabelled") else "") + (" Table entries, occupancy (live entries / capacity) and evictions per frame: the "
              "same configuration rendered once more, its warm-up and measured frames, with statistics on." if tables else ""), "",
              "| scene (triangles) | config | ms/frame | candidates | temporal | spatial | final | finalTrace | "
              "frame / Full | ReSTIRDI / Full | F | final rays/px |" + (" table entries | occupancy | evictions/frame |" if tables else ""),

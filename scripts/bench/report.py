@@ -659,7 +659,7 @@ def render(res, data, modes_data, pngs, doc_dir, report_seconds):
             w("### Table size")
             w("")
             w(f"VisCache on Pillars at {s['width']}×{s['height']} with the table's `capacity` set (the default is "
-              f"width × height × levels × 4 entries). Occupancy: live entries (claimed minus emptied by decay) / "
+              f"width × height × levels entries: {s['width'] * s['height'] * 4:,} here, with 4 levels). Occupancy: live entries (claimed minus emptied by decay) / "
               f"capacity after the last frame; probe slots per lookup: bucket slots examined by lookups and inserts "
               f"per visibility lookup; misses and evictions per frame.")
             w("")

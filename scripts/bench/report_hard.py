@@ -127,7 +127,9 @@ def scene_measures(res, data, scene):
 
 
 def config_line(c, settings):
-    return f"`{c['name']}` (final visibility {c['visibility']}, biasCorrection {c['biasCorrection']}, preset `{c['preset']}`)"
+    restir = c.get("properties", {}).get("restir")
+    return (f"`{c['name']}` (final visibility {c['visibility']}, biasCorrection {c['biasCorrection']}, preset `{c['preset']}`"
+            + (f", ReSTIRDI {restir}" if restir else "") + ")")
 
 
 def markdown_section(data):

@@ -60,7 +60,7 @@ HARD_SCENES = ["Canopy", "NightCity", "Gratings", "Fans"]
 HARD_SCENE_DIR = os.path.join(RESULTS, "scenes", "hard")
 VISCACHE_LEVELS = 8
 RESTIR_STATS = ["shadowRays", "shadowRays.candidates", "shadowRays.temporal", "shadowRays.spatial",
-                "shadowRays.final", "brdfRays"]
+                "shadowRays.final", "brdfRays", "sameFrameSkips", "reusedVisibility"]
 VISCACHE_STATS = ["lookups", "traced", "skipped", "misses", "inserts", "claims", "evictions", "probeSlots",
                   "droppedUpdates", "tableBytes", "tableEntries", "total.claims", "total.decayCleared"] + \
     [f"hitsLevel{i}" for i in range(VISCACHE_LEVELS)]
@@ -146,13 +146,17 @@ def all_configs(graphs, suite="default"):
             (f"pMin{p:g}", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"], {"pMin": p})
             for p in PMIN_SWEEP]
     if suite.startswith("hard"):
-        return [("Full", "Full", "default", "RayTraced"), ("Full.Basic", "Full", "default", "Basic"),
-                ("Full.Pairwise", "Full", "default", "Pairwise"), ("None", "None", "default", "RayTraced"),
+        # Unbiased Full traces every final ray; "Full.skip" is Full with only the exact same-frame
+        # skip (ReSTIRDI's default, which every other configuration has too); Reuse is RTXDI's
+        # final-visibility reuse with its defaults (max age 4 frames, max distance 16 px), alone
+        # and with discardInvisibleSamples, as RTXDI's presets run it.
+        no_skip = {"restir": {"sameFrameSkip": False}}
+        return [("Full", "Full", "default", "RayTraced", no_skip), ("Full.skip", "Full", "default", "RayTraced"),
+                ("Full.Basic", "Full", "default", "Basic"), ("Full.Pairwise", "Full", "default", "Pairwise"),
+                ("None", "None", "default", "RayTraced"),
+                ("Reuse", "Reuse", "default", "RayTraced"),
+                ("Reuse+discard", "Reuse", "default", "RayTraced", {"restir": {"discardInvisibleSamples": True}}),
                 ("VisCache", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"]),
-                # One decision number per subgroup: what its correlated decisions do to the noise,
-                # per pixel and after the 4x4 box filter (the shipped graph traces compacted).
-                ("VisCache.Subgroup", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"],
-                 {"tracing": "Subgroup"}),
                 ("VisCache+sel", "VisCache", "default", "RayTraced"),
                 ("VisCache.Basic+sel", "VisCache", "default", "Basic")]
     configs = [("Full", "Full", "default", "RayTraced"), ("None", "None", "default", "RayTraced"),
@@ -252,10 +256,14 @@ class Runner:
 
     def __init__(self, falcor, graphs, scene_path, size, config, seed, mode, reference=None, epsilon=0.01,
                  cache=None, restir=None, cache_study=True):
-        # A fifth element holds VisCache properties over the preset's (the pmin suite's sweep).
+        # A fifth element holds VisCache properties over the preset's (the pmin suite's sweep)
+        # and, under "restir", ReSTIRDI properties (the competing final-visibility rules).
         self.name, self.visibility, self.preset, self.bias_correction, *overrides = config
         if overrides:
-            cache = {**(cache or {}), **overrides[0]}
+            extra = dict(overrides[0])
+            restir = {**(restir or {}), **extra.pop("restir", {})}
+            if extra:
+                cache = {**(cache or {}), **extra}
         if self.visibility == "VisCache" and cache_study:
             # The benchmark studies the cache itself: on every scene, small ones included (no
             # fallback to tracing), with its counters (hit levels, occupancy), whose cost is in

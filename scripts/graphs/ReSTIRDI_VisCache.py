@@ -15,8 +15,9 @@
 #
 # Ablations: VISCACHE_PRESET=<name> in the environment, or render_graph_ReSTIRDI_VisCache(preset)
 # from a script; the presets are the PRESETS table below (each overrides VisCache properties).
-# render_graph_ReSTIRDI_VisCache(visibility="Full" | "None") is the same pipeline without the
-# cache, the baseline scripts/bench/run.py measures the presets against; mode="NoResampling" (or
+# render_graph_ReSTIRDI_VisCache(visibility="Full" | "Reuse" | "None") is the same pipeline
+# without the cache (Full: the baseline scripts/bench/run.py measures the presets against; Reuse:
+# RTXDI's final-visibility reuse, a competitor); mode="NoResampling" (or
 # Temporal, Spatial; default Spatiotemporal) picks ReSTIRDI's resampling mode;
 # bias_correction="Basic" (or Pairwise, Off; default RayTraced) ReSTIRDI's bias correction.
 # Basic and Pairwise are biased where visibility differs between reused surfaces (measured:
@@ -50,8 +51,8 @@ SHIPPED = {"preset": "no_cache_selection", "bias_correction": "RayTraced"}
 
 def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, name="ReSTIRDI_VisCache", cache=None,
                                    mode="Spatiotemporal", bias_correction="RayTraced", restir=None):
-    """visibility "Full" or "None" builds the same pipeline without the cache (the baselines the
-    presets are measured against); seed goes to ReSTIRDI and VisCache (independent runs); cache
+    """visibility "Full", "Reuse" or "None" builds the same pipeline without the cache (the
+    baselines the presets are measured against); seed goes to ReSTIRDI and VisCache (independent runs); cache
     holds further VisCache properties, applied over the preset's (e.g. a table capacity); mode is
     ReSTIRDI's resampling mode; bias_correction ReSTIRDI's biasCorrection; restir holds further
     ReSTIRDI properties, applied last (cacheSelection True with visibility "Full" is Full
@@ -59,8 +60,8 @@ def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, n
     preset = preset or os.environ.get("VISCACHE_PRESET", "default")
     if preset not in PRESETS and preset not in RESTIR_PRESETS:
         raise ValueError(f"unknown VisCache preset '{preset}'; known: {', '.join(sorted([*PRESETS, *RESTIR_PRESETS]))}")
-    if visibility not in ("VisCache", "Full", "None"):
-        raise ValueError(f"visibility '{visibility}': expected VisCache, Full or None")
+    if visibility not in ("VisCache", "Full", "Reuse", "None"):
+        raise ValueError(f"visibility '{visibility}': expected VisCache, Full, Reuse or None")
     if mode not in RESTIR_MODES:
         raise ValueError(f"ReSTIR mode '{mode}': expected one of {', '.join(RESTIR_MODES)}")
     if bias_correction not in BIAS_CORRECTIONS:

@@ -3,11 +3,20 @@
 // Stage 6 of ReSTIR DI: shading with the pixel's final reservoir, L = Le + f(y)·V(y)·W
 // (Bitterli et al. 2020, Eq. 6/Alg. 3: the RIS estimator with one visibility evaluation), and
 // the surface history the next frame's temporal reuse compares against. With compacted cache
-// tracing the final rays it decides to trace are traced by FinalTrace.comp.
+// tracing the final rays it decides to trace are traced by FinalTrace.comp. Where this frame's
+// candidate test already traced the very same ray (the pixel kept its own visible candidate),
+// V = 1 is known and no final ray is traced or looked up (the same-frame skip, exact). With
+// visibility "Reuse" a recent final visibility stored in the reservoir may stand in for the ray.
 #define RESTIRDI_SURFACE_HISTORY
 #include "RenderPasses/ReSTIRDI/SurfaceData.glsl"
 
+#if RESTIRDI_FINAL_WRITES_RESERVOIRS
+// Reuse stores each traced final visibility in the reservoir, and discardInvisibleSamples
+// empties a reservoir whose traced sample is occluded: this buffer is next frame's history.
+layout(std430) buffer ReservoirsIn { Reservoir gReservoirsIn[]; };
+#else
 layout(std430) readonly buffer ReservoirsIn { Reservoir gReservoirsIn[]; };
+#endif
 layout(rgba32f) uniform writeonly image2D gColor;
 #ifndef is_valid_gVisCacheDebug
 #define is_valid_gVisCacheDebug 0
@@ -26,7 +35,7 @@ void main() {
     uvec2 pixel = gl_GlobalInvocationID.xy;
     bool inside = all(lessThan(pixel, gFrameDim));
     ivec2 ip = ivec2(pixel);
-    uint rays = 0u;
+    uint rays = 0u, skips = 0u, reused = 0u;
     vec3 L = vec3(0.0);
     Surface s;
     s.valid = false;
@@ -35,18 +44,67 @@ void main() {
 #if is_valid_gEmissive
         L += imageLoad(gEmissive, ip).rgb;
 #endif
-        Reservoir r = gReservoirsIn[pixel.y * gFrameDim.x + pixel.x];
+        uint index = pixel.y * gFrameDim.x + pixel.x;
+        Reservoir r = gReservoirsIn[index];
+        bool store = false;
         if (hasSample(r)) {
             LightPoint lp = evalLightPoint(r.lightIndex, r.uv, s.posW);
             vec3 contribution = unshadowedContribution(s, lp) * r.W;
             if (isFiniteVec(contribution) && any(greaterThan(contribution, vec3(0.0)))) {
-                SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamFinal);
-                L += contribution * finalVisibilityEstimate(s, lp, contribution, sampleNext2D(sg), rays);
+#if RESTIRDI_SAME_FRAME_SKIP
+                if ((r.flags & kReservoirVisibleHere) != 0u) {
+                    // This frame's candidate test traced this very ray and found it visible.
+                    L += contribution;
+                    skips = 1u;
+                    gVisCacheDebugValue = vec4(0.0, 1.0, 0.0, 0.0);
+#if RESTIRDI_VISIBILITY == RESTIRDI_VISIBILITY_REUSE
+                    storeFinalVisibility(r, true);
+                    store = true;
+#endif
+                } else
+#endif
+#if RESTIRDI_VISIBILITY == RESTIRDI_VISIBILITY_REUSE
+                {
+                    // RTXDI's final-visibility reuse: a visibility traced 1..maxAge frames ago for
+                    // this sample, which spatial reuse has moved less than maxDistance pixels since,
+                    // stands in for the ray (biased wherever visibility changed meanwhile).
+                    bool visible;
+                    uint age = reservoirAge(r);
+                    if (age > 0u && age <= gFinalVisibilityMaxAge && length(r.spatialOffset) < gFinalVisibilityMaxDistance) {
+                        visible = (r.flags & kReservoirStoredVisible) != 0u;
+                        reused = 1u;
+                    } else {
+                        ++rays;
+                        visible = traceShadowRay(s, lp);
+                        storeFinalVisibility(r, visible);
+                        gFinalTracedInvisible = !visible;
+                        store = true;
+                    }
+                    gVisCacheDebugValue = vec4(0.0, visible ? 1.0 : 0.0, reused != 0u ? 0.0 : 1.0, reused != 0u ? 0.0 : 1.0);
+                    if (visible) L += contribution;
+                }
+#else
+                {
+                    SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamFinal);
+                    L += contribution * finalVisibilityEstimate(s, lp, contribution, sampleNext2D(sg), rays);
 #ifdef RESTIRDI_FINAL_TRACE_QUEUE
-                gFinalTraceRequest.pixelU.x = pixel.x | (pixel.y << 16u);
+                    gFinalTraceRequest.pixelU.x = pixel.x | (pixel.y << 16u);
+#endif
+                }
 #endif
             }
         }
+#if RESTIRDI_DISCARD_INVISIBLE
+        // discardInvisibleSamples: a sample a final ray found occluded leaves the reservoir (its
+        // confidence M stays), so reuse stops propagating it (RTXDI's discardInvisibleSamples).
+        if (gFinalTracedInvisible) {
+            r = emptyReservoir(r.M);
+            store = true;
+        }
+#endif
+#if RESTIRDI_FINAL_WRITES_RESERVOIRS
+        if (store) gReservoirsIn[index] = r;
+#endif
     }
     if (inside) {
         if (!isFiniteVec(L)) L = vec3(0.0);
@@ -57,6 +115,8 @@ void main() {
 #endif
     }
     countRays(kCounterFinal, rays, ip, inside, false);
+    countEvents(kCounterSameFrameSkips, skips);
+    countEvents(kCounterReusedVisibility, reused);
     submitFinalTraceRequest(); // compacted tracing: the rays this stage decided to trace
     visCacheEndInvocation();
 }

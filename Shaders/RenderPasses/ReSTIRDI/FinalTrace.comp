@@ -11,6 +11,9 @@
 #endif
 
 layout(rgba32f) uniform image2D gColor;
+#if RESTIRDI_DISCARD_INVISIBLE
+layout(std430) buffer ReservoirsIn { Reservoir gReservoirsIn[]; }; // this frame's final reservoirs
+#endif
 
 void main() {
     visCacheBeginInvocation();
@@ -30,6 +33,13 @@ void main() {
         vec3 L = imageLoad(gColor, ip).rgb + r.weight.rgb * (((visible ? 1.0 : 0.0) - mu) / p);
         // As FinalShading: a non-finite pixel is written as black, never propagated.
         imageStore(gColor, ip, vec4(isFiniteVec(L) ? L : vec3(0.0), 1.0));
+#if RESTIRDI_DISCARD_INVISIBLE
+        // discardInvisibleSamples, as in FinalShading: the traced sample is occluded here.
+        if (!visible) {
+            uint pixelIndex = uint(ip.y) * gFrameDim.x + uint(ip.x);
+            gReservoirsIn[pixelIndex] = emptyReservoir(gReservoirsIn[pixelIndex].M);
+        }
+#endif
     }
     countRays(kCounterFinal, rays, ip, inside, false);
     visCacheEndInvocation();

@@ -91,7 +91,8 @@ void main() {
         result = finishResampling(state, ML + MB, 1.0);
         if (gCandidateVisibility != 0u && hasSample(result)) {
             ++shadowRays;
-            if (!traceShadowRay(s, evalLightPoint(result.lightIndex, result.uv, s.posW))) result = emptyReservoir(result.M);
+            if (traceShadowRay(s, evalLightPoint(result.lightIndex, result.uv, s.posW))) result.flags |= kReservoirVisibleHere;
+            else result = emptyReservoir(result.M);
         }
     }
     if (inside) gReservoirsOut[pixel.y * gFrameDim.x + pixel.x] = result;

@@ -44,6 +44,8 @@ const uint kCounterTemporal = 1u;
 const uint kCounterSpatial = 2u;
 const uint kCounterFinal = 3u;
 const uint kCounterBrdfRays = 4u;
+const uint kCounterSameFrameSkips = 5u;    // final evaluations answered by this frame's candidate test
+const uint kCounterReusedVisibility = 6u;  // final evaluations answered by a stored visibility (Reuse)
 
 // Random streams: each stage draws its own numbers.
 const uint kStreamInitial = 0x52490001u;
@@ -66,6 +68,8 @@ layout(std140) uniform ReSTIRDIParams {
     float gDepthThreshold;
     float gNormalThreshold;
     uint gHistoryValid;
+    uint gFinalVisibilityMaxAge;       // visibility Reuse: frames a stored final visibility stays usable
+    float gFinalVisibilityMaxDistance; // ... and pixels it may travel by spatial reuse
 };
 
 layout(std430) buffer ReSTIRDICounters { uint64_t gRayCounts[8]; };
@@ -74,8 +78,14 @@ layout(std430) buffer ReSTIRDICounters { uint64_t gRayCounts[8]; };
 layout(r32ui) uniform uimage2D gShadowRays;
 #endif
 
-/// Adds this lane's rays to the stage's counter with one atomic per subgroup (lavapipe's
-/// contended atomics are slow, LAVAPIPE.md) and to the pixel's shadowRays texel. Call from
+/// Adds `n` to counter `slot` with one atomic per subgroup (lavapipe's contended atomics are
+/// slow, LAVAPIPE.md). Call from uniform control flow.
+void countEvents(uint slot, uint n) {
+    uint sum = subgroupAdd(n);
+    if (subgroupElect() && sum > 0u) atomicAdd(gRayCounts[slot], uint64_t(sum));
+}
+
+/// Adds this lane's rays to the stage's counter and to the pixel's shadowRays texel. Call from
 /// uniform control flow. `firstStage`: the pixel's count starts here this frame.
 void countRays(uint slot, uint rays, ivec2 pixel, bool inside, bool firstStage) {
 #if is_valid_gShadowRays
@@ -84,8 +94,7 @@ void countRays(uint slot, uint rays, ivec2 pixel, bool inside, bool firstStage) 
         imageStore(gShadowRays, pixel, uvec4(previous + (slot == kCounterBrdfRays ? 0u : rays)));
     }
 #endif
-    uint subgroupRays = subgroupAdd(rays);
-    if (subgroupElect() && subgroupRays > 0u) atomicAdd(gRayCounts[slot], uint64_t(subgroupRays));
+    countEvents(slot, rays);
 }
 
 // ---- The shading point ------------------------------------------------------------------------

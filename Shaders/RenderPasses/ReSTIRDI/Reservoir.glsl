@@ -8,13 +8,27 @@
 
 const uint kNoLight = 0xffffffffu;
 
+// Reservoir.flags and spatialOffset: what is known about the sample's visibility.
+/// This frame's candidate visibility ray, traced from this very pixel toward this very sample,
+/// found it visible. The final ray from the pixel would be the same ray (same surface, light point
+/// and offsets), so its answer is known exactly (the same-frame skip). Inputs from the history or
+/// a neighbour never carry it (historyInput, neighbourInput).
+const uint kReservoirVisibleHere = 1u;
+/// The last final visibility traced for this sample (visibility "Reuse", after RTXDI's
+/// reuseFinalVisibility): 1 visible. With it, its age in frames (bits 8-15: 0 = traced this frame,
+/// grown by one each time the sample is reused temporally, capped at 255) and, in spatialOffset,
+/// the screen-space distance the sample travelled by spatial reuse since (motion not counted).
+const uint kReservoirStoredVisible = 2u;
+const uint kReservoirAgeShift = 8u;
+const uint kReservoirAgeMask = 0xff00u;
+
 struct Reservoir {
     uint lightIndex; // into SceneLights; kNoLight when the reservoir holds no sample
     float W;         // unbiased contribution weight of the sample (0 without one)
     float M;         // confidence: candidates (and reused histories) it stands for
-    uint pad0;
+    uint flags;      // kReservoir* bits
     vec2 uv;         // the point on the light, as the random numbers of sampleLight()
-    vec2 pad1;
+    vec2 spatialOffset; // px the sample moved by spatial reuse since its final visibility was traced
 };
 
 Reservoir emptyReservoir(float M) {
@@ -22,9 +36,9 @@ Reservoir emptyReservoir(float M) {
     r.lightIndex = kNoLight;
     r.W = 0.0;
     r.M = M;
-    r.pad0 = 0u;
+    r.flags = 0u;
     r.uv = vec2(0.0);
-    r.pad1 = vec2(0.0);
+    r.spatialOffset = vec2(0.0);
     return r;
 }
 
@@ -63,6 +77,36 @@ bool streamCandidate(inout ResamplingState s, uint lightIndex, vec2 uv, float we
     s.selectedTarget = target;
     s.selectedDomain = domain;
     return true;
+}
+
+uint reservoirAge(Reservoir r) { return (r.flags & kReservoirAgeMask) >> kReservoirAgeShift; }
+
+/// Records a final visibility just traced (or known exactly) at this pixel: age 0, no offset.
+void storeFinalVisibility(inout Reservoir r, bool visible) {
+    r.flags = (r.flags & kReservoirVisibleHere) | (visible ? kReservoirStoredVisible : 0u);
+    r.spatialOffset = vec2(0.0);
+}
+
+/// Last frame's reservoir as this frame's temporal input: a frame older, and no longer tested here.
+Reservoir historyInput(Reservoir r) {
+    uint age = min(reservoirAge(r) + 1u, 255u);
+    r.flags = (r.flags & kReservoirStoredVisible) | (age << kReservoirAgeShift);
+    return r;
+}
+
+/// A neighbour's reservoir as a spatial input: its sample moves by `offset` pixels to get here.
+Reservoir neighbourInput(Reservoir r, ivec2 offset) {
+    r.flags &= ~kReservoirVisibleHere;
+    r.spatialOffset += vec2(offset);
+    return r;
+}
+
+/// The resampled reservoir keeps what the input its sample came from (`selected`, prepared by
+/// historyInput / neighbourInput unless it is the pixel's own) knew about that sample's visibility.
+void inheritVisibilityRecord(inout Reservoir r, Reservoir selected) {
+    bool same = hasSample(r) && r.lightIndex == selected.lightIndex && r.uv == selected.uv;
+    r.flags = same ? selected.flags : 0u;
+    r.spatialOffset = same ? selected.spatialOffset : vec2(0.0);
 }
 
 /// W = weightSum · normalization / p̂(y); zero when there is no sample or it would not be finite.

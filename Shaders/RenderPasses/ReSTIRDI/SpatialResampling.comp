@@ -115,6 +115,12 @@ void main() {
             }
         }
         result = finishResampling(state, M, normalization);
+        if (state.selectedDomain == 0u) {
+            inheritVisibilityRecord(result, current);
+        } else {
+            ivec2 q = neighbours[state.selectedDomain - 1u];
+            inheritVisibilityRecord(result, neighbourInput(gReservoirsIn[q.y * gFrameDim.x + q.x], q - ip));
+        }
     }
     if (inside) gReservoirsOut[pixel.y * gFrameDim.x + pixel.x] = result;
     countRays(kCounterSpatial, rays, ip, inside, false);

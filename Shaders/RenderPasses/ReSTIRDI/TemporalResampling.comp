@@ -57,7 +57,7 @@ void main() {
         // Depth in last frame's camera against depth in this frame's: a relative test that
         // tolerates the few-percent change a moving camera makes between two frames.
         if (prevInside && similarSurfaces(s, prevSurface)) {
-            Reservoir history = gHistoryReservoirs[prevPixel.y * gFrameDim.x + prevPixel.x];
+            Reservoir history = historyInput(gHistoryReservoirs[prevPixel.y * gFrameDim.x + prevPixel.x]);
             history.M = min(history.M, gMaxHistoryLength * max(current.M, 1.0));
             if (history.M > 0.0 && gBiasCorrection == kBiasCorrectionPairwise) {
                 SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamTemporal);
@@ -76,6 +76,7 @@ void main() {
                     streamCandidate(state, history.lightIndex, history.uv, m * t * history.W, t, 1u, sampleNext1D(sg));
                 }
                 result = finishResampling(state, M, 1.0);
+                inheritVisibilityRecord(result, state.selectedDomain == 0u ? current : history);
             } else if (history.M > 0.0) {
                 SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamTemporal);
                 ResamplingState state = beginResampling();
@@ -99,6 +100,7 @@ void main() {
                     normalization = denominator > 0.0 ? selected / denominator : 0.0;
                 }
                 result = finishResampling(state, M, normalization);
+                inheritVisibilityRecord(result, state.selectedDomain == 0u ? current : history);
             }
         }
     }

@@ -12,6 +12,7 @@
 #define RESTIRDI_VISIBILITY_FULL 0
 #define RESTIRDI_VISIBILITY_VISCACHE 1
 #define RESTIRDI_VISIBILITY_NONE 2
+#define RESTIRDI_VISIBILITY_REUSE 3
 #ifndef RESTIRDI_VISIBILITY
 #define RESTIRDI_VISIBILITY RESTIRDI_VISIBILITY_FULL
 #endif
@@ -138,6 +139,8 @@ float targetVisibilityFactor(Surface s, LightPoint lp) {
 
 /// What the final visibility evaluation did, for the debug channel: (level + 1, µ, p, traced).
 vec4 gVisCacheDebugValue = vec4(0.0);
+/// A final ray traced in this invocation found the sample occluded (for discardInvisibleSamples).
+bool gFinalTracedInvisible = false;
 
 /// Hook 2: V(y) for the shading estimate. `contribution` is the pixel's unshadowed f·W (its
 /// luminance bounds fireflies); `u` are two uniform numbers; traced rays are counted in `rays`.
@@ -173,6 +176,7 @@ float finalVisibilityEstimate(Surface s, LightPoint lp, vec3 contribution, vec2 
         float hitT = traceOcclusionDistance(origin, lp.dir, tMax);
         bool visible = hitT < 0.0;
         V = visible ? 1.0 : 0.0;
+        gFinalTracedInvisible = !visible;
         visCacheRecord(q, visible, hitT, jitter, u.y, gVisCacheParams, gVisCacheStats);
 #endif
     } else {
@@ -182,7 +186,9 @@ float finalVisibilityEstimate(Surface s, LightPoint lp, vec3 contribution, vec2 
 #else
     ++rays;
     gVisCacheDebugValue = vec4(0.0, 0.0, 1.0, 1.0);
-    return traceShadowRay(s, lp) ? 1.0 : 0.0;
+    bool visible = traceShadowRay(s, lp);
+    gFinalTracedInvisible = !visible;
+    return visible ? 1.0 : 0.0;
 #endif
 }
 

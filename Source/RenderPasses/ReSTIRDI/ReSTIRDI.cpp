@@ -27,7 +27,7 @@ const ChannelList kOutputChannels = {
 // Reservoir in Shaders/RenderPasses/ReSTIRDI/Reservoir.glsl (std430).
 constexpr VkDeviceSize kReservoirBytes = 32;
 // Slots of ReSTIRDICounters (kCounter* in ReSTIRDICommon.glsl).
-enum CounterSlot : uint32_t { kCandidates = 0, kTemporal, kSpatial, kFinal, kBrdfRays, kCounterCount };
+enum CounterSlot : uint32_t { kCandidates = 0, kTemporal, kSpatial, kFinal, kBrdfRays, kSameFrameSkips, kReusedVisibility, kCounterCount };
 constexpr uint32_t kNoLight = 0xffffffffu;
 constexpr uint32_t kMaxSpatialSamples = 32; // = kMaxSpatialSamples in SpatialResampling.comp
 
@@ -46,7 +46,13 @@ const char* toString(ReSTIRDI::Mode mode) {
 }
 
 const char* toString(ReSTIRDI::Visibility v) {
-    return v == ReSTIRDI::Visibility::Full ? "Full" : v == ReSTIRDI::Visibility::VisCache ? "VisCache" : "None";
+    switch (v) {
+    case ReSTIRDI::Visibility::Full: return "Full";
+    case ReSTIRDI::Visibility::VisCache: return "VisCache";
+    case ReSTIRDI::Visibility::None: return "None";
+    case ReSTIRDI::Visibility::Reuse: return "Reuse";
+    }
+    return "?";
 }
 
 const char* toString(ReSTIRDI::BiasCorrection b) {
@@ -96,6 +102,7 @@ ReSTIRDI::ReSTIRDI(std::shared_ptr<Device> device, const Properties& props) : Re
     mInitialLightSamples = uint32_t(parseRange<int64_t>(props, "initialLightSamples", 8, 1, 64));
     mInitialBrdfSamples = uint32_t(parseRange<int64_t>(props, "initialBrdfSamples", 1, 0, 1));
     mCandidateVisibility = props.get<bool>("candidateVisibility", true);
+    mSameFrameSkip = props.get<bool>("sameFrameSkip", true);
     mBiasCorrection = parseChoice(props, "biasCorrection", BiasCorrection::Basic,
                                   {BiasCorrection::Off, BiasCorrection::Basic, BiasCorrection::RayTraced, BiasCorrection::Pairwise});
     mMaxHistoryLength = parseRange<double>(props, "maxHistoryLength", 20.0, 0.0, 1.0e6);
@@ -104,7 +111,11 @@ ReSTIRDI::ReSTIRDI(std::shared_ptr<Device> device, const Properties& props) : Re
     mDepthThreshold = parseRange<double>(props, "depthThreshold", 0.1, 0.0, 1.0e6);
     mNormalThreshold = parseRange<double>(props, "normalThreshold", 0.5, -1.0, 1.0);
     mSeed = props.get<uint32_t>("seed", 0);
-    mVisibility = parseChoice(props, "visibility", Visibility::Full, {Visibility::Full, Visibility::VisCache, Visibility::None});
+    mVisibility = parseChoice(props, "visibility", Visibility::Full,
+                              {Visibility::Full, Visibility::Reuse, Visibility::VisCache, Visibility::None});
+    mFinalVisibilityMaxAge = uint32_t(parseRange<int64_t>(props, "finalVisibilityMaxAge", 4, 1, 255));
+    mFinalVisibilityMaxDistance = parseRange<double>(props, "finalVisibilityMaxDistance", 16.0, 0.0, 1.0e6);
+    mDiscardInvisibleSamples = props.get<bool>("discardInvisibleSamples", false);
     mCacheSelection = props.get<bool>("cacheSelection", false);
     props.warnUnknownKeys(kType);
     mStages = {Stage{"candidates", "RenderPasses/ReSTIRDI/InitialCandidates.comp", nullptr},
@@ -122,6 +133,7 @@ Properties ReSTIRDI::getProperties() const {
     p.set("initialLightSamples", mInitialLightSamples);
     p.set("initialBrdfSamples", mInitialBrdfSamples);
     p.set("candidateVisibility", mCandidateVisibility);
+    p.set("sameFrameSkip", mSameFrameSkip);
     p.set("biasCorrection", std::string(toString(mBiasCorrection)));
     p.set("maxHistoryLength", mMaxHistoryLength);
     p.set("spatialSamples", mSpatialSamples);
@@ -130,6 +142,9 @@ Properties ReSTIRDI::getProperties() const {
     p.set("normalThreshold", mNormalThreshold);
     p.set("seed", mSeed);
     p.set("visibility", std::string(toString(mVisibility)));
+    p.set("finalVisibilityMaxAge", mFinalVisibilityMaxAge);
+    p.set("finalVisibilityMaxDistance", mFinalVisibilityMaxDistance);
+    p.set("discardInvisibleSamples", mDiscardInvisibleSamples);
     p.set("cacheSelection", mCacheSelection);
     return p;
 }
@@ -209,6 +224,8 @@ void ReSTIRDI::bindStage(Stage& stage, const RenderData& renderData, uvec2 dims)
     setIfUsed(vars, "gDepthThreshold", float(mDepthThreshold));
     setIfUsed(vars, "gNormalThreshold", float(mNormalThreshold));
     setIfUsed(vars, "gHistoryValid", uint32_t(mFrameCount > 0 ? 1 : 0));
+    setIfUsed(vars, "gFinalVisibilityMaxAge", mFinalVisibilityMaxAge);
+    setIfUsed(vars, "gFinalVisibilityMaxDistance", float(mFinalVisibilityMaxDistance));
 }
 
 void ReSTIRDI::runStage(RenderContext& ctx, Stage& stage, uvec2 dims) {
@@ -249,6 +266,10 @@ void ReSTIRDI::execute(RenderContext& ctx, const RenderData& renderData) {
     Visibility visibility = mVisibility == Visibility::VisCache && !mCacheTable ? Visibility::Full : mVisibility;
     mFallback = wantsCache && binding.fallback;
     defines["RESTIRDI_VISIBILITY"] = std::to_string(uint32_t(visibility));
+    // Without candidate visibility no reservoir is marked, so there is nothing to skip.
+    defines["RESTIRDI_SAME_FRAME_SKIP"] = mSameFrameSkip && mCandidateVisibility ? "1" : "0";
+    defines["RESTIRDI_DISCARD_INVISIBLE"] = mDiscardInvisibleSamples ? "1" : "0";
+    defines["RESTIRDI_FINAL_WRITES_RESERVOIRS"] = mDiscardInvisibleSamples || visibility == Visibility::Reuse ? "1" : "0";
     defines["RESTIRDI_CACHE_SELECTION"] = mCacheSelection && mCacheTable ? "1" : "0";
     defines["RESTIRDI_VISCACHE_KEY_MODE"] = std::to_string(binding.keyMode);
     defines["VISCACHE_STATISTICS"] = binding.statistics ? "1" : "0";
@@ -306,6 +327,7 @@ void ReSTIRDI::execute(RenderContext& ctx, const RenderData& renderData) {
         bindStage(trace, renderData, dims);
         trace.pass->vars().setBuffer("FinalTraceQueue", mFinalTraceQueue);
         trace.pass->vars().setBuffer("FinalTraceArgs", mFinalTraceArgs);
+        if (mDiscardInvisibleSamples) trace.pass->vars().setBuffer("ReservoirsIn", finalReservoirs);
         const std::string timer = std::string(kType) + "." + trace.name;
         ctx.beginTimer(timer);
         mFinalTraceArgsPass->vars().setBuffer("FinalTraceArgs", mFinalTraceArgs);
@@ -333,6 +355,8 @@ PassStatistics ReSTIRDI::getStatistics() const {
             {"shadowRays.spatial", spatial},
             {"shadowRays.final", final},
             {"brdfRays", double(mLastCounts[kBrdfRays])},
+            {"sameFrameSkips", double(mLastCounts[kSameFrameSkips])},
+            {"reusedVisibility", double(mLastCounts[kReusedVisibility])},
             {"cacheFallback", mFallback ? 1.0 : 0.0}};
 }
 

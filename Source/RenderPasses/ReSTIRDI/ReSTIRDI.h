@@ -22,16 +22,23 @@ namespace viscache {
 ///   lightSampler         "Uniform" | "Power" (default)
 ///   initialLightSamples  1..64, default 8;  initialBrdfSamples 0..1, default 1
 ///   candidateVisibility  bool, default true
+///   sameFrameSkip        bool, default true: no final ray where this frame's candidate test
+///                        already traced the same ray (the pixel kept its own visible sample)
 ///   biasCorrection       "Off" | "Basic" (default) | "RayTraced"
 ///   maxHistoryLength     default 20;  spatialSamples 1..32, default 1;  spatialRadius px, default 30
 ///   depthThreshold       default 0.1;  normalThreshold default 0.5;  seed default 0
-///   visibility           "Full" (default: a shadow ray every time) | "VisCache" (the cache's
-///                        unbiased control-variate estimate; needs a VisCache pass) | "None" (no
-///                        final ray: biased, a reference point)
+///   visibility           "Full" (default: a shadow ray every time) | "Reuse" (RTXDI's
+///                        final-visibility reuse: biased) | "VisCache" (the cache's unbiased
+///                        control-variate estimate; needs a VisCache pass) | "None" (no final
+///                        ray: biased, a reference point)
+///   finalVisibilityMaxAge 1..255, default 4; finalVisibilityMaxDistance px, default 16 (Reuse)
+///   discardInvisibleSamples bool, default false: a traced final ray that finds the sample
+///                        occluded empties the reservoir (next frame's history)
 ///   cacheSelection       bool, default false: RIS target p̂·max(µ, µmin) from the cache
 /// Statistics: "shadowRays" (all stages), "shadowRays.candidates", "shadowRays.temporal",
-/// "shadowRays.spatial", "shadowRays.final", and "brdfRays" (closest-hit rays of the BRDF
-/// candidates, not shadow rays). GPU timers "ReSTIRDI.<stage>".
+/// "shadowRays.spatial", "shadowRays.final", "brdfRays" (closest-hit rays of the BRDF
+/// candidates, not shadow rays), "sameFrameSkips" (final evaluations the same-frame skip
+/// answered) and "reusedVisibility" (those a stored visibility answered, Reuse). GPU timers "ReSTIRDI.<stage>".
 class ReSTIRDI : public RenderPass {
 public:
     static constexpr const char* kType = "ReSTIRDI";
@@ -39,7 +46,7 @@ public:
 
     enum class Mode : uint32_t { NoResampling, Temporal, Spatial, Spatiotemporal };
     enum class BiasCorrection : uint32_t { Off = 0, Basic = 1, RayTraced = 2, Pairwise = 3 }; // = kBiasCorrection* in the shaders
-    enum class Visibility : uint32_t { Full = 0, VisCache = 1, None = 2 };      // = RESTIRDI_VISIBILITY_* in VisCacheHooks.glsl
+    enum class Visibility : uint32_t { Full = 0, VisCache = 1, None = 2, Reuse = 3 }; // = RESTIRDI_VISIBILITY_* in VisCacheHooks.glsl
 
     static std::shared_ptr<ReSTIRDI> create(std::shared_ptr<Device> device, const Properties& props);
 
@@ -67,6 +74,7 @@ private:
     uint32_t mInitialLightSamples = 8;
     uint32_t mInitialBrdfSamples = 1;
     bool mCandidateVisibility = true;
+    bool mSameFrameSkip = true;
     BiasCorrection mBiasCorrection = BiasCorrection::Basic;
     double mMaxHistoryLength = 20.0; ///< double: round-trips through the JSON properties exactly
     uint32_t mSpatialSamples = 1;
@@ -76,6 +84,9 @@ private:
     uint32_t mSeed = 0;
     Visibility mVisibility = Visibility::Full;
     bool mCacheSelection = false;
+    uint32_t mFinalVisibilityMaxAge = 4;
+    double mFinalVisibilityMaxDistance = 16.0; ///< double: round-trips through the JSON properties exactly
+    bool mDiscardInvisibleSamples = false;
     bool mWarnedNoCache = false;
     bool mFallback = false; ///< the VisCache pass fell back to tracing (reported as statistic cacheFallback)
     std::shared_ptr<VisCacheTable> mCacheTable; ///< this frame's, when the cache is in use
@@ -96,7 +107,7 @@ private:
     std::shared_ptr<ComputePass> mFinalTraceArgsPass; ///< turns the count into the dispatch arguments
     uint32_t mFrameCount = 0;      ///< executions since the history was last invalidated
     bool mExecuted = false;
-    std::array<uint64_t, 5> mLastCounts{};
+    std::array<uint64_t, 7> mLastCounts{};
 };
 
 } // namespace viscache
