@@ -10,7 +10,7 @@ timed per ReSTIR stage (the GPU timer regions of m.stats["timings"]).
 
 For every scene it prints, with 95 % intervals over --repeats paired repeats (each repeat: every
 runner restarts its scene, renders --warmup frames, then --frames measured frames, one frame per
-configuration in turn):
+configuration in turn, each frame's turn starting one configuration later: run.rotated):
   - ms per frame and per stage, and each configuration's frame-time ratio to Full;
   - the final-stage share  F = (T_final(config) - T_final(None)) / (T_final(Full) - T_final(None)):
     what the final visibility of a configuration costs as a fraction of what tracing every final
@@ -140,8 +140,8 @@ def measure_scene(falcor, graphs, scene, configs, args, log):
                 r.m.render_frame()
         sums = {r.name: {t: 0.0 for t in TIMERS} for r in runners}
         rays = {r.name: 0.0 for r in runners}
-        for _ in range(args.frames):
-            for r in runners:
+        for frame in range(args.frames):
+            for r in run.rotated(runners, frame):
                 r.m.render_frame()
                 timings = r.m.stats["timings"]
                 s = sums[r.name]
@@ -242,6 +242,7 @@ def main(argv):
     graphs = run.load_graph_script()
     start = time.monotonic()
     load_before = run.load_average()
+    git = run.git_info()  # recorded before rendering: the tree may move on while a long run goes
     rows, triangles, occupancy = [], {}, {}
 
     def log(text):
@@ -265,7 +266,7 @@ def main(argv):
         w = csv.DictWriter(f, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    meta = {"command": " ".join([COST_COMMAND, *argv]), "suite": args.suite, "git": run.git_info(),
+    meta = {"command": " ".join([COST_COMMAND, *argv]), "suite": args.suite, "git": git,
             "machine": run.machine_info(falcor.device().name),
             "loadAverage": {"before": load_before, "after": run.load_average()},
             "settings": {k: v for k, v in vars(args).items() if k != "output_dir"},

@@ -25,7 +25,8 @@ committed):
 
 Method. Each configuration is its own runner (falcor.Mogwai: own scene, clock and render
 context) and all configurations of a scene and seed render round-robin, one frame each in
-turn, so a change in machine load hits them alike and ratios stay fair (every ReSTIR mode of
+turn (each measured frame's turn starting one configuration later: the position in a round
+costs time of its own), so a change in machine load hits them alike and ratios stay fair (every ReSTIR mode of
 --modes is such a round of its own: ratios pair configurations of the same scene and mode); an animated scene
 (Orbit) advances in each runner exactly as in a run of its own. Each runner renders --warmup
 frames first (lavapipe JIT-compiles a pipeline at its first dispatch), then loads the scene
@@ -251,6 +252,14 @@ def read_rgb(falcor, path):
     return np.frombuffer(texels, dtype=np.float32).reshape(height, width, 4)[..., :3]
 
 
+def rotated(runners, frame):
+    """The round-robin order of a frame: each frame starts one configuration later, so every
+    configuration renders in every position equally often. (In a fixed order the configuration
+    rendered last in each round measured 1-2.5 % slower than the same graph rendered first.)"""
+    k = frame % len(runners)
+    return runners[k:] + runners[:k]
+
+
 class Runner:
     """One configuration of one scene and seed: its own Mogwai, scene and graph."""
 
@@ -437,7 +446,7 @@ def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out
         for r in runners:
             r.restart()
         for frame in range(1, args.frames + 1):
-            for r in runners:
+            for r in rotated(runners, frame):
                 row = {"scene": scene, "mode": mode, "config": r.name, "visibility": r.visibility,
                        "preset": r.preset, "biasCorrection": r.bias_correction, "seed": seed, "frame": frame}
                 row.update(r.render(pixels))
