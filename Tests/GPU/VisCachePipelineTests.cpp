@@ -202,7 +202,11 @@ TEST_P(VisCachePipelineUnbiasedTest, NoResamplingConvergesToTheReference) {
     auto scene = load(sceneName);
     Moments ref = directLightingReference(device, *ctx, scene, kConvergenceDims);
     // pMin 0.05, below the default 0.2: the hard case, skipped rays are 20x-weighted when traced.
-    auto g = makeGraph(scene, "VisCache", true, 7, cacheSelection, kConvergenceDims, {{"pMin", kStressPMin}});
+    // Four entries per pixel and level, not the default one: without resampling each frame asks
+    // about a new light sample in every pixel, and the adversary must find the keys still there
+    // (at the default size the fill frames leave the table full and evicting).
+    auto g = makeGraph(scene, "VisCache", true, 7, cacheSelection, kConvergenceDims,
+                       {{"pMin", kStressPMin}, {"capacity", 4 * kConvergenceDims.x * kConvergenceDims.y * 4}});
     for (uint32_t frame = 0; frame < kFillFrames; ++frame) renderFrame(*g);
 
     auto cachePass = std::static_pointer_cast<VisCache>(g->getPass("VisCache"));

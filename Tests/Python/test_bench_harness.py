@@ -88,7 +88,11 @@ class QuickBenchmark(unittest.TestCase):
             if row["config"] == "None":
                 self.assertEqual(float(row["shadowRays.finalPerPixel"]), 0.0)
             if row["visibility"] == "VisCache":
-                self.assertGreater(float(row["vc.lookups"]), 0.0)
+                # Every final evaluation looks the cache up unless the same-frame skip answered it
+                # (right after a restart, without history, it may answer all of a tiny frame's).
+                self.assertGreater(float(row["vc.lookups"]) + float(row["sameFrameSkipsPerPixel"]), 0.0, row)
+        for config in {r["config"] for r in frames if r["visibility"] == "VisCache"}:
+            self.assertGreater(sum(float(r["vc.lookups"]) for r in frames if r["config"] == config), 0.0, config)
         self.assertEqual({r["sweep"] for r in self.rows("scaling")}, {"pixels", "lights", "capacity"})
 
     def test_report_writes_every_plot_and_names_it(self):
