@@ -175,6 +175,10 @@ void Scene::upload() {
         }
     }
     mSceneRadius = instances.empty() ? 1.0f : std::max(0.5f * glm::length(hi - lo), 1e-6f);
+    if (!instances.empty() && lo.x <= hi.x) {
+        mBoundsMin = lo;
+        mBoundsMax = hi;
+    }
     if (instances.empty()) instances.push_back({});
     mInstanceBuffer = Buffer::createFrom(mDevice, instances);
     mTlas = TopLevelAS::build(mDevice, accelInstances());

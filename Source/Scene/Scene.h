@@ -71,6 +71,10 @@ public:
     double blasBuildMs() const { return mBlasBuildMs; }
     /// Radius of the bounding sphere of all instances (world units).
     float sceneRadius() const { return mSceneRadius; }
+    /// Axis-aligned bounds of all instances as loaded (world units; a unit box around the
+    /// origin for an empty scene).
+    vec3 boundsMin() const { return mBoundsMin; }
+    vec3 boundsMax() const { return mBoundsMax; }
     /// Every light with its power and sampling tables (SceneLights, SceneLightSampling).
     std::shared_ptr<LightCollection> lights() const { return mLights; }
     uint32_t lightCount() const { return mLightCount; }
@@ -120,6 +124,8 @@ private:
     uint64_t mTriangleCount = 0;
     double mLoadMs = 0, mBlasBuildMs = 0;
     float mSceneRadius = 1.0f;
+    vec3 mBoundsMin{-1.0f};
+    vec3 mBoundsMax{1.0f};
 };
 
 } // namespace viscache

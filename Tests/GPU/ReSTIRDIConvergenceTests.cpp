@@ -293,6 +293,7 @@ struct ConfigurationCase {
     const char* tracing = "Compacted"; ///< VisCache `tracing` (the default: Compacted)
     const char* visibility = "Full";   ///< ReSTIRDI `visibility` where the cache is not used
     bool discardInvisibleSamples = false;
+    bool cachedCandidates = false;     ///< the cache gates the candidate test (cachedCandidateVisibility)
 };
 
 class ReSTIRDIConfigurationTest : public ReSTIRDIConvergenceTest, public testing::WithParamInterface<ConfigurationCase> {};
@@ -318,8 +319,12 @@ TEST_P(ReSTIRDIConfigurationTest, ConvergesToTheReferenceOrReportsItsBias) {
     if (c.cache) {
         props["visibility"] = "VisCache";
         props["cacheSelection"] = c.cacheSelection;
+        props["cachedCandidateVisibility"] = c.cachedCandidates;
     }
-    Moments estimate = independentRunsInMotion(scene, props, kRuns, times, c.cache ? &cacheProps : nullptr);
+    // NEE++'s rule keeps its voxel-pair counts in a VisCache pass's table.
+    const bool nee = std::string(c.visibility) == "NEE++";
+    if (nee) cacheProps.update(neePlusPlusTableProperties());
+    Moments estimate = independentRunsInMotion(scene, props, kRuns, times, c.cache || nee ? &cacheProps : nullptr);
     Moments ref = reference(scene); // at the runs' last pose
     const std::string label = std::string(c.name) + (c.animated ? " in motion" : "") + " (64 runs x 8 frames)";
     const Agreement a = c.unbiased ? test::expectUnbiased(std::string(c.scene) + " " + label, estimate, ref)
@@ -345,6 +350,11 @@ INSTANTIATE_TEST_SUITE_P(
                     ConfigurationCase{"SubgroupTracing", "Pillars", false, "RayTraced", true, false, true, "Subgroup"},
                     ConfigurationCase{"SubgroupTracing", "Orbit", true, "RayTraced", true, false, true, "Subgroup"},
                     ConfigurationCase{"PerLaneTracing", "Pillars", false, "RayTraced", true, false, true, "PerLane"},
+                    // The cache on candidate visibility too: untested samples stay in the reservoirs
+                    // and reach neighbours and the history (docs/DESIGN.md derives why ray-traced
+                    // bias correction keeps that unbiased).
+                    ConfigurationCase{"CachedCandidates", "Pillars", false, "RayTraced", true, false, true, "Compacted", "Full", false, true},
+                    ConfigurationCase{"CachedCandidates", "Orbit", true, "RayTraced", true, false, true, "Compacted", "Full", false, true},
                     ConfigurationCase{"RayTracedVisCacheSelection", "Pillars", false, "RayTraced", true, true, true},
                     ConfigurationCase{"RayTracedVisCacheSelection", "Orbit", true, "RayTraced", true, true, true},
                     ConfigurationCase{"BasicVisCacheSelection", "Pillars", false, "Basic", true, true, false},
@@ -352,12 +362,15 @@ INSTANTIATE_TEST_SUITE_P(
                     // The competitors' rules: discardInvisibleSamples empties a reservoir whose final
                     // ray found its sample occluded, which ray-traced bias correction accounts for
                     // (the history's target carries its visibility), with Full and with the cache;
-                    // RTXDI's final-visibility reuse is biased by design, its bias printed.
+                    // RTXDI's final-visibility reuse is biased by design, its bias printed, and so is
+                    // NEE++'s rule (a voxel pair whose samples were all occluded is never traced again).
                     ConfigurationCase{"DiscardInvisible", "Pillars", false, "RayTraced", false, false, true, "Compacted", "Full", true},
                     ConfigurationCase{"DiscardInvisible", "Orbit", true, "RayTraced", false, false, true, "Compacted", "Full", true},
                     ConfigurationCase{"DiscardInvisibleVisCache", "Orbit", true, "RayTraced", true, false, true, "Compacted", "Full", true},
                     ConfigurationCase{"ReuseFinalVisibility", "Pillars", false, "RayTraced", false, false, false, "Compacted", "Reuse", true},
-                    ConfigurationCase{"ReuseFinalVisibility", "Orbit", true, "RayTraced", false, false, false, "Compacted", "Reuse", true}),
+                    ConfigurationCase{"ReuseFinalVisibility", "Orbit", true, "RayTraced", false, false, false, "Compacted", "Reuse", true},
+                    ConfigurationCase{"NeePlusPlus", "Pillars", false, "RayTraced", false, false, false, "Compacted", "NEE++"},
+                    ConfigurationCase{"NeePlusPlus", "Orbit", true, "RayTraced", false, false, false, "Compacted", "NEE++"}),
     [](const testing::TestParamInfo<ConfigurationCase>& info) {
         return std::string(info.param.name) + "_" + info.param.scene + (info.param.animated ? "_InMotion" : "");
     });

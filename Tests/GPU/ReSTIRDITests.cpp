@@ -419,6 +419,7 @@ TEST_F(ReSTIRDITest, PropertiesRoundTrip) {
                            {"initialLightSamples", 16},
                            {"initialBrdfSamples", 0},
                            {"candidateVisibility", false},
+                           {"cachedCandidateVisibility", false},
                            {"sameFrameSkip", false},
                            {"biasCorrection", "RayTraced"},
                            {"maxHistoryLength", 10.0},
@@ -443,7 +444,7 @@ TEST_F(ReSTIRDITest, PropertiesRoundTrip) {
     std::vector<std::string> keys;
     for (auto it = defaultJson.begin(); it != defaultJson.end(); ++it) keys.push_back(it.key());
     EXPECT_EQ(keys, (std::vector<std::string>{"mode", "lightSampler", "initialLightSamples", "initialBrdfSamples",
-                                              "candidateVisibility", "sameFrameSkip", "biasCorrection", "maxHistoryLength", "spatialSamples",
+                                              "candidateVisibility", "cachedCandidateVisibility", "sameFrameSkip", "biasCorrection", "maxHistoryLength", "spatialSamples",
                                               "spatialRadius", "depthThreshold", "normalThreshold", "seed",
                                               "visibility", "finalVisibilityMaxAge", "finalVisibilityMaxDistance",
                                               "discardInvisibleSamples", "cacheSelection"}));
@@ -470,8 +471,11 @@ TEST_F(ReSTIRDITest, InvalidPropertyValuesAreRejectedByName) {
     for (auto j : {Properties::json{{"mode", "Sideways"}}, Properties::json{{"biasCorrection", "Talbot"}},
                    Properties::json{{"initialLightSamples", 0}}, Properties::json{{"initialBrdfSamples", 2}},
                    Properties::json{{"spatialSamples", 33}}, Properties::json{{"lightSampler", "Random"}},
-                   Properties::json{{"visibility", "Sometimes"}}, Properties::json{{"finalVisibilityMaxAge", 0}},
-                   Properties::json{{"finalVisibilityMaxAge", 256}}, Properties::json{{"finalVisibilityMaxDistance", -1.0}}}) {
+                   Properties::json{{"visibility", "Sometimes"}}, Properties::json{{"visibility", "NEE"}},
+                   Properties::json{{"finalVisibilityMaxAge", 0}},
+                   Properties::json{{"finalVisibilityMaxAge", 256}}, Properties::json{{"finalVisibilityMaxDistance", -1.0}},
+                   // the gated candidate test needs the cache's final estimate
+                   Properties::json{{"cachedCandidateVisibility", true}, {"visibility", "Full"}}}) {
         const std::string key = j.begin().key();
         try {
             graph->createPass("Bad", "ReSTIRDI", Properties(j));

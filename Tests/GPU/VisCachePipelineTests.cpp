@@ -23,7 +23,8 @@ protected:
     /// GBufferRT -> [VisCache ->] ReSTIRDI(NoResampling); `visibility` is ReSTIRDI's property.
     std::shared_ptr<RenderGraph> makeGraph(const std::shared_ptr<Scene>& scene, const std::string& visibility, bool withCache,
                                            uint32_t seed, bool cacheSelection = false, uvec2 dims = kDims,
-                                           Properties::json cacheProperties = Properties::json::object()) {
+                                           Properties::json cacheProperties = Properties::json::object(),
+                                           const Properties::json& restirProperties = Properties::json::object()) {
         auto g = RenderGraph::create(device, "VisCachePipeline");
         g->createPass("GBufferRT", "GBufferRT");
         cacheProperties["seed"] = seed;
@@ -32,9 +33,10 @@ protected:
         // for it, the cache itself is under test.
         if (!cacheProperties.contains("fallback")) cacheProperties["fallback"] = false;
         if (withCache) g->createPass("VisCache", "VisCache", Properties(cacheProperties));
-        g->createPass("ReSTIRDI", "ReSTIRDI",
-                      Properties(Properties::json{{"mode", "NoResampling"}, {"candidateVisibility", false}, {"seed", seed},
-                                                  {"visibility", visibility}, {"cacheSelection", cacheSelection}}));
+        Properties::json restir{{"mode", "NoResampling"}, {"candidateVisibility", false}, {"seed", seed},
+                                {"visibility", visibility}, {"cacheSelection", cacheSelection}};
+        restir.update(restirProperties);
+        g->createPass("ReSTIRDI", "ReSTIRDI", Properties(restir));
         connectGBuffer(*g, "ReSTIRDI", true);
         if (withCache) g->addEdge("VisCache", "ReSTIRDI");
         g->markOutput("ReSTIRDI.color");
@@ -116,6 +118,79 @@ TEST_F(VisCachePipelineTest, FallsBackToTracingEveryRayWhereTheSceneIsTooSmallFo
     EXPECT_EQ(caching->getStatistics().at("ReSTIRDI").at("cacheFallback"), 0.0);
     EXPECT_EQ(fallback->getStatistics().at("VisCache").at("lookups"), 0.0) << "nothing looks the cache up";
     EXPECT_EQ(fallback->getStatistics().at("VisCache").count("tableBytes"), 0u) << "a pass that falls back keeps no table";
+}
+
+// NEE++'s rule on the table: a pair without counts traces (the first frame traces every ray Full
+// does), every traced ray is counted into its voxel pair, and a ray is skipped only where its
+// pair's visible fraction is below 0.025 (Pillars' shadowed pairs).
+TEST_F(VisCachePipelineTest, NeePlusPlusTracesPairsWithoutCountsAndSkipsOnlyTheAlmostOccluded) {
+    auto scene = pillars();
+    auto full = makeGraph(scene, "Full", false, 7);
+    auto nee = makeGraph(scene, "NEE++", true, 7, false, kDims, neePlusPlusTableProperties());
+    double fullRays = renderFrame(*full), neeRays = renderFrame(*nee);
+    EXPECT_EQ(neeRays, fullRays) << "an empty table traces every final ray";
+    for (int frame = 1; frame < 12; ++frame) {
+        fullRays = renderFrame(*full);
+        neeRays = renderFrame(*nee);
+    }
+    auto stats = nee->getStatistics().at("VisCache");
+    std::cout << "NEE++ final rays in frame 12: " << neeRays << " of Full's " << fullRays << "\n";
+    std::cout << "  lookups " << stats.at("lookups") << ", misses " << stats.at("misses") << ", evictions " << stats.at("evictions") << "\n";
+    EXPECT_LT(neeRays, fullRays) << "the fully shadowed pairs are skipped";
+    EXPECT_GT(neeRays, 0.5 * fullRays) << "most pairs are visible well above 0.025 and always traced";
+    EXPECT_EQ(stats.at("traced"), neeRays);
+    EXPECT_EQ(stats.at("traced") + stats.at("skipped"), stats.at("lookups"));
+    EXPECT_EQ(stats.at("lookups"), fullRays);
+}
+
+// Any other table would be another rule: ReSTIRDI stops and names what NEE++ needs.
+TEST_F(VisCachePipelineTest, NeePlusPlusOverATableKeyedForTheCacheStopsNamingTheProperty) {
+    auto scene = pillars();
+    Properties::json table = neePlusPlusTableProperties();
+    for (const auto& [key, expected] : std::vector<std::pair<const char*, const char*>>{
+             {"keyMode", "keyMode \"PosPos\""}, {"levels", "levels 1"}, {"maxHistory", "maxHistory 255"}}) {
+        Properties::json wrong = table;
+        wrong.erase(key); // the cache's default for it
+        auto g = makeGraph(scene, "NEE++", true, 1, false, kDims, wrong);
+        try {
+            renderFrame(*g);
+            ADD_FAILURE() << "no error without " << key;
+        } catch (const std::exception& e) {
+            EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+        }
+    }
+}
+
+// The cache on candidate visibility: an empty table tests the candidates as Full does; once it
+// has learned, it skips tests (counted by the cache beside the final evaluations: every lookup
+// is traced or skipped) and the same-frame skip still answers only tested-visible samples.
+TEST_F(VisCachePipelineTest, CachedCandidateVisibilityTestsEveryCandidateFirstAndSkipsTestsOnceItHasLearned) {
+    auto scene = pillars();
+    const Properties::json withTest{{"mode", "Spatiotemporal"}, {"biasCorrection", "RayTraced"}, {"candidateVisibility", true}};
+    Properties::json gated = withTest;
+    gated["cachedCandidateVisibility"] = true;
+    auto full = makeGraph(scene, "Full", false, 9, false, kDims, Properties::json::object(), withTest);
+    auto cached = makeGraph(scene, "VisCache", true, 9, false, kDims, Properties::json::object(), gated);
+    auto candidateRays = [](RenderGraph& g) { return g.getStatistics().at("ReSTIRDI").at("shadowRays.candidates"); };
+    renderFrame(*full);
+    renderFrame(*cached);
+    // Tests recorded earlier in the same dispatch are visible to later subgroups, so a few
+    // entries gain trust within the first frame already.
+    EXPECT_GT(candidateRays(*cached), 0.95 * candidateRays(*full)) << "an empty table tests (almost) every candidate";
+    for (int frame = 1; frame < 12; ++frame) {
+        renderFrame(*full);
+        renderFrame(*cached);
+    }
+    const auto restir = cached->getStatistics().at("ReSTIRDI");
+    const auto vc = cached->getStatistics().at("VisCache");
+    std::cout << "candidate rays in frame 12: Full " << candidateRays(*full) << ", cached " << candidateRays(*cached)
+              << "; final rays " << full->getStatistics().at("ReSTIRDI").at("shadowRays.final") << ", "
+              << restir.at("shadowRays.final") << "\n";
+    EXPECT_LT(candidateRays(*cached), 0.7 * candidateRays(*full));
+    EXPECT_GT(candidateRays(*cached), 0.0);
+    EXPECT_EQ(vc.at("traced"), restir.at("shadowRays.candidates") + restir.at("shadowRays.final"))
+        << "the cache counts both stages' rays";
+    EXPECT_EQ(vc.at("traced") + vc.at("skipped"), vc.at("lookups"));
 }
 
 // ---- Unbiasedness of the whole pipeline ---------------------------------------------------------

@@ -127,8 +127,8 @@ class HardQuickBenchmark(unittest.TestCase):
     references with a measured noise floor, every configuration against unbiased Full, Holm
     verdicts; then report.py --section hard splices it into an existing RESULTS.md."""
 
-    CONFIGS = ["Full", "Full.skip", "Full.Basic", "Full.Pairwise", "None", "Reuse", "Reuse+discard", "VisCache",
-               "VisCache+sel", "VisCache.Basic+sel"]
+    CONFIGS = ["Full", "Full.skip", "Full.Basic", "Full.Pairwise", "None", "Reuse", "Reuse+discard", "NEE++", "VisCache",
+               "VisCache+cand", "VisCache+sel", "VisCache.Basic+sel"]
 
     @classmethod
     def setUpClass(cls):
@@ -160,6 +160,12 @@ class HardQuickBenchmark(unittest.TestCase):
         self.assertEqual((restir["Reuse"]["visibility"], restir["Reuse"]["discardInvisibleSamples"]), ("Reuse", False))
         self.assertEqual((restir["Reuse+discard"]["visibility"], restir["Reuse+discard"]["discardInvisibleSamples"]),
                          ("Reuse", True))
+        self.assertEqual(restir["NEE++"]["visibility"], "NEE++")
+        nee_table = by_name["NEE++"]["effectiveProperties"]["Spatiotemporal"]["VisCache"]
+        self.assertEqual((nee_table["keyMode"], nee_table["levels"], nee_table["fallback"]), ("PosPos", 1, False))
+        self.assertEqual((restir["VisCache+cand"]["visibility"], restir["VisCache+cand"]["cachedCandidateVisibility"]),
+                         ("VisCache", True))
+        self.assertFalse(restir["VisCache"]["cachedCandidateVisibility"])
         # The cache configuration of the shipped graph (scripts/render.sh) is among those measured.
         vc = by_name["VisCache"]["effectiveProperties"]["Spatiotemporal"]["ReSTIRDI"]
         self.assertEqual((vc["biasCorrection"], vc["cacheSelection"]), ("RayTraced", False))
@@ -209,7 +215,7 @@ class HardQuickBenchmark(unittest.TestCase):
             self.assertIn(f"### {scene}", text)
         for config in self.CONFIGS:
             self.assertIn(f"| {config} |", text)
-        self.assertIn("Holm-corrected over all 57 bias tests", text)  # 3 scenes x (10 + 9 paired)
+        self.assertIn("Holm-corrected over all 69 bias tests", text)  # 3 scenes x (12 + 11 paired)
         self.assertIn("`None` (no final ray) has a larger relMSE than unbiased Full", text)
         self.assertIn("repeats (seeds 3…4)", text)
         # The power section holds a hard_power run only, and a missing one is named.

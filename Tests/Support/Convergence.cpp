@@ -7,6 +7,11 @@
 
 namespace viscache::test {
 
+Properties::json neePlusPlusTableProperties() {
+    return {{"keyMode", "PosPos"}, {"levels", 1}, {"jitter", false}, {"distanceLod", false}, {"trustThreshold", 1}, {"maxHistory", 255},
+            {"capacity", 1 << 20}};
+}
+
 void Moments::add(const std::vector<float>& rgba) {
     const size_t pixels = rgba.size() / 4;
     if (sum.empty()) sum.assign(pixels, 0.0), sumSq.assign(pixels, 0.0);
@@ -83,7 +88,12 @@ void connectGBuffer(RenderGraph& g, const std::string& pass, bool motionVectors)
 
 void renderFrame(RenderContext& ctx, RenderGraph& g) {
     ctx.begin();
-    g.execute(ctx);
+    try {
+        g.execute(ctx);
+    } catch (...) {
+        ctx.submit(); // close the half-recorded frame (as Mogwai does), so a test can go on
+        throw;
+    }
     ctx.submit();
     g.endFrame(ctx);
 }

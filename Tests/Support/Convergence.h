@@ -27,6 +27,10 @@ constexpr double kMinAgreeingFraction = 0.99;
 /// independent frames (1024 spp).
 constexpr uint32_t kReferenceSpp = 64, kReferenceFrames = 16;
 
+/// The VisCache properties of NEE++'s table, as scripts/graphs/ReSTIRDI_VisCache.py's
+/// NEE_PLUS_PLUS_TABLE sets them (ReSTIRDI refuses visibility "NEE++" over any other table).
+Properties::json neePlusPlusTableProperties();
+
 /// Per-pixel luminance moments of samples (frames or runs), plus each sample's image mean for
 /// the standard error of the image mean. The standard errors assume the samples are
 /// uncorrelated (independent frames or runs, or frames whose errors have zero conditional mean

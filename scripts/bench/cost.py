@@ -41,6 +41,9 @@ COST_COMMAND = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/cost
 CACHE = {"fallback": False}
 CONFIGS = {
     "Full": ("Full", "default", {}, {}),
+    # A second, identical Full runner: the A/A control, what the benchmark resolves between two
+    # runs of the same graph in one process.
+    "Full.again": ("Full", "default", {}, {}),
     "None": ("None", "default", {}, {}),
     "VisCache": ("VisCache", "no_cache_selection", {}, {}),
     "VisCache.cache": ("VisCache", "no_cache_selection", {}, CACHE),

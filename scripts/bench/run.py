@@ -150,14 +150,19 @@ def all_configs(graphs, suite="default"):
         # Unbiased Full traces every final ray; "Full.skip" is Full with only the exact same-frame
         # skip (ReSTIRDI's default, which every other configuration has too); Reuse is RTXDI's
         # final-visibility reuse with its defaults (max age 4 frames, max distance 16 px), alone
-        # and with discardInvisibleSamples, as RTXDI's presets run it.
+        # and with discardInvisibleSamples, as RTXDI's presets run it; NEE++ is NEE++'s rule with its
+        # published constants (the graph script's NEE_PLUS_PLUS_TABLE); VisCache+cand is the cache
+        # on candidate visibility as well as on final visibility.
         no_skip = {"restir": {"sameFrameSkip": False}}
         return [("Full", "Full", "default", "RayTraced", no_skip), ("Full.skip", "Full", "default", "RayTraced"),
                 ("Full.Basic", "Full", "default", "Basic"), ("Full.Pairwise", "Full", "default", "Pairwise"),
                 ("None", "None", "default", "RayTraced"),
                 ("Reuse", "Reuse", "default", "RayTraced"),
                 ("Reuse+discard", "Reuse", "default", "RayTraced", {"restir": {"discardInvisibleSamples": True}}),
+                ("NEE++", "NEE++", "default", "RayTraced"),
                 ("VisCache", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"]),
+                ("VisCache+cand", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"],
+                 {"restir": {"cachedCandidateVisibility": True}}),
                 ("VisCache+sel", "VisCache", "default", "RayTraced"),
                 ("VisCache.Basic+sel", "VisCache", "default", "Basic")]
     configs = [("Full", "Full", "default", "RayTraced"), ("None", "None", "default", "RayTraced"),
@@ -273,7 +278,7 @@ class Runner:
             restir = {**(restir or {}), **extra.pop("restir", {})}
             if extra:
                 cache = {**(cache or {}), **extra}
-        if self.visibility == "VisCache" and cache_study:
+        if self.visibility in ("VisCache", "NEE++") and cache_study:
             # The benchmark studies the cache itself: on every scene, small ones included (no
             # fallback to tracing), with its counters (hit levels, occupancy), whose cost is in
             # these timings. scripts/bench/cost.py (cache_study False) times the graph as shipped.

@@ -17,7 +17,9 @@
 # from a script; the presets are the PRESETS table below (each overrides VisCache properties).
 # render_graph_ReSTIRDI_VisCache(visibility="Full" | "Reuse" | "None") is the same pipeline
 # without the cache (Full: the baseline scripts/bench/run.py measures the presets against; Reuse:
-# RTXDI's final-visibility reuse, a competitor); mode="NoResampling" (or
+# RTXDI's final-visibility reuse, a competitor); visibility="NEE++" keeps NEE++'s voxel-pair
+# counts in the VisCache pass's table (NEE_PLUS_PLUS_TABLE, its published constants) and decides
+# final rays by NEE++'s rule, the other competitor; mode="NoResampling" (or
 # Temporal, Spatial; default Spatiotemporal) picks ReSTIRDI's resampling mode;
 # bias_correction="Basic" (or Pairwise, Off; default RayTraced) ReSTIRDI's bias correction.
 # Basic and Pairwise are biased where visibility differs between reused surfaces (measured:
@@ -43,6 +45,15 @@ PRESETS = {
 RESTIR_PRESETS = {
     "no_cache_selection": {"cacheSelection": False},
 }
+# NEE++ (Guo et al. 2020) on the cache's table: one level of position x position keys over a
+# fixed voxel grid (ReSTIRDI builds the voxel coordinates: 16 per axis over the scene's bounds),
+# no jitter, every count used from the first sample, counts capped near 255 as NEE++'s 8-bit
+# counters are, and 2^20 entries (8 MiB), so that the voxel pairs a frame touches (every surface
+# voxel with every light's) are not evicted: NEE++ keeps a dense matrix of all pairs. Frozen: the
+# competitor is measured as published.
+NEE_PLUS_PLUS_TABLE = {"keyMode": "PosPos", "levels": 1, "jitter": False, "distanceLod": False, "trustThreshold": 1,
+                       "maxHistory": 255, "capacity": 1 << 20}
+VISIBILITIES = ("VisCache", "Full", "Reuse", "NEE++", "None")
 RESTIR_MODES = ("NoResampling", "Temporal", "Spatial", "Spatiotemporal")
 BIAS_CORRECTIONS = ("Off", "Basic", "Pairwise", "RayTraced")
 # What the module-level graph below is (and VISCACHE_PRESET overrides the preset of).
@@ -60,20 +71,24 @@ def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, n
     preset = preset or os.environ.get("VISCACHE_PRESET", "default")
     if preset not in PRESETS and preset not in RESTIR_PRESETS:
         raise ValueError(f"unknown VisCache preset '{preset}'; known: {', '.join(sorted([*PRESETS, *RESTIR_PRESETS]))}")
-    if visibility not in ("VisCache", "Full", "Reuse", "None"):
-        raise ValueError(f"visibility '{visibility}': expected VisCache, Full, Reuse or None")
+    if visibility not in VISIBILITIES:
+        raise ValueError(f"visibility '{visibility}': expected one of {', '.join(VISIBILITIES)}")
     if mode not in RESTIR_MODES:
         raise ValueError(f"ReSTIR mode '{mode}': expected one of {', '.join(RESTIR_MODES)}")
     if bias_correction not in BIAS_CORRECTIONS:
         raise ValueError(f"bias correction '{bias_correction}': expected one of {', '.join(BIAS_CORRECTIONS)}")
     restir_overrides = dict(restir or {})
+    nee = visibility == "NEE++"
     cached = visibility == "VisCache" or bool(restir_overrides.get("cacheSelection", False))
-    if not cached and (preset != "default" or cache):
+    if not cached and not nee and (preset != "default" or cache):
         raise ValueError(f"preset '{preset}' and cache properties configure the cache; visibility '{visibility}' has none")
+    if nee and preset != "default":
+        raise ValueError(f"preset '{preset}' configures the cache; visibility 'NEE++' runs NEE++'s own table")
     g = RenderGraph(name)
     g.create_pass("GBufferRT", "GBufferRT", {})
-    if cached:
-        g.create_pass("VisCache", "VisCache", {"seed": seed, **PRESETS.get(preset, {}), **(cache or {})})
+    if cached or nee:
+        table = NEE_PLUS_PLUS_TABLE if nee else PRESETS.get(preset, {})
+        g.create_pass("VisCache", "VisCache", {"seed": seed, **table, **(cache or {})})
     restir = {"mode": mode, "biasCorrection": bias_correction, "visibility": visibility, "cacheSelection": cached,
               "seed": seed}
     restir.update(RESTIR_PRESETS.get(preset, {}))
@@ -83,7 +98,7 @@ def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, n
     g.create_pass("ToneMapper", "ToneMapper", {"exposure": 0.0, "autoExposure": False})
     for channel in ["posW", "normW", "faceNormalW", "albedo", "viewW", "mtlParams", "emissive", "mvec"]:
         g.add_edge("GBufferRT." + channel, "ReSTIRDI." + channel)
-    if cached:
+    if cached or nee:
         g.add_edge("VisCache", "ReSTIRDI")
     g.add_edge("ReSTIRDI.color", "AccumulatePass.input")
     g.add_edge("AccumulatePass.output", "ToneMapper.src")

@@ -3,7 +3,8 @@
 // Stage 1 + 2 of ReSTIR DI: resampled importance sampling of gInitialLightSamples light
 // candidates and gInitialBrdfSamples BRDF candidates (Talbot et al. 2005; Bitterli et al. 2020,
 // Alg. 3), then the optional candidate visibility test (one shadow ray; an occluded sample's W
-// is zeroed, Bitterli et al. 2020 §6 "visibility reuse").
+// is zeroed, Bitterli et al. 2020 §6 "visibility reuse"), which the cache may gate
+// (cachedCandidateVisibility: VisCacheHooks.glsl cachedCandidateTest).
 //
 // Candidates come from two techniques, combined with the balance heuristic over the candidate
 // counts (Veach 1997, Eq. 9.10, as multi-sample MIS in RIS: Talbot 2005 §3.3). In area measure:
@@ -90,9 +91,17 @@ void main() {
 #endif
         result = finishResampling(state, ML + MB, 1.0);
         if (gCandidateVisibility != 0u && hasSample(result)) {
+            LightPoint lp = evalLightPoint(result.lightIndex, result.uv, s.posW);
+#if RESTIRDI_CACHED_CANDIDATES
+            float contribution = luminance(unshadowedContribution(s, lp) * result.W);
+            uint outcome = cachedCandidateTest(s, lp, contribution, sampleNext1D(sg), shadowRays);
+            if (outcome == kCandidateVisible) result.flags |= kReservoirVisibleHere;
+            else if (outcome == kCandidateOccluded) result = emptyReservoir(result.M);
+#else
             ++shadowRays;
-            if (traceShadowRay(s, evalLightPoint(result.lightIndex, result.uv, s.posW))) result.flags |= kReservoirVisibleHere;
+            if (traceShadowRay(s, lp)) result.flags |= kReservoirVisibleHere;
             else result = emptyReservoir(result.M);
+#endif
         }
     }
     if (inside) gReservoirsOut[pixel.y * gFrameDim.x + pixel.x] = result;

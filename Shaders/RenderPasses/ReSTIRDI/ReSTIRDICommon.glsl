@@ -70,6 +70,8 @@ layout(std140) uniform ReSTIRDIParams {
     uint gHistoryValid;
     uint gFinalVisibilityMaxAge;       // visibility Reuse: frames a stored final visibility stays usable
     float gFinalVisibilityMaxDistance; // ... and pixels it may travel by spatial reuse
+    vec4 gNeeGridOrigin; // visibility NEE++: xyz the low corner of its voxel grid (the scene's bounds), w voxels per axis
+    vec4 gNeeGridScale;  // ... xyz voxels per world unit along each axis
 };
 
 layout(std430) buffer ReSTIRDICounters { uint64_t gRayCounts[8]; };

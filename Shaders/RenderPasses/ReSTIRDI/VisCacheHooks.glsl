@@ -5,7 +5,9 @@
 //    candidates toward lights the cache believes visible; µmin > 0 keeps p̂ > 0 wherever the
 //    integrand is, so resampling stays unbiased;
 //  - final visibility: the control variate + Russian roulette estimate µ + (V - µ)/p, traced
-//    with probability p; every traced ray is recorded into the table.
+//    with probability p; every traced ray is recorded into the table;
+//  - or, as the competitor it is measured against, NEE++'s rule on the same table (voxel-pair
+//    keys, µ = 0, p the pair's visible fraction below 0.025: Estimator.glsl neePlusPlusDecide).
 // Included by ReSTIRDICommon.glsl after Surface and LightPoint are defined.
 
 // Values of RESTIRDI_VISIBILITY (ReSTIRDI.h, Visibility).
@@ -13,6 +15,7 @@
 #define RESTIRDI_VISIBILITY_VISCACHE 1
 #define RESTIRDI_VISIBILITY_NONE 2
 #define RESTIRDI_VISIBILITY_REUSE 3
+#define RESTIRDI_VISIBILITY_NEE_PLUS_PLUS 4
 #ifndef RESTIRDI_VISIBILITY
 #define RESTIRDI_VISIBILITY RESTIRDI_VISIBILITY_FULL
 #endif
@@ -29,7 +32,12 @@
 #ifndef RESTIRDI_VISCACHE_KEY_MODE
 #define RESTIRDI_VISCACHE_KEY_MODE 1
 #endif
-#define RESTIRDI_USES_VISCACHE (RESTIRDI_VISIBILITY == RESTIRDI_VISIBILITY_VISCACHE || RESTIRDI_CACHE_SELECTION != 0)
+// Final visibility decided from the table: the cache's estimator or NEE++'s rule.
+#define RESTIRDI_TABLE_FINAL_VISIBILITY (RESTIRDI_VISIBILITY == RESTIRDI_VISIBILITY_VISCACHE || RESTIRDI_VISIBILITY == RESTIRDI_VISIBILITY_NEE_PLUS_PLUS)
+#ifndef RESTIRDI_CACHED_CANDIDATES
+#define RESTIRDI_CACHED_CANDIDATES 0
+#endif
+#define RESTIRDI_USES_VISCACHE (RESTIRDI_TABLE_FINAL_VISIBILITY || RESTIRDI_CACHE_SELECTION != 0 || RESTIRDI_CACHED_CANDIDATES != 0)
 
 #if RESTIRDI_USES_VISCACHE
 #include "VisCache/VisCacheGpu.glsl"
@@ -50,17 +58,54 @@ vec3 visCacheFrameJitter() {
     return vec3(float(h >> 8u), float(h2 >> 8u), float(h3 >> 8u)) * (1.0 / 16777216.0);
 }
 
-/// One uniform number per subgroup, per frame and per use (the final visibility decision): a
-/// hash of the frame, the seed and the subgroup's position, so it depends neither on the table
-/// nor on any pixel's other random numbers. Each lane traces iff this u < its own p: every
-/// lane's estimate stays unbiased, and the lanes that skip skip together.
-float visCacheSubgroupUniform() {
+/// The uses of a subgroup's shared number: each is a different number (reusing one across
+/// stages would correlate a pixel's candidate test with its final ray).
+const uint kSubgroupUseFinal = 0x53554247u;
+const uint kSubgroupUseCandidate = 0x43414e44u;
+
+/// One uniform number per subgroup, per frame and per use: a hash of the frame, the seed, the
+/// use and the subgroup's position, so it depends neither on the table nor on any pixel's other
+/// random numbers. Each lane traces iff this u < its own p: every lane's estimate stays
+/// unbiased, and the lanes that skip skip together.
+float visCacheSubgroupUniform(uint use) {
     uint group = gl_WorkGroupID.x + gl_NumWorkGroups.x * (gl_WorkGroupID.y + gl_NumWorkGroups.y * gl_WorkGroupID.z);
     uint h = pcgHashVc(group * gl_NumSubgroups + gl_SubgroupID);
-    h = pcgHashVc(h ^ pcgHashVc(gVisCacheParams.frameIndex ^ pcgHashVc(gVisCacheParams.seed ^ 0x53554247u)));
+    h = pcgHashVc(h ^ pcgHashVc(gVisCacheParams.frameIndex ^ pcgHashVc(gVisCacheParams.seed ^ use)));
     return float(h >> 8u) * (1.0 / 16777216.0);
 }
 
+#if RESTIRDI_VISIBILITY == RESTIRDI_VISIBILITY_NEE_PLUS_PLUS
+/// NEE++'s voxel pair of a shadow ray: the voxels of the shading point and of the light point
+/// in a grid of kNeePlusPlusGridSize³ voxels over the scene's bounds (a directional light: the
+/// voxel where the ray leaves the grid, NEE++'s boundary layer). Points outside the bounds
+/// clamp to the boundary voxels. The table quantizes positions at its level-0 cell size (the
+/// VisCache pass runs one level, no jitter, no distance LOD for this rule: ReSTIRDI checks), so
+/// the query carries voxel coordinates scaled by that size.
+VisCacheQuery visCacheQueryOf(vec3 posW, vec3 N, vec3 dir, float lightDistance) {
+    vec3 a = (posW - gNeeGridOrigin.xyz) * gNeeGridScale.xyz;
+    vec3 b;
+    if (lightDistance < FLT_MAX) {
+        b = (posW + dir * lightDistance - gNeeGridOrigin.xyz) * gNeeGridScale.xyz;
+    } else {
+        vec3 d = dir * gNeeGridScale.xyz;
+        float t = FLT_MAX;
+        for (int i = 0; i < 3; ++i)
+            if (abs(d[i]) > 1e-12) t = min(t, ((d[i] > 0.0 ? gNeeGridOrigin.w : 0.0) - a[i]) / d[i]);
+        b = a + d * max(t, 0.0);
+    }
+    float n = gNeeGridOrigin.w; // voxels per axis
+    vec3 last = vec3(n - 0.5);  // the centre of the last voxel: clamped points stay inside the grid
+    float cell = cellSize(0u, 0, gVisCacheParams);
+    VisCacheQuery q;
+    q.posW = clamp(a, vec3(0.5), last) * cell;
+    q.posB = clamp(b, vec3(0.5), last) * cell;
+    q.normalW = N;
+    q.dirW = dir;
+    q.distance = lightDistance >= FLT_MAX ? kInfiniteDistance : lightDistance;
+    q.mode = kModePosPos;
+    return q;
+}
+#else
 /// The cache query of a shadow ray from s toward lp. PosPos keys need a finite light point;
 /// directional lights always use PosNormDirDist (their infinite distance bin).
 /// `lightDistance` is LightPoint.distance (FLT_MAX for a directional light).
@@ -74,6 +119,7 @@ VisCacheQuery visCacheQueryOf(vec3 posW, vec3 N, vec3 dir, float lightDistance) 
     q.mode = RESTIRDI_VISCACHE_KEY_MODE == 2 && lightDistance < FLT_MAX ? kModePosPos : kModePosNormDirDist;
     return q;
 }
+#endif
 
 VisCacheQuery visCacheShadowQuery(Surface s, LightPoint lp) { return visCacheQueryOf(s.posW, s.N, lp.dir, lp.distance); }
 #else
@@ -81,7 +127,7 @@ void visCacheBeginInvocation() {}
 void visCacheEndInvocation() {}
 #endif
 
-#if RESTIRDI_VISIBILITY == RESTIRDI_VISIBILITY_VISCACHE && RESTIRDI_VISCACHE_TRACING == RESTIRDI_VISCACHE_TRACING_COMPACTED
+#if RESTIRDI_TABLE_FINAL_VISIBILITY && RESTIRDI_VISCACHE_TRACING == RESTIRDI_VISCACHE_TRACING_COMPACTED
 // Compacted tracing: the shading pass decides every pixel's final ray and shades it with µ;
 // the rays it decided to trace are appended to a dense queue, and FinalTrace.comp traces them
 // (an indirect dispatch of exactly that many threads), records them and adds the correction
@@ -137,6 +183,34 @@ float targetVisibilityFactor(Surface s, LightPoint lp) {
 #endif
 }
 
+#if RESTIRDI_CACHED_CANDIDATES
+/// Hook 3: the candidate visibility test, gated by the cache (cachedCandidateVisibility). The
+/// test is traced with the cache's probability p (one number per subgroup, so skipped tests
+/// skip together) and recorded into the table; an untested sample stays in the reservoir and
+/// the final visibility estimate decides. No 1/p weight is needed: the test only ever removes a
+/// sample it found occluded, whose contribution f·V is zero here, and the ray-traced bias
+/// correction weights a reused sample by its visibility from the surface it came from
+/// (docs/DESIGN.md, "The cache on candidate visibility"). Returns the test's outcome.
+const uint kCandidateUntested = 0u, kCandidateVisible = 1u, kCandidateOccluded = 2u;
+
+uint cachedCandidateTest(Surface s, LightPoint lp, float contribution, float uRecord, inout uint rays) {
+    VisCacheQuery q = visCacheShadowQuery(s, lp);
+    vec3 jitter = visCacheFrameJitter();
+    VisCacheLookupResult r = visCacheLookup(q, jitter, kMaxLevels - 1u, gVisCacheParams, gVisCacheStats);
+    VisCacheDecision d = visCacheDecide(r.visible, r.total, contribution, visCacheSubgroupUniform(kSubgroupUseCandidate), gVisCacheParams);
+    if (!d.trace) {
+        VC_STAT_ADD(gVisCacheStats, kStatSkipped, 1u);
+        return kCandidateUntested;
+    }
+    VC_STAT_ADD(gVisCacheStats, kStatTraced, 1u);
+    ++rays;
+    float hitT = traceOcclusionDistance(offsetRayOrigin(s.posW, s.Ng), lp.dir, shadowRayLength(lp));
+    bool visible = hitT < 0.0;
+    visCacheRecord(q, visible, hitT, jitter, uRecord, gVisCacheParams, gVisCacheStats);
+    return visible ? kCandidateVisible : kCandidateOccluded;
+}
+#endif
+
 /// What the final visibility evaluation did, for the debug channel: (level + 1, µ, p, traced).
 vec4 gVisCacheDebugValue = vec4(0.0);
 /// A final ray traced in this invocation found the sample occluded (for discardInvisibleSamples).
@@ -147,14 +221,18 @@ bool gFinalTracedInvisible = false;
 float finalVisibilityEstimate(Surface s, LightPoint lp, vec3 contribution, vec2 u, inout uint rays) {
 #if RESTIRDI_VISIBILITY == RESTIRDI_VISIBILITY_NONE
     return 1.0; // no ray at all: biased wherever the light is occluded (a reference point only)
-#elif RESTIRDI_VISIBILITY == RESTIRDI_VISIBILITY_VISCACHE
+#elif RESTIRDI_TABLE_FINAL_VISIBILITY
     VisCacheQuery q = visCacheShadowQuery(s, lp);
     vec3 jitter = visCacheFrameJitter();
     VisCacheLookupResult r = visCacheLookup(q, jitter, kMaxLevels - 1u, gVisCacheParams, gVisCacheStats);
 #if RESTIRDI_VISCACHE_TRACING == RESTIRDI_VISCACHE_TRACING_SUBGROUP
-    u.x = visCacheSubgroupUniform();
+    u.x = visCacheSubgroupUniform(kSubgroupUseFinal);
 #endif
+#if RESTIRDI_VISIBILITY == RESTIRDI_VISIBILITY_NEE_PLUS_PLUS
+    VisCacheDecision d = neePlusPlusDecide(r.visible, r.total, u.x);
+#else
     VisCacheDecision d = visCacheDecide(r.visible, r.total, luminance(contribution), u.x, gVisCacheParams);
+#endif
     gVisCacheDebugValue = vec4(float(r.level + 1), d.mu, d.p, d.trace ? 1.0 : 0.0);
     float V = 0.0;
     if (d.trace) {
@@ -166,8 +244,8 @@ float finalVisibilityEstimate(Surface s, LightPoint lp, vec3 contribution, vec2 
         gFinalTraceWanted = true;
         gFinalTraceRequest.originTMax = vec4(origin, tMax);
         gFinalTraceRequest.dirDistance = vec4(lp.dir, lp.distance);
-        gFinalTraceRequest.posMu = vec4(q.posW, d.mu);
-        gFinalTraceRequest.normalP = vec4(q.normalW, d.p);
+        gFinalTraceRequest.posMu = vec4(s.posW, d.mu); // the query is rebuilt from it (NEE++: in voxels)
+        gFinalTraceRequest.normalP = vec4(s.N, d.p);
         gFinalTraceRequest.weight = vec4(contribution, 0.0);
         gFinalTraceRequest.pixelU = uvec4(0u, floatBitsToUint(u.y), 0u, 0u); // pixel: set by the caller
         return d.mu;

@@ -51,6 +51,7 @@ const char* toString(ReSTIRDI::Visibility v) {
     case ReSTIRDI::Visibility::VisCache: return "VisCache";
     case ReSTIRDI::Visibility::None: return "None";
     case ReSTIRDI::Visibility::Reuse: return "Reuse";
+    case ReSTIRDI::Visibility::NeePlusPlus: return "NEE++";
     }
     return "?";
 }
@@ -79,6 +80,23 @@ template <typename T> T parseRange(const Properties& props, const char* key, T d
     if (!(value >= lo && value <= hi)) // also rejects NaN
         throwError(ReSTIRDI::kType, ": property '", key, "' must be in [", lo, ", ", hi, "], got ", value);
     return value;
+}
+
+/// NEE++'s rule reads voxel-pair counts: the VisCache pass must key position × position at one
+/// level, with fixed cells (no jitter, no distance LOD) and every count trusted. Anything else
+/// would be a different rule, so it stops here naming the property.
+void requireNeePlusPlusTable(const VisCacheBinding& binding) {
+    const shader::VisCacheParams& p = binding.params;
+    const char* wrong = binding.keyMode != shader::kModePosPos ? "keyMode \"PosPos\""
+                        : p.levelCount != 1                   ? "levels 1"
+                        : (p.flags & shader::kFlagJitter)      ? "jitter false"
+                        : (p.flags & shader::kFlagDistanceLod) ? "distanceLod false"
+                        : p.trustThreshold != 1                ? "trustThreshold 1"
+                        : p.maxHistory != 255                  ? "maxHistory 255 (NEE++'s 8-bit counters)"
+                                                               : nullptr;
+    if (wrong)
+        throwError(ReSTIRDI::kType, ": visibility \"NEE++\" keeps voxel-pair counts in the VisCache pass's table, which needs ", wrong,
+                   " (scripts/graphs/ReSTIRDI_VisCache.py sets them up for visibility \"NEE++\")");
 }
 
 template <typename T> void setIfUsed(ComputeVars& vars, const char* name, const T& value) {
@@ -112,11 +130,18 @@ ReSTIRDI::ReSTIRDI(std::shared_ptr<Device> device, const Properties& props) : Re
     mNormalThreshold = parseRange<double>(props, "normalThreshold", 0.5, -1.0, 1.0);
     mSeed = props.get<uint32_t>("seed", 0);
     mVisibility = parseChoice(props, "visibility", Visibility::Full,
-                              {Visibility::Full, Visibility::Reuse, Visibility::VisCache, Visibility::None});
+                              {Visibility::Full, Visibility::Reuse, Visibility::VisCache, Visibility::NeePlusPlus, Visibility::None});
     mFinalVisibilityMaxAge = uint32_t(parseRange<int64_t>(props, "finalVisibilityMaxAge", 4, 1, 255));
     mFinalVisibilityMaxDistance = parseRange<double>(props, "finalVisibilityMaxDistance", 16.0, 0.0, 1.0e6);
     mDiscardInvisibleSamples = props.get<bool>("discardInvisibleSamples", false);
     mCacheSelection = props.get<bool>("cacheSelection", false);
+    mCachedCandidateVisibility = props.get<bool>("cachedCandidateVisibility", false);
+    // The gated test keeps untested samples, which only the cache's final estimate (or a full
+    // ray) may shade; the cache learns from both stages' rays.
+    if (mCachedCandidateVisibility && !(mCandidateVisibility && mVisibility == Visibility::VisCache))
+        throwError(kType, ": property 'cachedCandidateVisibility' gates the candidate test with the cache: it needs "
+                          "'candidateVisibility' true and 'visibility' \"VisCache\" (got candidateVisibility ",
+                   mCandidateVisibility ? "true" : "false", ", visibility \"", toString(mVisibility), "\")");
     props.warnUnknownKeys(kType);
     mStages = {Stage{"candidates", "RenderPasses/ReSTIRDI/InitialCandidates.comp", nullptr},
                Stage{"temporal", "RenderPasses/ReSTIRDI/TemporalResampling.comp", nullptr},
@@ -133,6 +158,7 @@ Properties ReSTIRDI::getProperties() const {
     p.set("initialLightSamples", mInitialLightSamples);
     p.set("initialBrdfSamples", mInitialBrdfSamples);
     p.set("candidateVisibility", mCandidateVisibility);
+    p.set("cachedCandidateVisibility", mCachedCandidateVisibility);
     p.set("sameFrameSkip", mSameFrameSkip);
     p.set("biasCorrection", std::string(toString(mBiasCorrection)));
     p.set("maxHistoryLength", mMaxHistoryLength);
@@ -226,6 +252,15 @@ void ReSTIRDI::bindStage(Stage& stage, const RenderData& renderData, uvec2 dims)
     setIfUsed(vars, "gHistoryValid", uint32_t(mFrameCount > 0 ? 1 : 0));
     setIfUsed(vars, "gFinalVisibilityMaxAge", mFinalVisibilityMaxAge);
     setIfUsed(vars, "gFinalVisibilityMaxDistance", float(mFinalVisibilityMaxDistance));
+    if (vars.hasVariable("gNeeGridOrigin")) {
+        // NEE++'s grid: kNeePlusPlusGridSize voxels along each axis of the scene's bounds (a flat
+        // axis gets voxels of the longest axis's size, so it is never divided by zero).
+        vec3 lo = mScene->boundsMin(), extent = mScene->boundsMax() - lo;
+        float floorExtent = std::max(std::max(extent.x, std::max(extent.y, extent.z)), 1e-30f);
+        vec3 scale = float(kNeePlusPlusGridSize) / glm::max(extent, vec3(floorExtent / float(kNeePlusPlusGridSize)));
+        vars.set("gNeeGridOrigin", vec4(lo, float(kNeePlusPlusGridSize)));
+        vars.set("gNeeGridScale", vec4(scale, 0.0f));
+    }
 }
 
 void ReSTIRDI::runStage(RenderContext& ctx, Stage& stage, uvec2 dims) {
@@ -254,7 +289,8 @@ void ReSTIRDI::execute(RenderContext& ctx, const RenderData& renderData) {
 
     // The cache is found through the graph's dictionary (the VisCache pass runs first, ordered
     // by an execution edge). Without it, visibility falls back to full shadow rays, said once.
-    const bool wantsCache = mVisibility == Visibility::VisCache || mCacheSelection;
+    const bool tableVisibility = mVisibility == Visibility::VisCache || mVisibility == Visibility::NeePlusPlus;
+    const bool wantsCache = tableVisibility || mCacheSelection;
     VisCacheBinding binding = renderData.getDictionary().getOr<VisCacheBinding>(kVisCacheDictionaryKey, VisCacheBinding{});
     if (wantsCache && !binding.table && !binding.fallback && !mWarnedNoCache) {
         logWarning(kType, " '", getName(), "': visibility '", toString(mVisibility), "'", mCacheSelection ? " with cacheSelection" : "",
@@ -263,7 +299,8 @@ void ReSTIRDI::execute(RenderContext& ctx, const RenderData& renderData) {
     }
     // Where the VisCache pass fell back (a scene too small for the cache to pay), trace as Full.
     mCacheTable = wantsCache && !binding.fallback ? binding.table : nullptr;
-    Visibility visibility = mVisibility == Visibility::VisCache && !mCacheTable ? Visibility::Full : mVisibility;
+    Visibility visibility = tableVisibility && !mCacheTable ? Visibility::Full : mVisibility;
+    if (visibility == Visibility::NeePlusPlus) requireNeePlusPlusTable(binding);
     mFallback = wantsCache && binding.fallback;
     defines["RESTIRDI_VISIBILITY"] = std::to_string(uint32_t(visibility));
     // Without candidate visibility no reservoir is marked, so there is nothing to skip.
@@ -271,10 +308,12 @@ void ReSTIRDI::execute(RenderContext& ctx, const RenderData& renderData) {
     defines["RESTIRDI_DISCARD_INVISIBLE"] = mDiscardInvisibleSamples ? "1" : "0";
     defines["RESTIRDI_FINAL_WRITES_RESERVOIRS"] = mDiscardInvisibleSamples || visibility == Visibility::Reuse ? "1" : "0";
     defines["RESTIRDI_CACHE_SELECTION"] = mCacheSelection && mCacheTable ? "1" : "0";
+    defines["RESTIRDI_CACHED_CANDIDATES"] = mCachedCandidateVisibility && visibility == Visibility::VisCache ? "1" : "0";
     defines["RESTIRDI_VISCACHE_KEY_MODE"] = std::to_string(binding.keyMode);
     defines["VISCACHE_STATISTICS"] = binding.statistics ? "1" : "0";
     defines["RESTIRDI_VISCACHE_TRACING"] = std::to_string(uint32_t(binding.tracing));
-    const bool compacted = visibility == Visibility::VisCache && binding.tracing == VisCacheTracing::Compacted;
+    const bool compacted = (visibility == Visibility::VisCache || visibility == Visibility::NeePlusPlus) &&
+                           binding.tracing == VisCacheTracing::Compacted;
     if (defines != mStageDefines) {
         for (auto& stage : mStages)
             stage.pass = stage.name == kFinalTraceStage && !compacted ? nullptr : ComputePass::create(mDevice, stage.shaderFile, defines);

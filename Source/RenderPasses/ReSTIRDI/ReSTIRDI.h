@@ -22,6 +22,9 @@ namespace viscache {
 ///   lightSampler         "Uniform" | "Power" (default)
 ///   initialLightSamples  1..64, default 8;  initialBrdfSamples 0..1, default 1
 ///   candidateVisibility  bool, default true
+///   cachedCandidateVisibility bool, default false: the cache gates the candidate test (traced
+///                        with the cache's probability and recorded; an untested sample stays);
+///                        needs candidateVisibility and visibility "VisCache"
 ///   sameFrameSkip        bool, default true: no final ray where this frame's candidate test
 ///                        already traced the same ray (the pixel kept its own visible sample)
 ///   biasCorrection       "Off" | "Basic" (default) | "RayTraced"
@@ -29,8 +32,10 @@ namespace viscache {
 ///   depthThreshold       default 0.1;  normalThreshold default 0.5;  seed default 0
 ///   visibility           "Full" (default: a shadow ray every time) | "Reuse" (RTXDI's
 ///                        final-visibility reuse: biased) | "VisCache" (the cache's unbiased
-///                        control-variate estimate; needs a VisCache pass) | "None" (no final
-///                        ray: biased, a reference point)
+///                        control-variate estimate; needs a VisCache pass) | "NEE++" (NEE++'s
+///                        rule on the same table: voxel-pair counts, traced with the visible
+///                        fraction below 0.025; needs a VisCache pass set up for it, docs/USAGE.md)
+///                        | "None" (no final ray: biased, a reference point)
 ///   finalVisibilityMaxAge 1..255, default 4; finalVisibilityMaxDistance px, default 16 (Reuse)
 ///   discardInvisibleSamples bool, default false: a traced final ray that finds the sample
 ///                        occluded empties the reservoir (next frame's history)
@@ -46,7 +51,10 @@ public:
 
     enum class Mode : uint32_t { NoResampling, Temporal, Spatial, Spatiotemporal };
     enum class BiasCorrection : uint32_t { Off = 0, Basic = 1, RayTraced = 2, Pairwise = 3 }; // = kBiasCorrection* in the shaders
-    enum class Visibility : uint32_t { Full = 0, VisCache = 1, None = 2, Reuse = 3 }; // = RESTIRDI_VISIBILITY_* in VisCacheHooks.glsl
+    enum class Visibility : uint32_t { Full = 0, VisCache = 1, None = 2, Reuse = 3, NeePlusPlus = 4 }; // = RESTIRDI_VISIBILITY_* in VisCacheHooks.glsl
+    /// NEE++'s voxel grid: voxels per axis over the scene's bounds, as its open implementation
+    /// runs it (a constant: the competitor is measured as published, never tuned).
+    static constexpr uint32_t kNeePlusPlusGridSize = 16;
 
     static std::shared_ptr<ReSTIRDI> create(std::shared_ptr<Device> device, const Properties& props);
 
@@ -74,6 +82,7 @@ private:
     uint32_t mInitialLightSamples = 8;
     uint32_t mInitialBrdfSamples = 1;
     bool mCandidateVisibility = true;
+    bool mCachedCandidateVisibility = false; ///< the cache gates the candidate test (needs visibility VisCache)
     bool mSameFrameSkip = true;
     BiasCorrection mBiasCorrection = BiasCorrection::Basic;
     double mMaxHistoryLength = 20.0; ///< double: round-trips through the JSON properties exactly
