@@ -229,6 +229,8 @@ void bindRunner(py::module_& module) {
                                  "The part of scene_load_ms spent building the bottom-level acceleration structures, ms.");
     mogwai.def_property_readonly("scene_triangle_count", sceneStat([](const Scene& s) { return s.triangleCount(); }),
                                  "Triangles of the scene's meshes (each mesh once, however often it is instanced).");
+    mogwai.def_property_readonly("scene_box_crossings", sceneStat([](const Scene& s) { return s.boxCrossings(); }),
+                                 "The mean number of triangle bounding boxes a random line through the scene's bounds crosses.");
     mogwai.def_property_readonly("scene_light_count", sceneStat([](const Scene& s) { return s.lightCount(); }),
                                  "Punctual lights plus emissive triangles (every instance's).");
 }

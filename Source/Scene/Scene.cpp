@@ -66,7 +66,41 @@ void placeLight(PunctualLight& light, const mat4& world) {
     if (glm::length(direction) > 0.0f && std::isfinite(glm::length(direction))) light.direction = glm::normalize(direction);
 }
 
+
+
+double boxSurfaceArea(vec3 lo, vec3 hi) {
+    vec3 e = glm::max(hi - lo, vec3(0.0f));
+    return 2.0 * (double(e.x) * e.y + double(e.y) * e.z + double(e.z) * e.x);
+}
+
+/// Calls visit(a, b, c) with every instance's triangles in world space.
+template <typename Visit> void forEachWorldTriangle(const SceneData& data, Visit&& visit) {
+    for (const MeshInstance& inst : data.instances) {
+        if (inst.meshIndex >= data.meshes.size()) continue;
+        const Mesh& mesh = data.meshes[inst.meshIndex];
+        for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+            auto world = [&](size_t k) { return vec3(inst.transform * vec4(mesh.positions[mesh.indices[t + k]], 1.0f)); };
+            visit(world(0), world(1), world(2));
+        }
+    }
+}
+
 } // namespace
+
+double meanBoxCrossings(const SceneData& data) {
+    vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+    forEachWorldTriangle(data, [&](vec3 a, vec3 b, vec3 c) {
+        lo = glm::min(lo, glm::min(a, glm::min(b, c)));
+        hi = glm::max(hi, glm::max(a, glm::max(b, c)));
+    });
+    const double sceneArea = lo.x <= hi.x ? boxSurfaceArea(lo, hi) : 0.0;
+    if (!(sceneArea > 0.0)) return 0.0;
+    double sum = 0.0;
+    forEachWorldTriangle(data, [&](vec3 a, vec3 b, vec3 c) {
+        sum += boxSurfaceArea(glm::min(a, glm::min(b, c)), glm::max(a, glm::max(b, c)));
+    });
+    return sum / sceneArea;
+}
 
 std::shared_ptr<Scene> Scene::load(std::shared_ptr<Device> device, const std::string& path, const ImportOptions& options) {
     auto start = std::chrono::steady_clock::now();
@@ -179,6 +213,7 @@ void Scene::upload() {
         mBoundsMin = lo;
         mBoundsMax = hi;
     }
+    mBoxCrossings = meanBoxCrossings(mData);
     if (instances.empty()) instances.push_back({});
     mInstanceBuffer = Buffer::createFrom(mDevice, instances);
     mTlas = TopLevelAS::build(mDevice, accelInstances());

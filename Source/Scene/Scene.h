@@ -75,6 +75,9 @@ public:
     /// origin for an empty scene).
     vec3 boundsMin() const { return mBoundsMin; }
     vec3 boundsMax() const { return mBoundsMax; }
+    /// The mean number of triangle bounding boxes a random line through the scene's bounds
+    /// crosses (every instance's triangles, as loaded): meanBoxCrossings(), below.
+    double boxCrossings() const { return mBoxCrossings; }
     /// Every light with its power and sampling tables (SceneLights, SceneLightSampling).
     std::shared_ptr<LightCollection> lights() const { return mLights; }
     uint32_t lightCount() const { return mLightCount; }
@@ -126,6 +129,16 @@ private:
     float mSceneRadius = 1.0f;
     vec3 mBoundsMin{-1.0f};
     vec3 mBoundsMax{1.0f};
+    double mBoxCrossings = 0.0;
 };
+
+/// The mean number of triangle bounding boxes a uniformly random line through the scene's
+/// bounds crosses, Σ area(box_t) / area(box_scene), over every instance's triangles: by the
+/// Cauchy-Crofton formula a random line that meets a convex body B meets a convex body b inside
+/// it with probability area(b) / area(B). Whatever the BVH, a ray spanning the scene tests at
+/// least the triangles whose boxes it crosses, so this measures the part of a ray's cost that
+/// grows where triangles overlap (long thin bars across the scene, foliage) rather than with
+/// their number. Deterministic, from the geometry alone: the VisCache fallback decides by it.
+double meanBoxCrossings(const SceneData& data);
 
 } // namespace viscache

@@ -96,9 +96,10 @@ TEST_F(VisCachePipelineTest, WithoutAVisCachePassReSTIRFallsBackToFullRaysAndSay
     EXPECT_EQ(err.find("needs a VisCache pass in the graph", first + 1), std::string::npos) << "warned more than once:\n" << err;
 }
 
-// Pillars has 770 triangles, below the default fallbackTriangles: the shipped VisCache pass
-// traces every final ray (the same rays as Full, frame for frame) and says so; with the
-// threshold at 0 it caches.
+// Pillars has 770 triangles, below the default fallbackTriangles, and a random line crosses 2.4
+// of their boxes, below the default fallbackBoxCrossings: the shipped VisCache pass traces every
+// final ray (the same rays as Full, frame for frame) and says so; with either threshold below
+// Pillars' value it caches.
 TEST_F(VisCachePipelineTest, FallsBackToTracingEveryRayWhereTheSceneIsTooSmallForTheCacheToPay) {
     auto scene = pillars();
     auto full = makeGraph(scene, "Full", false, 5);
@@ -112,6 +113,11 @@ TEST_F(VisCachePipelineTest, FallsBackToTracingEveryRayWhereTheSceneIsTooSmallFo
         EXPECT_EQ(fallbackRays, fullRays) << "frame " << frame;
     }
     EXPECT_LT(cachingRays, fullRays) << "with fallbackTriangles 0 the cache skips rays";
+    EXPECT_NEAR(scene->boxCrossings(), 2.4, 0.05);
+    auto cluttered = makeGraph(scene, "VisCache", true, 5, false, kDims, {{"fallback", true}, {"fallbackBoxCrossings", 2.0}});
+    renderFrame(*cluttered);
+    EXPECT_EQ(cluttered->getStatistics().at("VisCache").at("fallback"), 0.0)
+        << "a scene whose boxes a line crosses more often than fallbackBoxCrossings caches";
     EXPECT_EQ(fallback->getStatistics().at("VisCache").at("fallback"), 1.0);
     EXPECT_EQ(fallback->getStatistics().at("ReSTIRDI").at("cacheFallback"), 1.0);
     EXPECT_EQ(caching->getStatistics().at("VisCache").at("fallback"), 0.0);

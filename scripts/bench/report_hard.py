@@ -297,6 +297,24 @@ def findings(scenes, measures, verdicts, has_box=True):
             need = repeats_for_target(m["repeatVariance"] * repeats, m["referenceVariance"])
             needs.append(f"{scene} {100 * m['detectable']:.2f} % (0.5 % needs {need})")
     lines.append(f"- Power: unbiased Full's detectable bias (90 % power) with these repeats: {'; '.join(needs)}.")
+    # The rays a visibility rule decides (candidate + final) against unbiased Full's, with the
+    # bias-correction rays (temporal + spatial, which no rule here touches) beside.
+    def decided(m):
+        return m["rays"]["candidates"] + m["rays"]["final"]
+
+    ray_cells = {}
+    for config in [c for c in by[scenes[0]] if c != BASE] if scenes else []:
+        cells = []
+        for scene in scenes:
+            m, base = by[scene].get(config), by[scene].get(BASE)
+            if m and base and decided(base) > 0:
+                cells.append(f"{scene} {100 * (1 - decided(m) / decided(base)):.0f} % "
+                             f"({fmt(decided(m))} of {fmt(decided(base))}; bias correction "
+                             f"{fmt(m['rays']['temporal'] + m['rays']['spatial'])})")
+        ray_cells[config] = cells
+    if ray_cells:
+        lines.append("- Candidate + final shadow rays per pixel, fewer than unbiased Full's by: " + "; ".join(
+            f"`{config}` {', '.join(cells)}" for config, cells in ray_cells.items() if cells) + ".")
     for config in [c for c in by[scenes[0]] if c not in (BASE, "None")] if scenes else []:
         cells = []
         for scene in scenes:

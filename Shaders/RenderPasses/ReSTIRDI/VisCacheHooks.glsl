@@ -184,10 +184,13 @@ float targetVisibilityFactor(Surface s, LightPoint lp) {
 }
 
 #if RESTIRDI_CACHED_CANDIDATES
-/// Hook 3: the candidate visibility test, gated by the cache (cachedCandidateVisibility). The
-/// test is traced with the cache's probability p (one number per subgroup, so skipped tests
-/// skip together) and recorded into the table; an untested sample stays in the reservoir and
-/// the final visibility estimate decides. No 1/p weight is needed: the test only ever removes a
+/// Hook 3: the candidate visibility test, gated by the cache (cachedCandidateVisibility). A
+/// candidate the cache believes visible (µ >= 0.5) is tested with the cache's probability p
+/// (one number per subgroup, so skipped tests skip together); one it believes occluded, or
+/// knows nothing about, is always tested, since removing occluded samples before reuse is what
+/// the test is for (skipping those too measured 1.2-3x the relMSE: docs/DESIGN.md). Every
+/// traced test is recorded into the table; an untested sample stays in the reservoir and the
+/// final visibility estimate decides. No 1/p weight is needed: the test only ever removes a
 /// sample it found occluded, whose contribution f·V is zero here, and the ray-traced bias
 /// correction weights a reused sample by its visibility from the surface it came from
 /// (docs/DESIGN.md, "The cache on candidate visibility"). Returns the test's outcome.
@@ -198,7 +201,7 @@ uint cachedCandidateTest(Surface s, LightPoint lp, float contribution, float uRe
     vec3 jitter = visCacheFrameJitter();
     VisCacheLookupResult r = visCacheLookup(q, jitter, kMaxLevels - 1u, gVisCacheParams, gVisCacheStats);
     VisCacheDecision d = visCacheDecide(r.visible, r.total, contribution, visCacheSubgroupUniform(kSubgroupUseCandidate), gVisCacheParams);
-    if (!d.trace) {
+    if (!d.trace && d.mu >= 0.5) {
         VC_STAT_ADD(gVisCacheStats, kStatSkipped, 1u);
         return kCandidateUntested;
     }

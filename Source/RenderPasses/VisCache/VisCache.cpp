@@ -80,6 +80,9 @@ VisCache::VisCache(std::shared_ptr<Device> device, const Properties& props) : Re
     mTracing = parseTracing(props.get<std::string>("tracing", tracingName(mTracing)));
     mFallbackEnabled = props.get<bool>("fallback", mFallbackEnabled);
     mFallbackTriangles = props.get<uint64_t>("fallbackTriangles", mFallbackTriangles);
+    mFallbackBoxCrossings = props.get<double>("fallbackBoxCrossings", mFallbackBoxCrossings);
+    if (!(mFallbackBoxCrossings >= 0.0 && mFallbackBoxCrossings <= 1e30))
+        throwError(kType, ": property 'fallbackBoxCrossings' must be a number >= 0, got ", mFallbackBoxCrossings);
     props.warnUnknownKeys(kType);
 }
 
@@ -107,6 +110,7 @@ Properties VisCache::getProperties() const {
     p.set("tracing", std::string(tracingName(mTracing)));
     p.set("fallback", mFallbackEnabled);
     p.set("fallbackTriangles", mFallbackTriangles);
+    p.set("fallbackBoxCrossings", mFallbackBoxCrossings);
     return p;
 }
 
@@ -120,7 +124,8 @@ void VisCache::setScene(RenderContext&, const std::shared_ptr<Scene>& scene) {
     mScene = scene;
     mClearPending = true; // predictions of another scene are meaningless here
     // A deterministic decision (the scene's size, never a timer), so images stay reproducible.
-    mFallback = mFallbackEnabled && scene && scene->triangleCount() < mFallbackTriangles;
+    mFallback = mFallbackEnabled && scene && scene->triangleCount() < mFallbackTriangles &&
+                scene->boxCrossings() < mFallbackBoxCrossings;
     if (mFallback) {
         mTable = nullptr; // its memory is not needed; a larger scene later makes a new one
         mFrameCounters.fill(0);
@@ -128,7 +133,9 @@ void VisCache::setScene(RenderContext&, const std::shared_ptr<Scene>& scene) {
     }
     if (mFallback)
         logInfo(kType, ": the scene has ", scene->triangleCount(), " triangles (fewer than fallbackTriangles = ", mFallbackTriangles,
-                "): its shadow rays cost less than caching them, so every final ray is traced (statistics: fallback = 1)");
+                ") and a random line crosses ", scene->boxCrossings(), " of their boxes (fewer than fallbackBoxCrossings = ",
+                mFallbackBoxCrossings, "): its shadow rays cost less than caching them, so every final ray is traced "
+                "(statistics: fallback = 1)");
     mFramesSinceMotion = UINT32_MAX;
 }
 

@@ -20,6 +20,11 @@ public:
     /// on lavapipe: docs/DESIGN.md, "What the cache costs"), so by default the pass falls back
     /// to tracing every ray.
     static constexpr uint64_t kDefaultFallbackTriangles = 16384;
+    /// ... unless its triangles overlap so much that a random line crosses this many of their
+    /// bounding boxes (meanBoxCrossings in Scene.h): there rays are dear however few the
+    /// triangles (Gratings: 2,140 triangles, 19.5 crossings, the cache pays; every other small
+    /// benchmark scene has 1.7-5.4 and the cache loses or breaks even).
+    static constexpr double kDefaultFallbackBoxCrossings = 10.0;
 
     static std::shared_ptr<VisCache> create(std::shared_ptr<Device> device, const Properties& props);
 
@@ -45,8 +50,9 @@ private:
     uint32_t mSeed = 0;
     bool mStatistics = false;         ///< consumers count (VISCACHE_STATISTICS); off: only the decay sweep counts
     VisCacheTracing mTracing = VisCacheTracing::Compacted;
-    bool mFallbackEnabled = true;     ///< trace everything where the scene is smaller than mFallbackTriangles
+    bool mFallbackEnabled = true;     ///< trace everything where the scene is small and uncluttered
     uint64_t mFallbackTriangles = kDefaultFallbackTriangles;
+    double mFallbackBoxCrossings = kDefaultFallbackBoxCrossings;
     bool mFallback = false;           ///< in effect for the current scene
     std::shared_ptr<Scene> mScene;
     std::shared_ptr<VisCacheTable> mTable;
