@@ -287,7 +287,7 @@ def fmt_interval(value):
     return f"{m:.3f} [{lo:.3f}, {hi:.3f}]"
 
 
-def markdown_section(data):
+def markdown_section(data, images=None):
     """The RESULTS.md section of one cost.py run (report.py --section cost-<suite>)."""
     s = data["settings"]
     tables = any("table" in e for configs in data["summary"].values() for e in configs.values())

@@ -12,7 +12,10 @@ from summary import fit_exponent, sweep  # noqa: E402
 
 # The comparison that matters drawn strong, the ablations thin and grey-ish.
 STYLE = {"Full": ("black", "-", 2.2), "None": ("tab:red", ":", 2.0), "VisCache": ("tab:blue", "-", 2.2),
-         "VisCache+sel": ("tab:cyan", "--", 2.0), "fixed_probability": ("tab:orange", "-.", 2.0)}
+         "VisCache+sel": ("tab:cyan", "--", 2.0), "fixed_probability": ("tab:orange", "-.", 2.0),
+         # the competing rules of the hard suite
+         "Reuse": ("tab:green", "-", 1.6), "Reuse+discard": ("tab:olive", "-", 1.4), "NEE++": ("tab:purple", "-", 1.6),
+         "VisCache+cand": ("tab:brown", "-", 1.6)}
 ABLATION = ("0.6", "-", 0.9)
 DPI = 110
 
@@ -295,3 +298,42 @@ def plot_all(res, directory, read_rgb, root):
         if any(r["sweep"] == "capacity" for r in res.data["scaling"]):
             out["capacity"] = capacity(res, os.path.join(directory, "capacity.png"))
     return out
+
+
+def hard_tradeoff(scenes, measures, biased, path):
+    """Speed against error on the hard scenes: per scene, each configuration's ms/frame ratio
+    against unbiased Full (x) and its equal-frame relMSE ratio (y), both with their 95 %
+    intervals; a configuration whose bias the section detects is drawn hollow. Lower left of
+    (1, 1) is faster and no noisier than Full; the equal-time ratio combines the two."""
+    cols = min(2, len(scenes))
+    rows = math.ceil(len(scenes) / cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(5.2 * cols, 4.2 * rows), squeeze=False)
+    for ax, scene in zip(axes.flat, scenes):
+        for m in measures[scene]:
+            if m["msRatio"] is None or m["equalFrame"] is None:
+                continue
+            (x, x_lo, x_hi), (y, y_lo, y_hi) = m["msRatio"][:3], m["equalFrame"][:3]
+            color, _, width = style(m["config"])
+            hollow = (scene, m["config"]) in biased
+            ax.errorbar([x], [y], xerr=[[x - x_lo], [x_hi - x]], yerr=[[y - y_lo], [y_hi - y]], fmt="o",
+                        color=color, mfc="white" if hollow else color, ms=6, lw=min(width, 1.4), capsize=2)
+            ax.annotate(m["config"], (x, y), textcoords="offset points", xytext=(4, 3), fontsize=7)
+        ax.plot([1.0], [1.0], marker="s", color="black", ms=6)
+        ax.annotate("Full", (1.0, 1.0), textcoords="offset points", xytext=(4, -9), fontsize=7)
+        ax.axhline(1.0, color="0.7", lw=0.8, ls="--")
+        ax.axvline(1.0, color="0.7", lw=0.8, ls="--")
+        ax.set_yscale("log")
+        ax.yaxis.set_major_locator(matplotlib.ticker.FixedLocator([0.1, 0.15, 0.2, 0.3, 0.5, 0.7, 0.85, 1.0, 1.2, 1.5, 2, 3, 5]))
+        ax.yaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%.2g"))
+        ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        ax.set_title(scene, fontsize=10)
+        ax.set_xlabel("ms/frame ÷ unbiased Full")
+        ax.set_ylabel("equal-frame relMSE ÷ unbiased Full")
+        ax.grid(True, which="major", alpha=0.3)
+    for ax in list(axes.flat)[len(scenes):]:
+        ax.axis("off")
+    fig.suptitle("Hard scenes: speed against error (hollow: bias detected)", fontsize=11)
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path

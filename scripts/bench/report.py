@@ -321,7 +321,8 @@ def main():
                 text = fh.read()
         except OSError as e:
             sys.exit(f"error: {args.output}: {e} (a full report.py run writes it first)")
-        text = splice_section(text, args.section, section_block(args.section, section_results[args.section]))
+        images = os.path.abspath(args.images or os.path.join(os.path.dirname(os.path.abspath(args.output)), "images"))
+        text = splice_section(text, args.section, section_block(args.section, section_results[args.section], images))
         with open(args.output + ".tmp", "w") as fh:
             fh.write(text)
         os.replace(args.output + ".tmp", args.output)
@@ -343,7 +344,7 @@ def main():
     if dynamic:
         text += "\n" + dynamic.rstrip("\n") + "\n"
     for name in SECTIONS:
-        text = splice_section(text, name, section_block(name, section_results[name]))
+        text = splice_section(text, name, section_block(name, section_results[name], images))
     os.makedirs(os.path.dirname(os.path.abspath(args.output)), exist_ok=True)
     with open(args.output + ".tmp", "w") as fh:
         fh.write(text)
@@ -358,9 +359,9 @@ def bias_corrections(settings):
     return names[0] if len(names) == 1 else "/".join(names)
 
 
-def section_block(name, results_dir):
+def section_block(name, results_dir, images_dir=None):
     """A section (`name` of SECTIONS) between its markers, or a note naming the command that
-    makes it."""
+    makes it; a section's plots go to `images_dir` (beside the report)."""
     begin, end, title, command, filename, suites, renderer = SECTIONS[name]
     path = os.path.join(results_dir, filename)
     if os.path.exists(path):
@@ -370,7 +371,7 @@ def section_block(name, results_dir):
         if suite not in suites:
             sys.exit(f"error: {path}: a run of --suite {suite}; the section '{title}' holds a run of "
                      f"--suite {' or '.join(suites)}")
-        body = renderer(data)
+        body = renderer(data, images_dir)
     else:
         body = f"## {title}\n\nNot measured yet: `{command}`, then `{REPORT_COMMAND} --section {name}`.\n"
     return f"{begin}\n{body.rstrip()}\n{end}\n"

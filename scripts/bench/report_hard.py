@@ -132,7 +132,9 @@ def config_line(c, settings):
             + (f", ReSTIRDI {restir}" if restir else "") + ")")
 
 
-def markdown_section(data):
+def markdown_section(data, images=None):
+    """The section's Markdown; with `images` (a folder beside the report) the hard suites also
+    draw their speed-against-error plot there and link it."""
     res = Results(data)
     s = data["settings"]
     frames, size = s["frames"], f"{s['width']}×{s['height']}"
@@ -154,6 +156,13 @@ def markdown_section(data):
                 p_values.append(m["added"][3])
     rejected, adjusted = stats.holm(p_values, ALPHA)
     verdicts = {key: (rej, adj) for key, rej, adj in zip(tests, rejected, adjusted)}
+    plot = None
+    if images and suite in ("hard", "hard_quick"):
+        import plots
+        os.makedirs(images, exist_ok=True)
+        biased = {(scene, m["config"]) for scene in s["scenes"] for m in measures[scene]
+                  if verdicts.get((scene, m["config"]), (False,))[0] or verdicts.get((scene, m["config"], BASE), (False,))[0]}
+        plot = plots.hard_tradeoff(s["scenes"], measures, biased, os.path.join(images, "hard_tradeoff.png"))
 
     out = [f"## {TITLES.get(suite, TITLES['hard'])}", ""]
     if suite == "pmin":
@@ -208,6 +217,10 @@ def markdown_section(data):
                f"finds with 90 % power; bias − Full's: the paired difference from unbiased Full in the same repeat "
                f"(the reference's error and much shared noise cancel, so it sees smaller biases); verdicts: "
                f"Holm-corrected over all {len(p_values)} bias tests of this section at α = {ALPHA}.")
+    if plot:
+        out += ["", f"![Speed against error on the hard scenes: ms/frame and equal-frame relMSE against unbiased "
+                    f"Full per configuration, 95 % intervals; hollow where a bias is detected]"
+                    f"(images/{os.path.basename(plot)})"]
     for scene in s["scenes"]:
         out += ["", f"### {scene}", ""]
         if scene in res.animated:
