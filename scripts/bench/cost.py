@@ -301,7 +301,7 @@ def markdown_section(data, images=None):
              "F = (T_final − T_final(None)) / (T_final(Full) − T_final(None)): what a configuration's final visibility "
              "costs as a share of what tracing every final ray costs (T_final counts every dispatch final visibility "
              "uses: with compacted tracing, the shading stage and `finalTrace`). `VisCache` is the shipped graph "
-             "(it falls back to tracing below `fallbackTriangles`); `.cache` and the other cache rows keep the cache "
+             "(it falls back to tracing on small, uncluttered scenes: below `fallbackTriangles` and `fallbackBoxCrossings`); `.cache` and the other cache rows keep the cache "
              "on every scene." + (f" ({data['relabelled']}.)" if data.get("relabelled") else "") + (" Table entries, occupancy (live entries / capacity) and evictions per frame: the "
              "same configuration rendered once more, its warm-up and measured frames, with statistics on." if tables else ""), "",
              "| scene (triangles) | config | ms/frame | candidates | temporal | spatial | final | finalTrace | "
