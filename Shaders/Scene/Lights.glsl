@@ -24,6 +24,7 @@ struct LightSample {
     vec3 dir;        // unit, from the shading point toward the light
     float distance;  // to the sampled point (FLT_MAX for directional lights)
     vec3 Li;
+    vec3 normal;     // unit normal of an emitting surface at the sampled point; 0 for punctual lights
     bool valid;
 };
 
@@ -43,6 +44,7 @@ LightSample sampleLight(LightData light, vec3 posW, vec2 u) {
     ls.Li = vec3(0.0);
     ls.dir = vec3(0.0, 0.0, 1.0);
     ls.distance = 0.0;
+    ls.normal = vec3(0.0);
     uint type = lightType(light);
 #if SCENE_HAS_POINT_LIGHTS || SCENE_HAS_SPOT_LIGHTS
     if (type == kLightPoint || type == kLightSpot) {
@@ -93,6 +95,7 @@ LightSample sampleLight(LightData light, vec3 posW, vec2 u) {
         ls.distance = sqrt(d2);
         ls.dir = toLight / ls.distance;
         float cosLight = abs(dot(nL, ls.dir)); // emitters are two-sided, like the surfaces
+        ls.normal = nL;
         ls.Li = light.radiance.rgb * cosLight * area / d2;
         ls.valid = cosLight > 0.0;
         return ls;

@@ -77,6 +77,42 @@ bool traceClosestHit(Ray ray, out HitInfo hit) {
     return true;
 }
 
+/// offsetRayOrigin at this scene's magnitude: the origin of a ray leaving the surface at p on
+/// the side its geometric normal n points to.
+vec3 offsetFromSurface(vec3 p, vec3 n) { return offsetRayOrigin(p, n, gSceneConstants.positionMagnitude); }
+
+/// A shadow ray: the segment origin + t·dir, t in [0, tMax].
+struct ShadowRay {
+    vec3 origin;
+    vec3 dir;
+    float tMax;
+};
+
+/// The shadow ray from surface point p (geometric normal ng, on the light's side) toward the
+/// light point at `distance` along the unit `dir` (FLT_MAX: a directional light). Both ends are
+/// lifted off their surfaces with the same offset, as pbrt-v4's SpawnRayTo does: the light
+/// point along its own normal `lightNormal` (turned toward p; zero for a punctual light, which
+/// lies on no surface) and the ray aimed from the lifted origin at the lifted target. No end
+/// can then hit its own surface at any scale, distance or angle; shortening the ray by a
+/// fraction of its length instead fails wherever that fraction is below the origin's offset
+/// (a light close to its receiver, or a small scene).
+ShadowRay shadowRayToward(vec3 p, vec3 ng, vec3 dir, float distance, vec3 lightNormal) {
+    ShadowRay r;
+    r.origin = offsetFromSurface(p, ng);
+    r.dir = dir;
+    r.tMax = FLT_MAX;
+    if (distance == FLT_MAX) return r;
+    vec3 target = offsetFromSurface(p + dir * distance, dot(lightNormal, dir) > 0.0 ? -lightNormal : lightNormal);
+    vec3 d = target - r.origin;
+    float len = length(d);
+    // Ends so close that their offsets cross: nothing can lie between them at float precision.
+    r.tMax = 0.0;
+    if (!(len > 0.0) || dot(d, dir) <= 0.0) return r;
+    r.dir = d / len;
+    r.tMax = len;
+    return r;
+}
+
 /// True if nothing in `scene` blocks the segment origin + t·dir, t in (0, tMax). Any hit ends
 /// the query: binary visibility needs no closest hit.
 bool traceVisibilityIn(accelerationStructureEXT scene, vec3 origin, vec3 dir, float tMax) {

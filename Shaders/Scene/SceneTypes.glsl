@@ -53,6 +53,10 @@ struct SceneConstantsData {
     uint instanceCount;
     uint emissiveTriangleCount;
     uint punctualLightCount;
+    /// The largest absolute coordinate of the geometry as loaded (Scene::positionMagnitude()):
+    /// the length every position's float error scales with, so ray offsets are fractions of it.
+    float positionMagnitude;
+    float pad0, pad1, pad2;
 };
 
 #endif

@@ -168,6 +168,8 @@ struct KeyBasis {
     uint header;   ///< mode, and the normal bin for PosNormDirDist (level and distance bin added per level)
     vec2 dirUv;    ///< octahedral coordinates of the direction (PosNormDirDist)
     vec3 jitter;   ///< the quantization offset in effect (0.5: no jitter)
+    vec3 cellPosA; ///< posW relative to the grid's origin (gridOriginW)
+    vec3 cellPosB; ///< posB relative to it (PosPos)
 };
 
 VC_FUNC KeyBasis makeKeyBasis(VisCacheQuery q, VisCacheParams p, vec3 jitter) {
@@ -176,6 +178,11 @@ VC_FUNC KeyBasis makeKeyBasis(VisCacheQuery q, VisCacheParams p, vec3 jitter) {
     b.jitter = (p.flags & kFlagJitter) != 0u ? jitter : vec3(0.5f);
     b.header = q.mode;
     b.dirUv = vec2(0.0f);
+    // Cells are counted from the scene's own corner, not from the world's origin: a scene
+    // moved anywhere keeps its cells (and its cache statistics), and coordinates stay small.
+    VC_PRECISE vec3 origin = vec3(p.gridOriginW.x, p.gridOriginW.y, p.gridOriginW.z);
+    b.cellPosA = q.posW - origin;
+    b.cellPosB = q.mode == kModePosPos ? q.posB - origin : vec3(0.0f);
     if (q.mode != kModePosPos) {
         b.header |= octahedralBin(q.normalW, p.normalResolution) << 6u;
         b.dirUv = octahedralUv(q.dirW);
@@ -186,10 +193,10 @@ VC_FUNC KeyBasis makeKeyBasis(VisCacheQuery q, VisCacheParams p, vec3 jitter) {
 VC_FUNC KeyFrame keyFrameAt(KeyBasis b, VisCacheQuery q, uint level, VisCacheParams p) {
     KeyFrame f;
     f.cellSize = cellSize(level, b.lod, p);
-    uvec3 cellA = quantizePosition(q.posW, f.cellSize, b.jitter);
+    uvec3 cellA = quantizePosition(b.cellPosA, f.cellSize, b.jitter);
     f.key.lo = uvec4(b.header | (level << 2u), cellA.x, cellA.y, cellA.z);
     if (q.mode == kModePosPos) {
-        uvec3 cellB = quantizePosition(q.posB, f.cellSize, b.jitter);
+        uvec3 cellB = quantizePosition(b.cellPosB, f.cellSize, b.jitter);
         f.key.hi = uvec4(cellB.x, cellB.y, cellB.z, uint(b.lod));
     } else {
         f.key.hi = uvec4(octahedralUvBin(b.dirUv, directionResolution(level, p)), uint(b.lod), 0u, 0u);

@@ -55,6 +55,7 @@ struct VisCacheParams {
     uint maxCasRetries;      ///< bounded retry loop; a give-up is a counted dropped update
     uint seed;
     uint frameIndex;
+    vec4 gridOriginW;        ///< xyz: where the cell grid starts (the scene's lower bounds corner)
 };
 
 VC_END_NAMESPACE

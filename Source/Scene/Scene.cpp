@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace viscache {
 
@@ -16,11 +17,15 @@ struct MeshGpu { uint32_t firstIndex, firstVertex, triangleCount, materialIndex;
 struct InstanceGpu { mat4 objectToWorld; mat4 normalToWorld; uint32_t meshIndex, materialIndex, pad0, pad1; };
 struct MaterialGpu { vec4 baseColor; vec4 emissive; float metallic, roughness, pad0, pad1; };
 struct CameraGpu { vec4 positionW, forwardW, rightW, upW, nearFar; };
-struct SceneConstantsGpu { CameraGpu camera; uint32_t lightCount, instanceCount, emissiveTriangleCount, punctualLightCount; };
+struct SceneConstantsGpu {
+    CameraGpu camera;
+    uint32_t lightCount, instanceCount, emissiveTriangleCount, punctualLightCount;
+    float positionMagnitude, pad0, pad1, pad2;
+};
 static_assert(sizeof(MeshGpu) == 16);
 static_assert(sizeof(InstanceGpu) == 144);
 static_assert(sizeof(MaterialGpu) == 48);
-static_assert(sizeof(SceneConstantsGpu) == 96);
+static_assert(sizeof(SceneConstantsGpu) == 112);
 
 double msSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
@@ -212,6 +217,10 @@ void Scene::upload() {
     if (!instances.empty() && lo.x <= hi.x) {
         mBoundsMin = lo;
         mBoundsMax = hi;
+        const vec3 m = glm::max(glm::abs(lo), glm::abs(hi));
+        // Geometry that is all at the origin has no extent to be relative to: the smallest
+        // normal float keeps the offsets non-zero.
+        mPositionMagnitude = std::max(std::max(m.x, std::max(m.y, m.z)), std::numeric_limits<float>::min());
     }
     mBoxCrossings = meanBoxCrossings(mData);
     if (instances.empty()) instances.push_back({});
@@ -255,6 +264,7 @@ void Scene::updateCamera() {
     c.instanceCount = uint32_t(mData.instances.size());
     c.emissiveTriangleCount = mEmissiveTriangleCount;
     c.punctualLightCount = mLightCount - mEmissiveTriangleCount;
+    c.positionMagnitude = mPositionMagnitude;
     mConstantsBuffer->setData(&c, sizeof(c));
 }
 

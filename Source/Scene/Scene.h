@@ -75,6 +75,11 @@ public:
     /// origin for an empty scene).
     vec3 boundsMin() const { return mBoundsMin; }
     vec3 boundsMax() const { return mBoundsMax; }
+    /// The largest absolute coordinate of the geometry as loaded. Float positions carry errors
+    /// proportional to it, so the shaders' ray offsets (offsetRayOrigin) are fractions of it and
+    /// scale with the scene. Instances that animate away later keep the loaded magnitude: far
+    /// from the origin the offsets are relative to each coordinate anyway.
+    float positionMagnitude() const { return mPositionMagnitude; }
     /// The mean number of triangle bounding boxes a random line through the scene's bounds
     /// crosses (every instance's triangles, as loaded): meanBoxCrossings(), below.
     double boxCrossings() const { return mBoxCrossings; }
@@ -129,6 +134,7 @@ private:
     float mSceneRadius = 1.0f;
     vec3 mBoundsMin{-1.0f};
     vec3 mBoundsMax{1.0f};
+    float mPositionMagnitude = 1.0f;
     double mBoxCrossings = 0.0;
 };
 

@@ -67,6 +67,7 @@ shader::VisCacheParams makeShaderParams(const VisCacheConfig& c, const VisCacheV
     p.maxCasRetries = c.maxCasRetries;
     p.seed = seed;
     p.frameIndex = frameIndex;
+    p.gridOriginW = vec4(view.gridOriginW, 0.0f);
     return p;
 }
 

@@ -35,6 +35,9 @@ struct VisCacheView {
     /// Scene-relative length unit of the distance LOD (e.g. the scene's bounding radius), so a
     /// scaled scene produces the same keys.
     float referenceDistance = 1.0f;
+    /// Where the cell grid is anchored (e.g. the scene's lower bounds corner): cells are
+    /// quantized from it, so a scene moved anywhere gets the same cells around its geometry.
+    vec3 gridOriginW{0.0f};
 };
 
 shader::VisCacheParams makeShaderParams(const VisCacheConfig& config, const VisCacheView& view, uint32_t bucketCount,

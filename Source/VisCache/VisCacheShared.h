@@ -6,7 +6,7 @@
 
 namespace viscache::shader {
 
-static_assert(sizeof(VisCacheParams) == 96, "VisCacheParams must match its std430 layout in Params.glsl");
+static_assert(sizeof(VisCacheParams) == 112, "VisCacheParams must match its std430 layout in Params.glsl");
 
 /// Adds a thread's local statistics to the table view's counters (the C++ twin of the GPU's
 /// subgroup-aggregated flush).

@@ -9,3 +9,7 @@ target_link_libraries(CostModelBench PRIVATE VisCacheTestSupport)
 # VisCache table throughput: lookups and inserts, uniform keys and heavy contention.
 add_executable(VisCacheBench VisCacheBench.cpp)
 target_link_libraries(VisCacheBench PRIVATE VisCacheTestSupport)
+
+# The scale and translation sweep (docs/DESIGN.md, "Scale-free numerics"): prints its table.
+add_executable(ScaleSweepBench ScaleSweepBench.cpp)
+target_link_libraries(ScaleSweepBench PRIVATE VisCacheTestSupport)

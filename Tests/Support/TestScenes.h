@@ -2,6 +2,7 @@
 // Building blocks for scenes made in code by the GPU tests.
 #include "Scene/SceneData.h"
 #include <string>
+#include <utility>
 
 namespace viscache::test {
 
@@ -15,6 +16,40 @@ inline Mesh quadMesh(const std::string& name, vec3 center, vec2 halfSize, uint32
     m.indices = {0, 2, 1, 0, 3, 2};
     m.materialIndex = material;
     return m;
+}
+
+/// A parallelogram with corners origin, origin + u, origin + u + v, origin + v; its normal is
+/// normalize(u × v) (the renderer's surfaces are two-sided, so the side only names the normal).
+inline Mesh parallelogramMesh(const std::string& name, vec3 origin, vec3 u, vec3 v, uint32_t material) {
+    Mesh m;
+    m.name = name;
+    m.positions = {origin, origin + u, origin + u + v, origin + v};
+    m.normals.assign(4, glm::normalize(glm::cross(u, v)));
+    m.indices = {0, 1, 2, 0, 2, 3};
+    m.materialIndex = material;
+    return m;
+}
+
+/// A closed axis-aligned box (12 triangles, flat normals pointing out) centred at `center`.
+inline Mesh boxMesh(const std::string& name, vec3 center, vec3 half, uint32_t material) {
+    Mesh box;
+    box.name = name;
+    box.materialIndex = material;
+    for (int axis = 0; axis < 3; ++axis)
+        for (float side : {-1.0f, 1.0f}) {
+            vec3 n(0.0f), u(0.0f), v(0.0f);
+            n[axis] = side;
+            u[(axis + 1) % 3] = 2.0f * half[(axis + 1) % 3];
+            v[(axis + 2) % 3] = 2.0f * half[(axis + 2) % 3];
+            if (side < 0) std::swap(u, v); // keep u × v pointing out
+            const vec3 origin = center + n * half - 0.5f * (u + v);
+            Mesh face = parallelogramMesh(name, origin, u, v, material);
+            const uint32_t base = uint32_t(box.positions.size());
+            for (uint32_t i : face.indices) box.indices.push_back(base + i);
+            box.positions.insert(box.positions.end(), face.positions.begin(), face.positions.end());
+            box.normals.insert(box.normals.end(), face.normals.begin(), face.normals.end());
+        }
+    return box;
 }
 
 } // namespace viscache::test

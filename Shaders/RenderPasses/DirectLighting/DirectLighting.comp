@@ -74,7 +74,6 @@ void main() {
         uint lightCount = gSceneConstants.lightCount;
         if (lightCount > 0u) {
             SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, 0x4c44u);
-            vec3 origin = offsetRayOrigin(posW.xyz, Ng);
             vec3 sum = vec3(0.0);
             for (uint s = 0u; s < gSamplesPerPixel; ++s) {
                 float selectionPdf;
@@ -84,10 +83,9 @@ void main() {
                 if (!ls.valid || dot(ls.dir, Ng) <= 0.0) continue;
                 vec3 f = evalBrdfCosine(mtl, N, V, ls.dir);
                 if (all(equal(f, vec3(0.0)))) continue;
-                // Stop just short of the sampled point so an area light does not shadow itself.
-                float tMax = ls.distance == FLT_MAX ? FLT_MAX : ls.distance * (1.0 - 1e-4);
+                ShadowRay ray = shadowRayToward(posW.xyz, Ng, ls.dir, ls.distance, ls.normal);
                 ++rays;
-                if (traceVisibility(origin, ls.dir, tMax)) sum += f * ls.Li / selectionPdf;
+                if (traceVisibility(ray.origin, ray.dir, ray.tMax)) sum += f * ls.Li / selectionPdf;
             }
             L += sum / float(gSamplesPerPixel);
         }

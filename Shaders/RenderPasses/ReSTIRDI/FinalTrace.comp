@@ -24,7 +24,7 @@ void main() {
     if (inside) {
         FinalTraceRequest r = gFinalTraceQueue[index];
         ip = ivec2(r.pixelU.x & 0xffffu, r.pixelU.x >> 16u);
-        float hitT = traceOcclusionDistance(r.originTMax.xyz, r.dirDistance.xyz, r.originTMax.w);
+        float hitT = traceOcclusionDistance(r.originTMax.xyz, r.rayDir.xyz, r.originTMax.w);
         bool visible = hitT < 0.0;
         rays = 1u;
         VisCacheQuery q = visCacheQueryOf(r.posMu.xyz, r.normalP.xyz, r.dirDistance.xyz, r.dirDistance.w);

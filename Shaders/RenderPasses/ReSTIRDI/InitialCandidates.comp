@@ -29,7 +29,7 @@ layout(std430) readonly buffer ReSTIRDIEmissiveInstances { uint gEmissiveInstanc
 /// uv that sampleLight() maps to it (inverse of the square-root warp: b0 = 1 - √u.x, b1 = u.y·√u.x).
 bool brdfRayLightSample(Surface s, vec3 dir, out uint lightIndex, out vec2 uv) {
     Ray ray;
-    ray.origin = offsetRayOrigin(s.posW, s.Ng);
+    ray.origin = offsetFromSurface(s.posW, s.Ng);
     ray.dir = dir;
     ray.tMin = 0.0;
     ray.tMax = FLT_MAX;

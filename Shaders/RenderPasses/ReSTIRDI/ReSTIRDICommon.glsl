@@ -131,6 +131,7 @@ struct LightPoint {
     vec3 radianceG;    // Le·G for triangles, I·falloff/d² (or E) for punctual lights
     float pointPdf;    // pdf of the point within its light: 1/A (area), 1 (punctual)
     float cosLight;    // |cos θ| at the light (1 for punctual lights)
+    vec3 normal;       // unit normal of the emitter at the point (0 for punctual lights)
     bool isArea;
     bool valid;
 };
@@ -144,6 +145,7 @@ LightPoint invalidLightPoint() {
     lp.radianceG = vec3(0.0);
     lp.pointPdf = 0.0;
     lp.cosLight = 0.0;
+    lp.normal = vec3(0.0);
     return lp;
 }
 
@@ -155,6 +157,7 @@ LightPoint evalLightPointOf(LightData light, vec2 uv, vec3 posW) {
     if (!ls.valid) return lp;
     lp.dir = ls.dir;
     lp.distance = ls.distance;
+    lp.normal = ls.normal;
     lp.valid = true;
     if (lightType(light) == kLightTriangle) {
         vec3 c = cross(light.p1.xyz - light.p0.xyz, light.p2.xyz - light.p0.xyz);
@@ -198,18 +201,20 @@ vec3 unshadowedContribution(Surface s, LightPoint lp) {
 
 // ---- Shadow rays ------------------------------------------------------------------------------
 
-/// One shadow ray from s toward the light point (stopping just short of an area light so it
-/// does not shadow itself, as DirectLighting). True if unoccluded.
-float shadowRayLength(LightPoint lp) { return lp.distance == FLT_MAX ? FLT_MAX : lp.distance * (1.0 - 1e-4); }
+/// The shadow ray from s toward the light point, lifted off both ends (shadowRayToward).
+ShadowRay shadowRayOf(Surface s, LightPoint lp) { return shadowRayToward(s.posW, s.Ng, lp.dir, lp.distance, lp.normal); }
 
+/// True if nothing blocks the shadow ray from s to the light point.
 bool traceShadowRay(Surface s, LightPoint lp) {
-    return traceVisibility(offsetRayOrigin(s.posW, s.Ng), lp.dir, shadowRayLength(lp));
+    ShadowRay r = shadowRayOf(s, lp);
+    return traceVisibility(r.origin, r.dir, r.tMax);
 }
 
 #ifdef SCENE_PREVIOUS_FRAME
 /// The same ray in the previous frame's scene (for a shading point of the previous frame).
 bool traceShadowRayPrev(Surface s, LightPoint lp) {
-    return traceVisibilityPrev(offsetRayOrigin(s.posW, s.Ng), lp.dir, shadowRayLength(lp));
+    ShadowRay r = shadowRayOf(s, lp);
+    return traceVisibilityPrev(r.origin, r.dir, r.tMax);
 }
 #endif
 

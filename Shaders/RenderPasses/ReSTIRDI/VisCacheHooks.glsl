@@ -80,7 +80,7 @@ float visCacheSubgroupUniform(uint use) {
 /// voxel where the ray leaves the grid, NEE++'s boundary layer). Points outside the bounds
 /// clamp to the boundary voxels. The table quantizes positions at its level-0 cell size (the
 /// VisCache pass runs one level, no jitter, no distance LOD for this rule: ReSTIRDI checks), so
-/// the query carries voxel coordinates scaled by that size.
+/// the query carries voxel coordinates scaled by that size, from the table's grid origin.
 VisCacheQuery visCacheQueryOf(vec3 posW, vec3 N, vec3 dir, float lightDistance) {
     vec3 a = (posW - gNeeGridOrigin.xyz) * gNeeGridScale.xyz;
     vec3 b;
@@ -97,8 +97,10 @@ VisCacheQuery visCacheQueryOf(vec3 posW, vec3 N, vec3 dir, float lightDistance) 
     vec3 last = vec3(n - 0.5);  // the centre of the last voxel: clamped points stay inside the grid
     float cell = cellSize(0u, 0, gVisCacheParams);
     VisCacheQuery q;
-    q.posW = clamp(a, vec3(0.5), last) * cell;
-    q.posB = clamp(b, vec3(0.5), last) * cell;
+    // Voxel centres, one cell apart from the table's grid origin (which it subtracts again).
+    vec3 gridOrigin = gVisCacheParams.gridOriginW.xyz;
+    q.posW = gridOrigin + clamp(a, vec3(0.5), last) * cell;
+    q.posB = gridOrigin + clamp(b, vec3(0.5), last) * cell;
     q.normalW = N;
     q.dirW = dir;
     q.distance = lightDistance >= FLT_MAX ? kInfiniteDistance : lightDistance;
@@ -135,8 +137,9 @@ void visCacheEndInvocation() {}
 // traces pays the whole traversal (lavapipe: 8 lanes), and skipped rays save little.
 #define RESTIRDI_FINAL_TRACE_QUEUE 1
 struct FinalTraceRequest {
-    vec4 originTMax;  ///< ray origin (offset off the surface), ray length
-    vec4 dirDistance; ///< unit direction toward the light, LightPoint.distance (FLT_MAX: directional)
+    vec4 originTMax;  ///< the shadow ray (shadowRayOf): origin, length
+    vec4 rayDir;      ///< and its unit direction (xyz)
+    vec4 dirDistance; ///< the query's: unit direction toward the light, LightPoint.distance (FLT_MAX: directional)
     vec4 posMu;       ///< shading point, µ
     vec4 normalP;     ///< shading normal, p
     vec4 weight;      ///< the unshadowed contribution f·W (rgb)
@@ -207,7 +210,8 @@ uint cachedCandidateTest(Surface s, LightPoint lp, float contribution, float uRe
     }
     VC_STAT_ADD(gVisCacheStats, kStatTraced, 1u);
     ++rays;
-    float hitT = traceOcclusionDistance(offsetRayOrigin(s.posW, s.Ng), lp.dir, shadowRayLength(lp));
+    ShadowRay ray = shadowRayOf(s, lp);
+    float hitT = traceOcclusionDistance(ray.origin, ray.dir, ray.tMax);
     bool visible = hitT < 0.0;
     visCacheRecord(q, visible, hitT, jitter, uRecord, gVisCacheParams, gVisCacheStats);
     return visible ? kCandidateVisible : kCandidateOccluded;
@@ -240,12 +244,12 @@ float finalVisibilityEstimate(Surface s, LightPoint lp, vec3 contribution, vec2 
     float V = 0.0;
     if (d.trace) {
         VC_STAT_ADD(gVisCacheStats, kStatTraced, 1u);
-        float tMax = shadowRayLength(lp);
-        vec3 origin = offsetRayOrigin(s.posW, s.Ng);
+        ShadowRay ray = shadowRayOf(s, lp);
 #ifdef RESTIRDI_FINAL_TRACE_QUEUE
         // Deferred: shaded with µ now, corrected by FinalTrace.comp (which counts the ray).
         gFinalTraceWanted = true;
-        gFinalTraceRequest.originTMax = vec4(origin, tMax);
+        gFinalTraceRequest.originTMax = vec4(ray.origin, ray.tMax);
+        gFinalTraceRequest.rayDir = vec4(ray.dir, 0.0);
         gFinalTraceRequest.dirDistance = vec4(lp.dir, lp.distance);
         gFinalTraceRequest.posMu = vec4(s.posW, d.mu); // the query is rebuilt from it (NEE++: in voxels)
         gFinalTraceRequest.normalP = vec4(s.N, d.p);
@@ -254,7 +258,7 @@ float finalVisibilityEstimate(Surface s, LightPoint lp, vec3 contribution, vec2 
         return d.mu;
 #else
         ++rays;
-        float hitT = traceOcclusionDistance(origin, lp.dir, tMax);
+        float hitT = traceOcclusionDistance(ray.origin, ray.dir, ray.tMax);
         bool visible = hitT < 0.0;
         V = visible ? 1.0 : 0.0;
         gFinalTracedInvisible = !visible;

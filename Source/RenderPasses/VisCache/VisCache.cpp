@@ -175,6 +175,7 @@ void VisCache::execute(RenderContext& ctx, const RenderData& renderData) {
         view.cameraPosW = cam.position;
         view.verticalFovRadians = cam.verticalFovRadians;
         view.referenceDistance = mScene->sceneRadius();
+        view.gridOriginW = mScene->boundsMin();
         if (mScene->lastUpdateFlags().geometryMoved) mFramesSinceMotion = 0;
     }
     view.heightPixels = dims.y;
