@@ -32,7 +32,7 @@ Mogwai::~Mogwai() {
 }
 
 void Mogwai::loadScene(const std::string& path) {
-    std::shared_ptr<Scene> scene = Scene::load(mDevice, path);
+    std::shared_ptr<Scene> scene = Scene::load(mDevice, path, mImportOptions);
     mScene = scene;
     mScenePath = path;
     for (const auto& graph : mGraphs) graph->setScene(*mContext, mScene);

@@ -3,6 +3,7 @@
 #include "Mogwai/Clock.h"
 #include "Mogwai/FrameCapture.h"
 #include "RenderGraph/RenderGraph.h"
+#include "Scene/SceneImporter.h"
 #include <memory>
 #include <string>
 #include <utility>
@@ -38,6 +39,8 @@ public:
     RenderContext& renderContext() { return *mContext; }
 
     /// Loads a glTF scene and hands it to every graph; replaces the previous scene.
+    /// How later loadScene() calls import (e.g. allowFilesOutsideSceneFolder, --allow-outside-files).
+    void setImportOptions(const ImportOptions& options) { mImportOptions = options; }
     void loadScene(const std::string& path);
     std::shared_ptr<Scene> scene() const { return mScene; }
     /// The path given to loadScene ("" without a scene).
@@ -77,6 +80,7 @@ private:
 
     std::shared_ptr<Device> mDevice;
     std::unique_ptr<RenderContext> mContext;
+    ImportOptions mImportOptions;
     uvec2 mFrameDims;
     std::shared_ptr<Scene> mScene;
     std::string mScenePath;

@@ -152,6 +152,9 @@ int run(const MogwaiOptions& options) {
     std::shared_ptr<Device> device = Device::create(desc);
     std::shared_ptr<Mogwai> mogwai = Mogwai::create(device, uvec2(options.width, options.height));
     if (!options.outputDir.empty()) mogwai->frameCapture().setOutputDir(options.outputDir);
+    ImportOptions importOptions;
+    importOptions.allowFilesOutsideSceneFolder = options.allowOutsideFiles;
+    mogwai->setImportOptions(importOptions);
     if (!options.scene.empty()) mogwai->loadScene(options.scene);
 
     // The interpreter lives until the end of the run: the script's objects (and `m`) must stay

@@ -17,6 +17,8 @@ const char* const kMogwaiUsage =
     "  --output-dir DIR     capture directory; the marked outputs of the last frame are written there\n"
     "  -v, --verbosity N    0 error, 1 warning (default), 2 info, 3 debug\n"
     "  --validation         enable the Vulkan validation layer (also VISCACHE_VALIDATION=1)\n"
+    "  --allow-outside-files  let a scene's buffer and image URIs name files outside its folder\n"
+    "                       (refused by default: an absolute path or a '..' that leaves it)\n"
     "  -h, --help           this text\n";
 
 namespace {
@@ -62,6 +64,7 @@ bool parseMogwaiArguments(int argc, const char* const* argv, MogwaiOptions& opti
         if (arg == "-h" || arg == "--help") return false;
         else if (arg == "--headless") noValue();
         else if (arg == "--validation") { noValue(); options.validation = true; }
+        else if (arg == "--allow-outside-files") { noValue(); options.allowOutsideFiles = true; }
         else if (arg == "-s" || arg == "--script") options.script = value();
         else if (arg == "-S" || arg == "--scene") options.scene = value();
         else if (arg == "--width") options.width = uint32_t(parseNumber(arg, value(), 1, 16384));

@@ -17,6 +17,7 @@ struct MogwaiOptions {
     int verbosity = static_cast<int>(LogLevel::Warning);
     std::string outputDir;
     bool validation = false;
+    bool allowOutsideFiles = false; ///< --allow-outside-files: a scene's files may lie outside its folder
 };
 
 /// The --help text.

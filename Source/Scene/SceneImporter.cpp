@@ -28,11 +28,6 @@ uint32_t findCamera(const SceneData& scene, const std::string& name) {
     throwError(scene.sourcePath, ": no camera named '", name, "'; expected one of ", available.empty() ? "(none)" : available);
 }
 
-SceneData importScene(const std::string& path, const ImportOptions& options) {
-    SceneData scene = importScene(path);
-    if (!options.cameraName.empty()) scene.activeCamera = findCamera(scene, options.cameraName);
-    return scene;
-}
 
 namespace {
 
@@ -212,8 +207,9 @@ class GltfImporter {
 public:
     /// `path` names the input in every message; without `bytes` the file at `path` is read,
     /// with them `path` is only a name. External buffer files resolve relative to `baseDir`.
-    GltfImporter(std::string path, std::string baseDir, const std::vector<uint8_t>* bytes = nullptr)
-        : mPath(std::move(path)), mBaseDir(std::move(baseDir)), mBytes(bytes) {}
+    GltfImporter(std::string path, std::string baseDir, const std::vector<uint8_t>* bytes = nullptr,
+                 const ImportOptions& options = {})
+        : mPath(std::move(path)), mBaseDir(std::move(baseDir)), mBytes(bytes), mOptions(options) {}
 
     SceneData run() {
         mScene.sourcePath = mPath;
@@ -227,6 +223,7 @@ public:
         addDefaultMaterialIfEmpty();
         finishCameras();
         reportWarnings();
+        warnIfNothingEmits();
         return std::move(mScene);
     }
 
@@ -263,9 +260,54 @@ private:
         return true;
     }
 
+    /// Where `target` (a file path) really is, when that is outside the folder `baseDir`: empty
+    /// while it is inside. Symbolic links are followed, so a link inside the folder to a file
+    /// elsewhere is outside too.
+    static std::string outsideFolder(const std::string& baseDir, const std::filesystem::path& target) {
+        namespace fs = std::filesystem;
+        std::error_code ec;
+        const fs::path base = fs::weakly_canonical(fs::absolute(baseDir.empty() ? fs::path(".") : fs::path(baseDir), ec), ec);
+        const fs::path real = fs::weakly_canonical(fs::absolute(target, ec), ec);
+        auto t = real.begin();
+        for (auto b = base.begin(); b != base.end(); ++b, ++t) {
+            if (b->empty()) continue; // a trailing separator
+            if (t == real.end() || *b != *t) return real.string();
+        }
+        return {};
+    }
+
+    /// §3.6.1.1 and §3.7.2.2 allow relative URIs: every external buffer and image file must stay
+    /// inside the scene's folder unless the options allow more (ImportOptions).
+    void checkExternalFilesStayInFolder(const std::string& json) const {
+        if (mOptions.allowFilesOutsideSceneFolder) return;
+        const nlohmann::json root = nlohmann::json::parse(json, nullptr, /*allow_exceptions*/ false);
+        if (root.is_discarded()) return; // tinygltf reports the syntax error
+        for (const char* array : {"buffers", "images"}) {
+            if (!root.contains(array) || !root[array].is_array()) continue;
+            for (size_t i = 0; i < root[array].size(); ++i) {
+                const nlohmann::json& element = root[array][i];
+                if (!element.is_object() || !element.contains("uri") || !element["uri"].is_string()) continue;
+                const std::string uri = element["uri"].get<std::string>();
+                if (uri.rfind("data:", 0) == 0) continue;
+                const std::filesystem::path folder = mBaseDir.empty() ? std::filesystem::path(".") : std::filesystem::path(mBaseDir);
+                const std::string outside = outsideFolder(mBaseDir, folder / percentDecode(uri));
+                if (!outside.empty())
+                    fail(concat(array, "[", i, "].uri"), "'", uri.size() > 200 ? uri.substr(0, 200) + "…" : uri, "' leads to '", outside,
+                         "', outside the scene's folder '", mBaseDir.empty() ? "." : mBaseDir,
+                         "'; expected a data URI or a file inside that folder (mogwai --allow-outside-files permits others)");
+            }
+        }
+    }
+
     /// tinygltf's own reader takes a directory or a device for a file and sizes its buffer by
     /// seeking to the end (2^63 - 1 bytes for a directory): only regular files are read.
-    static bool readRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+    static bool readRegularFile(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+        // The JSON was checked before tinygltf ran; this catches any path tinygltf builds itself.
+        const GltfImporter* importer = static_cast<const GltfImporter*>(user);
+        if (importer && !importer->mOptions.allowFilesOutsideSceneFolder && !outsideFolder(importer->mBaseDir, path).empty()) {
+            if (err) *err += concat("'", path, "' is outside the scene's folder\n");
+            return false;
+        }
         std::error_code ec;
         if (!std::filesystem::is_regular_file(path, ec)) {
             if (err) *err += concat("'", path, "' is not a regular file\n");
@@ -358,10 +400,11 @@ private:
         const bool binary = isGlb(bytes);
         const std::string json = jsonDocument(bytes, binary);
         checkJsonNesting(json);
+        checkExternalFilesStayInFolder(json);
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(&GltfImporter::skipImage, nullptr);
         loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &GltfImporter::readRegularFile,
-                               &tinygltf::WriteWholeFile, nullptr});
+                               &tinygltf::WriteWholeFile, this});
         std::string error, warning;
         const bool loaded =
             binary ? loader.LoadBinaryFromMemory(&mModel, &error, &warning, bytes.data(),
@@ -483,6 +526,20 @@ private:
 
     void reportWarnings() {
         for (const std::string& message : mFeatures.messages(mPath)) addWarning(message);
+    }
+
+    /// A scene with neither a punctual light nor an emissive material on any placed mesh
+    /// renders black (only its emission would show, and it has none): say so, naming the file,
+    /// rather than leave the user to wonder about the renderer.
+    void warnIfNothingEmits() {
+        if (!mScene.lights.empty()) return;
+        for (const MeshInstance& instance : mScene.instances) {
+            const uint32_t material = mScene.meshes[instance.meshIndex].materialIndex;
+            if (material < mScene.materials.size() && glm::any(glm::greaterThan(mScene.materials[material].emissive, vec3(0.0f))))
+                return;
+        }
+        addWarning(concat(mPath, ": the scene has no lights (no KHR_lights_punctual light and no emissive material on any "
+                                 "mesh); it renders black"));
     }
 
     void addWarning(const std::string& message) {
@@ -1374,6 +1431,7 @@ private:
     std::string mPath;
     std::string mBaseDir;
     const std::vector<uint8_t>* mBytes; ///< the input when it is not read from mPath
+    ImportOptions mOptions;
     tinygltf::Model mModel;
     SceneData mScene;
     UnmodelledFeatures mFeatures;
@@ -1387,13 +1445,17 @@ private:
 
 } // namespace
 
-SceneData importScene(const std::string& path) {
-    return GltfImporter(path, std::filesystem::path(path).parent_path().string()).run();
+SceneData importScene(const std::string& path, const ImportOptions& options) {
+    SceneData scene = GltfImporter(path, std::filesystem::path(path).parent_path().string(), nullptr, options).run();
+    if (!options.cameraName.empty()) scene.activeCamera = findCamera(scene, options.cameraName);
+    return scene;
 }
 
+SceneData importScene(const std::string& path) { return importScene(path, ImportOptions{}); }
+
 SceneData importSceneFromMemory(const std::vector<uint8_t>& bytes, const std::string& virtualName,
-                                const std::string& baseDir) {
-    return GltfImporter(virtualName, baseDir, &bytes).run();
+                                const std::string& baseDir, const ImportOptions& options) {
+    return GltfImporter(virtualName, baseDir, &bytes, options).run();
 }
 
 } // namespace viscache

@@ -14,6 +14,11 @@ struct ImportOptions {
     /// of the file (cameras[i].name, or "cameras[i]" for an unnamed one). Empty: the first
     /// perspective camera met in the scene's node order.
     std::string cameraName;
+    /// External files (`buffers[i].uri`, `images[i].uri` that are not data URIs) must resolve
+    /// inside the scene file's folder: an absolute path, a `..` or a symbolic link that leaves
+    /// it is refused, naming the field, so that a scene cannot make the renderer read any file
+    /// on the machine. True lets them point anywhere (mogwai --allow-outside-files).
+    bool allowFilesOutsideSceneFolder = false;
 };
 
 /// importScene(path) with `options` applied; an unknown camera name throws, listing the
@@ -37,8 +42,9 @@ SceneData importScene(const std::string& path);
 
 /// The same import and validation over bytes already in memory (a .gltf or .glb image):
 /// `virtualName` stands for the file name in every message, and external buffer files
-/// (`buffers[i].uri` that is not a data URI) are read relative to `baseDir`.
+/// (`buffers[i].uri` that is not a data URI) are read relative to `baseDir`, and must stay in it
+/// unless `options` allows otherwise.
 SceneData importSceneFromMemory(const std::vector<uint8_t>& bytes, const std::string& virtualName,
-                                const std::string& baseDir);
+                                const std::string& baseDir, const ImportOptions& options = {});
 
 } // namespace viscache

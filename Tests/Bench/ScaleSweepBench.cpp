@@ -1,5 +1,5 @@
 // The scale and translation sweep of docs/DESIGN.md ("Scale-free numerics"): for each lighting
-// pipeline, a scene rendered scaled by 0.001 ... 1000 and moved 10^2 ... 10^6 scene sizes from
+// pipeline, a scene rendered scaled by 1e-18 ... 1e18 and moved 10^2 ... 10^6 scene sizes from
 // the origin, each copy against the x1 render of the same seed, with the noise between seeds at
 // x1 beside it (Tests/GPU/ScaleSweepTests.cpp asserts on the CI subset). Prints markdown rows.
 //
@@ -22,6 +22,13 @@ int main(int argc, char** argv) {
     for (int i = 1; i < argc; ++i) scenes.push_back(argv[i]);
     if (scenes.empty()) scenes.push_back(std::string(VISCACHE_SOURCE_DIR) + "/Scenes/CornellBox.gltf");
     std::vector<SweepCopy> copies = ciSweepCopies();
+    // Beyond CI's range: where float itself runs out (lengths squared and areas underflow
+    // below about 1e-19, overflow above about 1e19).
+    for (float scale : {1e-6f, 1e-12f, 1e-18f, 1e6f, 1e12f, 1e18f}) {
+        char label[32];
+        std::snprintf(label, sizeof(label), "x1e%d", int(std::lround(std::log10(scale))));
+        copies.push_back({label, scale, 0});
+    }
     for (float sizes : {1e3f, 1e4f, 1e5f, 1e6f}) {
         char label[32];
         std::snprintf(label, sizeof(label), "+1e%d sizes", int(std::log10(sizes) + 0.5f));

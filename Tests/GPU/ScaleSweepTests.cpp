@@ -37,6 +37,7 @@ TEST_P(ScaleSweepTest, EveryScaleAndAFarTranslationRenderTheUnitImage) {
     for (const SweepRow& row : sweep.rows) {
         std::cout << formatSweepRow(pipeline, row) << "\n";
         SCOPED_TRACE(row.copy.label);
+        ASSERT_EQ(row.error, "");
         const SweepComparison& c = row.comparison;
         EXPECT_EQ(row.render.nonFinite, 0u);
         EXPECT_LE(c.meanDifferenceSE, 3.0) << "mean ratio " << c.meanRatio;

@@ -135,5 +135,43 @@ class Failures(unittest.TestCase):
         self.assertIn("--output-dir DIR", result.stdout)
 
 
+class SceneFiles(unittest.TestCase):
+    """A scene's external files must stay in its folder unless --allow-outside-files says otherwise."""
+
+    @staticmethod
+    def write_scene(root, uri):
+        """A one-triangle glTF in root/scene/ whose buffer is `uri`, its bytes in root/outside.bin."""
+        import json
+        import struct
+        data = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)
+        with open(os.path.join(root, "outside.bin"), "wb") as f:
+            f.write(data)
+        os.makedirs(os.path.join(root, "scene"), exist_ok=True)
+        doc = {"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+               "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+               "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                              "min": [0, 0, 0], "max": [1, 1, 0]}],
+               "bufferViews": [{"buffer": 0, "byteLength": len(data)}],
+               "buffers": [{"uri": uri, "byteLength": len(data)}]}
+        path = os.path.join(root, "scene", "escape.gltf")
+        with open(path, "w") as f:
+            json.dump(doc, f)
+        return path
+
+    def test_a_buffer_outside_the_folder_is_refused_unless_allowed(self):
+        with tempfile.TemporaryDirectory() as root:
+            scene = self.write_scene(root, "../outside.bin")
+            args = ["--headless", "-S", scene, "-s", DIRECT_LIGHTING, "--width", "8", "--height", "8", "--frames", "1",
+                    "--output-dir", os.path.join(root, "out")]
+            refused = run_mogwai(*args)
+            self.assertEqual(refused.returncode, 1, describe(refused))
+            self.assertIn("escape.gltf: buffers[0].uri: '../outside.bin'", refused.stderr)
+            self.assertIn("outside the scene's folder", refused.stderr)
+            allowed = run_mogwai("--allow-outside-files", *args)
+            self.assertEqual(allowed.returncode, 0, describe(allowed))
+            # One triangle and no light: it renders, and says why it is black.
+            self.assertIn("the scene has no lights", allowed.stderr)
+
+
 if __name__ == "__main__":
     unittest.main()

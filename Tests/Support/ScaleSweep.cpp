@@ -187,9 +187,13 @@ SweepResult runSweep(const std::shared_ptr<Device>& device, RenderContext& ctx, 
     for (const SweepCopy& copy : copies) {
         SweepRow row;
         row.copy = copy;
-        const SceneData moved = scaledAndMoved(data, copy.scale, direction * (copy.sceneSizes * size * copy.scale));
-        row.render = renderSweep(device, ctx, moved, pipeline, settings, 1);
-        row.comparison = compareSweep(row.render, result.unit, result.noise, settings.dims);
+        try {
+            const SceneData moved = scaledAndMoved(data, copy.scale, direction * (copy.sceneSizes * size * copy.scale));
+            row.render = renderSweep(device, ctx, moved, pipeline, settings, 1);
+            row.comparison = compareSweep(row.render, result.unit, result.noise, settings.dims);
+        } catch (const Exception& e) {
+            row.error = e.what(); // e.g. a light whose power overflows: refused, as a user would see it
+        }
         result.rows.push_back(row);
     }
     return result;
@@ -201,6 +205,7 @@ std::string sweepTableHeader() {
 }
 
 std::string formatSweepRow(SweepPipeline pipeline, const SweepRow& row) {
+    if (!row.error.empty()) return std::string("| ") + toString(pipeline) + " | " + row.copy.label + " | refused: " + row.error + " | | | | | | |";
     char line[512];
     const SweepComparison& c = row.comparison;
     std::string cache = "- | -";

@@ -83,6 +83,7 @@ struct SweepRow {
     SweepCopy copy;
     SweepRender render;
     SweepComparison comparison;
+    std::string error; ///< the message, when the copy could not be loaded or rendered (nothing else is set)
 };
 struct SweepResult {
     SweepNoise noise;

@@ -181,6 +181,17 @@ size_t countWarningsContaining(const SceneData& scene, const std::string& part) 
     return count;
 }
 
+/// The importer's warning for a scene with no light and nothing emissive.
+constexpr const char* kNoLightsWarning = "the scene has no lights";
+
+/// The warnings other than kNoLightsWarning (the small scenes written here have no lights).
+std::vector<std::string> warningsBesidesNoLights(const SceneData& scene) {
+    std::vector<std::string> others;
+    for (const std::string& warning : scene.warnings)
+        if (warning.find(kNoLightsWarning) == std::string::npos) others.push_back(warning);
+    return others;
+}
+
 void expectNear(const vec3& actual, const vec3& expected, float tolerance = 1e-5f) {
     EXPECT_NEAR(actual.x, expected.x, tolerance);
     EXPECT_NEAR(actual.y, expected.y, tolerance);
@@ -545,7 +556,7 @@ TEST(SceneImporter, UnknownUsedExtensionGivesOneWarningNamingIt) {
     gltf.doc["materials"] = json::array({{{"extensions", {{"KHR_materials_clearcoat", {{"clearcoatFactor", 1.0}}}}}}});
     const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "clearcoat.gltf"));
     EXPECT_EQ(countWarningsContaining(scene, "KHR_materials_clearcoat"), 1u);
-    EXPECT_EQ(scene.warnings.size(), 1u);
+    EXPECT_EQ(warningsBesidesNoLights(scene).size(), 1u);
 }
 
 TEST(SceneImporter, TexturesGiveOneWarningAndFactorsAreKept) {
@@ -829,7 +840,7 @@ TEST(SceneImporter, LinearTranslationHitsKeyframesAndInterpolatesBetween) {
     expectNear(sampleXyz(channel, 2.5), vec3(2, 3, 0));
     expectNear(sampleXyz(channel, -1.0), vec3(0, 0, 0)); // before the first keyframe the first value holds
     expectNear(sampleXyz(channel, 7.0), vec3(2, 4, 0)); // after the last keyframe the last value holds
-    EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front();
+    EXPECT_TRUE(warningsBesidesNoLights(scene).empty()) << scene.warnings.front();
 }
 
 TEST(SceneImporter, StepHoldsEachKeyframeUntilTheNext) {
@@ -1046,7 +1057,7 @@ TEST(SceneImporter, EveryPerspectiveCameraIsImportedAndTheFirstIsActive) {
     EXPECT_EQ(scene.activeCamera, 0u);
     EXPECT_EQ(scene.cameras[2].nodeIndex, 3u);
     expectNear(scene.cameras[2].position, vec3(0, 0, 7));
-    EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front();
+    EXPECT_TRUE(warningsBesidesNoLights(scene).empty()) << scene.warnings.front();
 }
 
 TEST(SceneImporter, CameraIsSelectedByName) {
@@ -1069,4 +1080,70 @@ TEST(SceneImporter, UnknownCameraNameListsTheAvailableCameras) {
         message = e.what();
     }
     expectContainsAll(message, {"unknown.gltf", "no camera named 'Top'", "'Front', 'cameras[1]', 'Side'"});
+}
+
+// ---- External files stay in the scene's folder ----------------------------------------------
+
+/// A triangle scene in <scratch>/scene/ whose buffer is `uri`; the buffer's bytes are written to
+/// <scratch>/outside.bin (outside the scene's folder) and to <scratch>/scene/inside.bin.
+std::string writeSceneWithBufferUri(const std::string& name, const std::string& uri) {
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    const std::filesystem::path folder = testDirectory() / "scene";
+    std::filesystem::create_directories(folder);
+    for (const std::filesystem::path& file : {testDirectory() / "outside.bin", folder / "inside.bin"})
+        std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(gltf.bin.data()), std::streamsize(gltf.bin.size()));
+    gltf.doc["buffers"] = json::array({{{"byteLength", gltf.bin.size()}, {"uri", uri}}});
+    std::ofstream(folder / name) << gltf.doc.dump();
+    return (folder / name).string();
+}
+
+TEST(SceneImporter, BufferUrisThatLeaveTheSceneFolderAreRefused) {
+    const std::string outside = (testDirectory() / "outside.bin").string();
+    std::filesystem::create_directories(testDirectory() / "scene");
+    std::filesystem::create_symlink(outside, testDirectory() / "scene" / "link.bin");
+    for (const std::string uri : {std::string("../outside.bin"), outside, std::string("%2E%2E/outside.bin"),
+                                  std::string("link.bin"), std::string("./../scene/../outside.bin")}) {
+        SCOPED_TRACE(uri);
+        const std::string message = importError(writeSceneWithBufferUri("escape.gltf", uri));
+        expectContainsAll(message, {"escape.gltf", "buffers[0].uri", "outside the scene's folder", "--allow-outside-files"});
+    }
+}
+
+TEST(SceneImporter, BufferUrisInsideTheFolderAndOptedInOnesLoad) {
+    // A '..' that comes back into the folder stays inside.
+    EXPECT_EQ(importScene(writeSceneWithBufferUri("inside.gltf", "../scene/inside.bin")).meshes.size(), 1u);
+    ImportOptions options;
+    options.allowFilesOutsideSceneFolder = true;
+    EXPECT_EQ(importScene(writeSceneWithBufferUri("optin.gltf", "../outside.bin"), options).meshes.size(), 1u);
+}
+
+TEST(SceneImporter, ImageUrisThatLeaveTheSceneFolderAreRefused) {
+    // Images are not modelled (their file is read, then ignored), and still may not leave the folder.
+    GltfWriter gltf;
+    gltf.addTriangleScene();
+    gltf.doc["images"] = json::array({{{"uri", "../../etc/hostname"}}});
+    const std::string message = importError(gltf.writeGltf(testDirectory(), "image.gltf"));
+    expectContainsAll(message, {"image.gltf", "images[0].uri", "outside the scene's folder"});
+}
+
+TEST(SceneImporter, ASceneWithoutLightsGetsOneWarningNamingTheFile) {
+    GltfWriter dark;
+    dark.addTriangleScene();
+    const SceneData scene = importScene(dark.writeGltf(testDirectory(), "dark.gltf"));
+    EXPECT_EQ(countWarningsContaining(scene, kNoLightsWarning), 1u);
+    EXPECT_EQ(countWarningsContaining(scene, "dark.gltf"), 1u);
+
+    GltfWriter emissive; // an emissive material on the mesh is a light
+    emissive.addTriangleScene()["material"] = 0;
+    emissive.doc["materials"] = json::array({{{"emissiveFactor", {1.0, 1.0, 1.0}}}});
+    EXPECT_EQ(countWarningsContaining(importScene(emissive.writeGltf(testDirectory(), "emissive.gltf")), kNoLightsWarning), 0u);
+
+    GltfWriter lit; // a KHR_lights_punctual light
+    lit.addTriangleScene();
+    lit.doc["extensionsUsed"] = {"KHR_lights_punctual"};
+    lit.doc["extensions"] = {{"KHR_lights_punctual", {{"lights", json::array({{{"type", "point"}, {"intensity", 1.0}}})}}}};
+    lit.doc["nodes"].push_back({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
+    lit.setRoots({0, 1});
+    EXPECT_EQ(countWarningsContaining(importScene(lit.writeGltf(testDirectory(), "lit.gltf")), kNoLightsWarning), 0u);
 }
