@@ -19,6 +19,7 @@ PACKAGES=(
   pybind11-dev python3-dev python3-numpy python3-matplotlib
   libgtest-dev libembree-dev
   clang libclang-rt-14-dev llvm-14
+  assimp-testmodels
 )
 MESA_MIN_MAJOR=25
 

@@ -213,6 +213,11 @@ void bindRunner(py::module_& module) {
     mogwai.def_property_readonly("width", [](const Mogwai& m) { return m.frameDims().x; });
     mogwai.def_property_readonly("height", [](const Mogwai& m) { return m.frameDims().y; });
     for (const char* name : {"scenePath", "scene_path"}) mogwai.def_property_readonly(name, &Mogwai::scenePath);
+    // What the importer warned about for the loaded scene (also logged): unmodelled features, no lights.
+    for (const char* name : {"sceneWarnings", "scene_warnings"})
+        mogwai.def_property_readonly(name, [](const Mogwai& m) {
+            return m.scene() ? m.scene()->data().warnings : std::vector<std::string>{};
+        });
     mogwai.def_property_readonly("clock", [](Mogwai& m) -> Clock& { return m.clock(); }, py::return_value_policy::reference_internal);
     for (const char* name : {"frameCapture", "frame_capture"})
         mogwai.def_property_readonly(name, [](const std::shared_ptr<Mogwai>& m) { return FrameCaptureView{m}; });

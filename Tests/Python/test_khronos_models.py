@@ -1,0 +1,99 @@
+"""Every glTF 2.0 file of Debian's assimp-testmodels package (its models/glTF2 folder: Khronos
+sample models, the glTF Asset Generator's primitive modes, and deliberately malformed files),
+loaded and rendered by the DirectLighting graph in one process (46 files in about 2 s): each one
+either renders a finite image, with the warnings that name what it uses and the renderer does not
+model, or is refused with a message that starts with its path and names the field at fault.
+Nothing crashes, and the validation layer stays quiet.
+
+The package is installed by scripts/install-deps.sh; without it the test is skipped, saying so."""
+import os
+import runpy
+import tempfile
+import unittest
+
+import numpy
+
+import falcor
+from mogwai_test_support import DIRECT_LIGHTING, read_exr
+
+MODELS = "/usr/share/assimp/models/glTF2"
+
+# The files the importer refuses, each with a part of its message (the rest render).
+REFUSED = {
+    "BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf": "extensionsRequired[0]: 'KHR_technique_webgl' is required",
+    "BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb": "attributes.POSITION: element 0 of accessors[2] is (-inf",
+    "IncorrectVertexArrays/Cube.gltf": "count 35; expected a multiple of 3 for TRIANGLES",
+    "IndexOutOfRange/AllIndicesOutOfRange.gltf": "indices: element 0 of accessors[0] is 65535; expected an index",
+    "IndexOutOfRange/IndexOutOfRange.gltf": "indices: element 0 of accessors[0] is 255; expected an index < 24",
+    "MissingBin/BoxTextured.gltf": "buffers[0].uri: file 'BoxTextured0.bin' not found",
+    "RecursiveNodes/RecursiveNodes.gltf": "nodes[0]: is its own ancestor",
+    "SchemaFailures/sceneWrongType.gltf": "buffers[0].uri: file 'BoxTextured0.bin' not found",
+    "TestNoRootNode/NoScene.gltf": "the file has no scenes",
+    "draco/2CylinderEngine.gltf": "accessor[0] invalid bufferView",
+    "wrongTypes/badNumber.gltf": "'index' property is missing in NormalTextureInfo",
+}
+
+# Warnings some rendered files must give (a part of each).
+NO_LIGHTS = "the scene has no lights"
+EXPECTED_WARNINGS = {
+    "2CylinderEngine-glTF-Binary/2CylinderEngine.glb": [NO_LIGHTS],
+    "BoxTextured-glTF-Binary/BoxTextured.glb": ["textures are not modelled", NO_LIGHTS],
+    "BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf": ["KHR_materials_pbrSpecularGlossiness is not modelled"],
+    "ClearCoat-glTF/ClearCoatTest.gltf": ["KHR_materials_clearcoat is not modelled", "alphaMode MASK/BLEND is not modelled"],
+    "cameras/Cameras.gltf": ["only perspective cameras are modelled"],
+    "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf": ["primitive mode POINTS is not modelled"],
+    "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_01.gltf": ["primitive mode LINES is not modelled"],
+    "glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf": ["morph targets are not modelled"],
+    "simple_skin/simple_skin.gltf": ["skins are not modelled"],
+    "textureTransform/TextureTransformTest.gltf": ["KHR_texture_transform is not modelled", "textures are not modelled"],
+}
+
+
+def model_files():
+    files = []
+    for folder, _, names in os.walk(MODELS):
+        files += [os.path.join(folder, n) for n in names if n.endswith((".gltf", ".glb"))]
+    return sorted(files)
+
+
+@unittest.skipUnless(os.path.isdir(MODELS), f"{MODELS} is missing: install Debian's assimp-testmodels "
+                     "(scripts/install-deps.sh does)")
+class KhronosModels(unittest.TestCase):
+    def test_every_model_renders_or_is_refused_clearly(self):
+        files = model_files()
+        self.assertGreaterEqual(len(files), 46, "the package's glTF2 folder lost files")
+        runner = falcor.Mogwai(width=32, height=32, validation=True)
+        runner.add_graph(runpy.run_path(DIRECT_LIGHTING)["DirectLighting"])
+        rendered = 0
+        with tempfile.TemporaryDirectory() as out:
+            runner.frame_capture.output_dir = out
+            for index, path in enumerate(files):
+                name = os.path.relpath(path, MODELS)
+                with self.subTest(model=name):
+                    try:
+                        runner.load_scene(path)
+                        runner.render_frame()
+                    except falcor.FalcorError as error:
+                        message = str(error)
+                        self.assertIn(name, REFUSED, f"refused unexpectedly: {message}")
+                        self.assertTrue(message.startswith(path + ": "), message)
+                        self.assertIn(REFUSED[name], message)
+                        continue
+                    self.assertNotIn(name, REFUSED, "rendered, but expected to be refused")
+                    rendered += 1
+                    runner.frame_capture.base_filename = f"model{index}"
+                    exr = [p for p in runner.frame_capture.capture() if p.endswith(".exr")][0]
+                    _, _, image = read_exr(exr)
+                    self.assertTrue(numpy.isfinite(image).all(), "non-finite pixels")
+                    warnings = runner.scene_warnings
+                    for part in EXPECTED_WARNINGS.get(name, []):
+                        self.assertTrue(any(part in w for w in warnings), f"no warning with '{part}': {warnings}")
+                    for warning in warnings:
+                        self.assertTrue(warning.startswith(path + ": "), f"a warning that does not name the file: {warning}")
+        print(f"{rendered} of {len(files)} models rendered, {len(files) - rendered} refused with their message")
+        self.assertEqual(rendered, len(files) - len(REFUSED))
+        self.assertEqual(falcor.device().validation_message_count, 0, falcor.device().validation_messages)
+
+
+if __name__ == "__main__":
+    unittest.main()
