@@ -260,18 +260,26 @@ private:
         return true;
     }
 
-    /// Where `target` (a file path) really is, when that is outside the folder `baseDir`: empty
-    /// while it is inside. Symbolic links are followed, so a link inside the folder to a file
-    /// elsewhere is outside too.
+    /// Where `target` (a file path) leads when that is outside the folder `baseDir`; empty while
+    /// it stays inside. Decided lexically (after resolving `.` and `..`), so the answer does not
+    /// depend on the working directory or on where the checkout lies; only where a component
+    /// inside the folder is a symbolic link are the real locations compared, so a link inside
+    /// the folder to a file elsewhere is outside too.
     static std::string outsideFolder(const std::string& baseDir, const std::filesystem::path& target) {
         namespace fs = std::filesystem;
+        const fs::path base = (baseDir.empty() ? fs::path(".") : fs::path(baseDir)).lexically_normal();
+        const fs::path joined = target.lexically_normal();
+        const fs::path relative = joined.lexically_relative(base);
+        if (relative.empty() || *relative.begin() == "..") return joined.string();
         std::error_code ec;
-        const fs::path base = fs::weakly_canonical(fs::absolute(baseDir.empty() ? fs::path(".") : fs::path(baseDir), ec), ec);
-        const fs::path real = fs::weakly_canonical(fs::absolute(target, ec), ec);
-        auto t = real.begin();
-        for (auto b = base.begin(); b != base.end(); ++b, ++t) {
-            if (b->empty()) continue; // a trailing separator
-            if (t == real.end() || *b != *t) return real.string();
+        fs::path prefix = base;
+        for (const fs::path& component : relative) {
+            prefix /= component;
+            if (!fs::is_symlink(fs::symlink_status(prefix, ec))) continue;
+            const fs::path real = fs::weakly_canonical(joined, ec);
+            const fs::path realRelative = real.lexically_relative(fs::weakly_canonical(base, ec));
+            if (realRelative.empty() || *realRelative.begin() == "..") return real.string();
+            break;
         }
         return {};
     }
