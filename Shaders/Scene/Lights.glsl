@@ -16,6 +16,9 @@
 #ifndef SCENE_HAS_EMISSIVE_TRIANGLES
 #define SCENE_HAS_EMISSIVE_TRIANGLES 0
 #endif
+#ifndef SCENE_HAS_EMISSIVE_TEXTURES
+#define SCENE_HAS_EMISSIVE_TEXTURES 0
+#endif
 
 /// A sampled direction toward a light. `Li` is the incident radiance divided by the pdf of
 /// the sampled point in solid angle (for delta lights: intensity / distance², irradiance),
@@ -96,7 +99,17 @@ LightSample sampleLight(LightData light, vec3 posW, vec2 u) {
         ls.dir = toLight / ls.distance;
         float cosLight = abs(dot(nL, ls.dir)); // emitters are two-sided, like the surfaces
         ls.normal = nL;
-        ls.Li = light.radiance.rgb * cosLight * area / d2;
+        vec3 Le = light.radiance.rgb;
+#if SCENE_HAS_EMISSIVE_TEXTURES
+        // The texel at the sampled point (level 0): selection used the triangle's mean texel,
+        // shading uses what is there, so the estimate stays unbiased.
+        if (light.radiance.w != 0.0) {
+            uint instance = floatBitsToUint(light.p1.w), primitive = floatBitsToUint(light.p2.w);
+            TextureRef ref = gMaterials[gInstances[instance].materialIndex].emissiveTexture;
+            Le *= sampleTexture(ref.texture, textureCoordinate(ref, interpolatedTexCoords(instance, primitive, b.yz)), 0.0).rgb;
+        }
+#endif
+        ls.Li = Le * cosLight * area / d2;
         ls.valid = cosLight > 0.0;
         return ls;
     }

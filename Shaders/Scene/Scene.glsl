@@ -14,7 +14,25 @@ layout(std430) readonly buffer SceneMeshes { MeshData gMeshes[]; };
 layout(std430) readonly buffer SceneInstances { InstanceData gInstances[]; };
 layout(std430) readonly buffer SceneMaterials { MaterialData gMaterials[]; };
 layout(std430) readonly buffer SceneLights { LightData gLights[]; };
+layout(std430) readonly buffer SceneVertexTexCoords { vec4 gVertexTexCoords[]; }; // xy: TEXCOORD_0, zw: TEXCOORD_1
+layout(std430) readonly buffer SceneVertexTangents { vec4 gVertexTangents[]; };   // xyz, w = ±1; zero: none
+layout(std430) readonly buffer SceneTextures { TextureData gTextures[]; };
+layout(std430) readonly buffer SceneTexels { uint gTexels[]; };
 uniform accelerationStructureEXT gScene;
+
+#include "Scene/Textures.glsl"
+
+#ifndef SCENE_HAS_ALPHA_TEST
+#define SCENE_HAS_ALPHA_TEST 0
+#endif
+// Alpha-tested geometry is built without VK_GEOMETRY_OPAQUE_BIT (Scene::upload), so a ray query
+// reports its triangles as candidates; every other triangle stays on the opaque fast path. A
+// scene without alpha-tested materials compiles the opaque flag back in.
+#if SCENE_HAS_ALPHA_TEST
+const uint kSceneRayFlags = gl_RayFlagsNoneEXT;
+#else
+const uint kSceneRayFlags = gl_RayFlagsOpaqueEXT;
+#endif
 
 #ifdef SCENE_PREVIOUS_FRAME
 // The scene as the previous frame saw it (Scene::previousTlas(), previousLightBuffer()): where a
@@ -44,7 +62,52 @@ struct SurfaceHit {
     vec3 normW;        // interpolated shading normal, facing the incoming ray's side
     vec3 faceNormalW;  // geometric normal, facing the incoming ray's side
     uint materialIndex;
+    vec4 uv;           // xy: TEXCOORD_0, zw: TEXCOORD_1 at the hit
+    vec4 tangentW;     // world tangent (xyz, unit) and handedness (w) for normal mapping; zero: none
+    float normalSign;  // -1 where normW was turned to face the ray (normal maps follow the turn)
+    float areaW;       // the triangle's world area (ray-cone texture level of detail)
+    vec4 uvA, uvB, uvC;// the vertices' texture coordinates (both sets)
 };
+
+/// Both texture coordinate sets at barycentrics b of triangle `primitiveIndex` of instance's mesh.
+vec4 interpolatedTexCoords(uint instanceIndex, uint primitiveIndex, vec2 barycentrics) {
+    MeshData mesh = gMeshes[gInstances[instanceIndex].meshIndex];
+    uint base = mesh.firstIndex + 3u * primitiveIndex;
+    vec3 b = vec3(1.0 - barycentrics.x - barycentrics.y, barycentrics.x, barycentrics.y);
+    return b.x * gVertexTexCoords[gSceneIndices[base] + mesh.firstVertex] +
+           b.y * gVertexTexCoords[gSceneIndices[base + 1u] + mesh.firstVertex] +
+           b.z * gVertexTexCoords[gSceneIndices[base + 2u] + mesh.firstVertex];
+}
+
+/// §3.9.4: alpha = baseColorFactor.a × baseColorTexture.a; the surface is there where
+/// alpha >= alphaCutoff. Level 0 of the texture, whatever ray asks (Textures.glsl).
+bool alphaTestPasses(uint instanceIndex, uint primitiveIndex, vec2 barycentrics) {
+    MaterialData m = gMaterials[gInstances[instanceIndex].materialIndex];
+    if (m.alphaMode == kAlphaOpaque) return true;
+    float alpha = m.baseColor.a;
+    if (m.baseColorTexture.texture >= 0)
+        alpha *= sampleTexture(m.baseColorTexture.texture,
+                               textureCoordinate(m.baseColorTexture, interpolatedTexCoords(instanceIndex, primitiveIndex, barycentrics)),
+                               0.0).a;
+    return alpha >= m.alphaCutoff;
+}
+
+/// Runs a ray query to its end, confirming the candidate triangles of alpha-tested geometry
+/// that pass the alpha test (opaque triangles never become candidates). The one traversal loop
+/// every trace helper below, and so every pass, goes through.
+void proceedWithAlphaTest(rayQueryEXT q) {
+#if SCENE_HAS_ALPHA_TEST
+    while (rayQueryProceedEXT(q)) {
+        if (rayQueryGetIntersectionTypeEXT(q, false) != gl_RayQueryCandidateIntersectionTriangleEXT) continue;
+        if (alphaTestPasses(uint(rayQueryGetIntersectionInstanceCustomIndexEXT(q, false)),
+                            uint(rayQueryGetIntersectionPrimitiveIndexEXT(q, false)),
+                            rayQueryGetIntersectionBarycentricsEXT(q, false)))
+            rayQueryConfirmIntersectionEXT(q);
+    }
+#else
+    while (rayQueryProceedEXT(q)) {}
+#endif
+}
 
 /// A pinhole camera ray through `pixel` + `jitter` (jitter in [0,1)^2; 0.5 = pixel centre).
 Ray generatePrimaryRay(uvec2 pixel, uvec2 frameDim, vec2 jitter) {
@@ -63,8 +126,8 @@ Ray generatePrimaryRay(uvec2 pixel, uvec2 frameDim, vec2 jitter) {
 
 bool traceClosestHit(Ray ray, out HitInfo hit) {
     rayQueryEXT q;
-    rayQueryInitializeEXT(q, gScene, gl_RayFlagsOpaqueEXT, 0xff, ray.origin, ray.tMin, ray.dir, ray.tMax);
-    while (rayQueryProceedEXT(q)) {}
+    rayQueryInitializeEXT(q, gScene, kSceneRayFlags, 0xff, ray.origin, ray.tMin, ray.dir, ray.tMax);
+    proceedWithAlphaTest(q);
     hit.instanceIndex = 0u;
     hit.primitiveIndex = 0u;
     hit.barycentrics = vec2(0.0);
@@ -117,8 +180,8 @@ ShadowRay shadowRayToward(vec3 p, vec3 ng, vec3 dir, float distance, vec3 lightN
 /// the query: binary visibility needs no closest hit.
 bool traceVisibilityIn(accelerationStructureEXT scene, vec3 origin, vec3 dir, float tMax) {
     rayQueryEXT q;
-    rayQueryInitializeEXT(q, scene, gl_RayFlagsOpaqueEXT | gl_RayFlagsTerminateOnFirstHitEXT, 0xff, origin, 0.0, dir, tMax);
-    while (rayQueryProceedEXT(q)) {}
+    rayQueryInitializeEXT(q, scene, kSceneRayFlags | gl_RayFlagsTerminateOnFirstHitEXT, 0xff, origin, 0.0, dir, tMax);
+    proceedWithAlphaTest(q);
     return rayQueryGetIntersectionTypeEXT(q, true) == gl_RayQueryCommittedIntersectionNoneEXT;
 }
 
@@ -135,8 +198,8 @@ bool traceVisibilityPrev(vec3 origin, vec3 dir, float tMax) { return traceVisibi
 /// lies beyond that hit in the same direction is occluded too.
 float traceOcclusionDistance(vec3 origin, vec3 dir, float tMax) {
     rayQueryEXT q;
-    rayQueryInitializeEXT(q, gScene, gl_RayFlagsOpaqueEXT | gl_RayFlagsTerminateOnFirstHitEXT, 0xff, origin, 0.0, dir, tMax);
-    while (rayQueryProceedEXT(q)) {}
+    rayQueryInitializeEXT(q, gScene, kSceneRayFlags | gl_RayFlagsTerminateOnFirstHitEXT, 0xff, origin, 0.0, dir, tMax);
+    proceedWithAlphaTest(q);
     if (rayQueryGetIntersectionTypeEXT(q, true) == gl_RayQueryCommittedIntersectionNoneEXT) return -1.0;
     return rayQueryGetIntersectionTEXT(q, true);
 }
@@ -155,12 +218,27 @@ SurfaceHit loadSurfaceHit(HitInfo hit, vec3 rayDir) {
     vec3 n = b.x * gVertexNormals[i0].xyz + b.y * gVertexNormals[i1].xyz + b.z * gVertexNormals[i2].xyz;
     SurfaceHit s;
     s.posW = b.x * p0 + b.y * p1 + b.z * p2;
-    s.faceNormalW = normalize(cross(p1 - p0, p2 - p0));
+    vec3 c = cross(p1 - p0, p2 - p0);
+    s.areaW = 0.5 * length(c);
+    s.faceNormalW = normalize(c);
     s.normW = normalize((inst.normalToWorld * vec4(n, 0.0)).xyz);
     if (!isFiniteVec(s.normW)) s.normW = s.faceNormalW;
+    s.uvA = gVertexTexCoords[i0];
+    s.uvB = gVertexTexCoords[i1];
+    s.uvC = gVertexTexCoords[i2];
+    s.uv = b.x * s.uvA + b.y * s.uvB + b.z * s.uvC;
+    vec4 t = b.x * gVertexTangents[i0] + b.y * gVertexTangents[i1] + b.z * gVertexTangents[i2];
+    vec3 tW = mat3(inst.objectToWorld) * t.xyz;
+    // A mirroring instance transform turns the frame's handedness.
+    float handedness = (t.w < 0.0) != (determinant(mat3(inst.objectToWorld)) < 0.0) ? -1.0 : 1.0;
+    s.tangentW = dot(tW, tW) > 0.0 && isFiniteVec(tW) ? vec4(normalize(tW), handedness) : vec4(0.0);
     // Both normals face the viewer: the renderer treats every surface as two-sided.
     if (dot(s.faceNormalW, rayDir) > 0.0) s.faceNormalW = -s.faceNormalW;
-    if (dot(s.normW, s.faceNormalW) < 0.0) s.normW = -s.normW;
+    s.normalSign = 1.0;
+    if (dot(s.normW, s.faceNormalW) < 0.0) {
+        s.normW = -s.normW;
+        s.normalSign = -1.0;
+    }
     s.materialIndex = inst.materialIndex;
     return s;
 }

@@ -18,12 +18,44 @@ struct InstanceData {
     uint pad0, pad1;
 };
 
+/// A material's use of a texture: the texture (into SceneTextures, -1 = none), its TEXCOORD
+/// set and KHR_texture_transform's matrix, uv' = (dot(uvRow0.xyz, (u, v, 1)), dot(uvRow1.xyz, …)).
+struct TextureRef {
+    int texture;
+    uint texCoord;
+    float scale;         // normalTexture.scale
+    uint pad0;
+    vec4 uvRow0;
+    vec4 uvRow1;
+};
+
+const uint kAlphaOpaque = 0u;
+const uint kAlphaMask = 1u;
+const uint kAlphaBlend = 2u;  // rendered as MASK at alphaCutoff 0.5
+
 struct MaterialData {
     vec4 baseColor;
     vec4 emissive;       // rgb: emitted radiance (factor × strength); a: unused
     float metallic;
     float roughness;
-    float pad0, pad1;
+    float alphaCutoff;
+    uint alphaMode;
+    TextureRef baseColorTexture;         // sRGB
+    TextureRef metallicRoughnessTexture; // linear: g roughness, b metallic
+    TextureRef emissiveTexture;          // sRGB
+    TextureRef normalTexture;            // linear, tangent space
+};
+
+/// One texture's levels in SceneTexels (Source/Scene/SceneTextures.h).
+struct TextureData {
+    uint firstTexel;     // level 0; level k follows level k - 1
+    uint width;
+    uint height;
+    uint levels;
+    uint wrapS;          // 0 repeat, 1 clamp to edge, 2 mirrored repeat
+    uint wrapT;
+    uint filters;        // bit 0: magnify linear; bit 1: minify linear; bits 2-3: 0 no mips, 1 nearest, 2 linear
+    uint srgb;
 };
 
 const uint kLightPoint = 0u;
@@ -34,9 +66,9 @@ const uint kLightTriangle = 3u;
 /// Punctual lights and emissive triangles in one array, so light selection is one index.
 struct LightData {
     vec4 p0;        // point/spot: position; triangle: vertex 0; w: type (uintBitsToFloat)
-    vec4 p1;        // spot/directional: direction the light travels; triangle: vertex 1; w: range (0 = infinite)
-    vec4 p2;        // triangle: vertex 2; w: spot cos(outer)
-    vec4 radiance;  // rgb: intensity (point/spot, W/sr), irradiance (directional), radiance (triangle); w: spot cos(inner)
+    vec4 p1;        // spot/directional: direction the light travels; triangle: vertex 1; w: range (0 = infinite), triangle: instance (uint bits)
+    vec4 p2;        // triangle: vertex 2; w: spot cos(outer), triangle: primitive index (uint bits)
+    vec4 radiance;  // rgb: intensity (point/spot, W/sr), irradiance (directional), radiance factor (triangle); w: spot cos(inner), triangle: 1 if an emissive texture scales it
 };
 
 struct CameraData {

@@ -1,6 +1,7 @@
 #include "Scene/LightCollection.h"
 #include "Core/ComputeProgram.h"
 #include "Core/Error.h"
+#include "Scene/SceneTextures.h"
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -45,6 +46,19 @@ std::vector<mat4> placedTransforms(const SceneData& data) {
     t.reserve(data.instances.size());
     for (const MeshInstance& inst : data.instances) t.push_back(inst.transform);
     return t;
+}
+
+/// emissiveTextureMean() of triangle `t` (its first index) of `mesh`. A triangle the grid found
+/// black while a texel near it is not gets a thousandth of the factor: selection must keep a
+/// non-zero probability wherever the shaders could find emission.
+vec3 emissiveMeanOverTriangle(const SceneData& data, const Mesh& mesh, const Material& material, size_t t) {
+    const std::vector<vec2>& set = mesh.texCoords[material.emissiveTexture.texCoord];
+    vec2 uv[3];
+    for (int k = 0; k < 3; ++k) uv[k] = mesh.indices[t + k] < set.size() ? set[mesh.indices[t + k]] : vec2(0.0f);
+    bool anyNonZero = false;
+    const vec3 mean = averageOverTriangle(data, material.emissiveTexture, uv, /*srgb*/ true, anyNonZero);
+    if (emits(mean)) return mean;
+    return anyNonZero ? vec3(1e-3f) : vec3(0.0f);
 }
 
 } // namespace
@@ -141,6 +155,8 @@ void LightCollection::build(const SceneData& data, const std::vector<mat4>& inst
     }
     const uint32_t punctualCount = uint32_t(lights.size());
     std::vector<uvec2> sources;
+    std::vector<vec3> means;
+    bool textured = false;
     for (size_t i = 0; i < data.instances.size(); ++i) {
         const MeshInstance& inst = data.instances[i];
         if (inst.meshIndex >= data.meshes.size())
@@ -148,20 +164,29 @@ void LightCollection::build(const SceneData& data, const std::vector<mat4>& inst
         const Mesh& mesh = data.meshes[inst.meshIndex];
         if (mesh.materialIndex >= data.materials.size())
             throwError(data.sourcePath, ": mesh '", mesh.name, "' uses material ", mesh.materialIndex, " of ", data.materials.size());
-        const vec3 emission = data.materials[mesh.materialIndex].emissive;
+        const Material& material = data.materials[mesh.materialIndex];
+        const vec3 emission = material.emissive;
         if (!emits(emission)) continue;
+        const bool hasTexture = material.emissiveTexture.present();
+        textured |= hasTexture;
         const mat4& toWorld = instanceTransforms[i];
         for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
             vec3 p[3];
             for (int k = 0; k < 3; ++k) p[k] = vec3(toWorld * vec4(mesh.positions[mesh.indices[t + k]], 1.0f));
+            const size_t light = lights.size() - punctualCount;
+            vec3 mean(1.0f);
+            if (!firstBuild) mean = mTextureMeans[light];
+            else if (hasTexture) mean = emissiveMeanOverTriangle(data, mesh, material, t);
             LightData g{};
             g.p0 = vec4(p[0], typeBits(kLightTriangle));
-            g.p1 = vec4(p[1], 0.0f);
-            g.p2 = vec4(p[2], 0.0f);
-            g.radiance = vec4(emission, 0.0f);
+            // Where the shaders find the triangle's texture coordinates (Lights.glsl).
+            g.p1 = vec4(p[1], typeBits(uint32_t(i)));
+            g.p2 = vec4(p[2], typeBits(uint32_t(t / 3)));
+            g.radiance = vec4(emission, hasTexture ? 1.0f : 0.0f);
             lights.push_back(g);
-            powers.push_back(trianglePower(p[0], p[1], p[2], emission));
+            powers.push_back(trianglePower(p[0], p[1], p[2], emission * mean));
             sources.emplace_back(uint32_t(i), uint32_t(t / 3));
+            means.push_back(mean);
         }
     }
     if (!firstBuild && (lights.size() != mLights.size() || punctualCount != mPunctualCount))
@@ -169,6 +194,8 @@ void LightCollection::build(const SceneData& data, const std::vector<mat4>& inst
                    " to ", lights.size(), " (moving instances must not add or remove emitters)");
     mLights = std::move(lights);
     mTriangleSources = std::move(sources);
+    mTextureMeans = std::move(means);
+    mHasEmissiveTextures = textured;
     mPunctualCount = punctualCount;
     mEntries.assign(mLights.size(), LightSamplingEntry{});
     for (size_t i = 0; i < mLights.size(); ++i) mEntries[i].power = powers[i];

@@ -82,6 +82,13 @@ public:
     /// For light `lightCount() - emissiveTriangleCount() + k`: which instance and which triangle
     /// (in the mesh's current index order) it came from.
     uvec2 emissiveTriangleSource(uint32_t k) const { return mTriangleSources[k]; }
+    /// Whether some emitting material has an emissive texture (SCENE_HAS_EMISSIVE_TEXTURES).
+    bool hasEmissiveTextures() const { return mHasEmissiveTextures; }
+    /// For emissive triangle k: the mean of its emissive texture over it (averageOverTriangle),
+    /// by which its power, and so its selection probability, is scaled; 1 without a texture.
+    /// The shaders still shade every sampled point with the texel there, so the estimate stays
+    /// unbiased; a triangle whose texels are all black has power 0 and is never selected.
+    vec3 emissiveTextureMean(uint32_t k) const { return mTextureMeans[k]; }
 
     /// The probability that `type` selects light `index`; equals what sample() and the shaders'
     /// lightSelectionPdf() use. A light of zero power has power pdf 0: it cannot contribute.
@@ -112,6 +119,10 @@ private:
     std::vector<LightData> mLights;
     std::vector<LightSamplingEntry> mEntries;
     std::vector<uvec2> mTriangleSources; ///< (instance, triangle) per emissive triangle
+    /// Per emissive triangle, emissiveTextureMean(); computed at the first build (a mesh's
+    /// texture coordinates do not move with its instance).
+    std::vector<vec3> mTextureMeans;
+    bool mHasEmissiveTextures = false;
     AliasTable mAliasTable;
     uint32_t mPunctualCount = 0;
     double mTotalPower = 0.0;

@@ -3,6 +3,7 @@
 #include "Core/Log.h"
 #include "Core/TrianglePresort.h"
 #include "Scene/SceneImporter.h"
+#include "Scene/SceneTextures.h"
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -15,7 +16,14 @@ namespace {
 // Host mirrors of Shaders/Scene/SceneTypes.glsl (std430).
 struct MeshGpu { uint32_t firstIndex, firstVertex, triangleCount, materialIndex; };
 struct InstanceGpu { mat4 objectToWorld; mat4 normalToWorld; uint32_t meshIndex, materialIndex, pad0, pad1; };
-struct MaterialGpu { vec4 baseColor; vec4 emissive; float metallic, roughness, pad0, pad1; };
+struct TextureRefGpu { int32_t texture; uint32_t texCoord; float scale; uint32_t pad0; vec4 uvRow0, uvRow1; };
+struct MaterialGpu {
+    vec4 baseColor;
+    vec4 emissive;
+    float metallic, roughness, alphaCutoff;
+    uint32_t alphaMode;
+    TextureRefGpu baseColorTexture, metallicRoughnessTexture, emissiveTexture, normalTexture;
+};
 struct CameraGpu { vec4 positionW, forwardW, rightW, upW, nearFar; };
 struct SceneConstantsGpu {
     CameraGpu camera;
@@ -24,7 +32,8 @@ struct SceneConstantsGpu {
 };
 static_assert(sizeof(MeshGpu) == 16);
 static_assert(sizeof(InstanceGpu) == 144);
-static_assert(sizeof(MaterialGpu) == 48);
+static_assert(sizeof(TextureRefGpu) == 48);
+static_assert(sizeof(MaterialGpu) == 240);
 static_assert(sizeof(SceneConstantsGpu) == 112);
 
 double msSince(std::chrono::steady_clock::time_point start) {
@@ -44,8 +53,32 @@ InstanceGpu packInstance(const MeshInstance& inst, const Mesh& mesh) {
     return g;
 }
 
-bool isEmissive(const Material& material) {
-    return material.emissive.x > 0.0f || material.emissive.y > 0.0f || material.emissive.z > 0.0f;
+TextureRefGpu packTextureRef(const SceneData& data, const TextureSlot& slot, bool srgb, SceneTextures& textures) {
+    TextureRefGpu g{};
+    g.texture = slot.present() ? int32_t(textures.request(data, uint32_t(slot.texture), srgb)) : -1;
+    g.texCoord = slot.texCoord;
+    g.scale = slot.scale;
+    // uvTransform's columns are (u, v, 1)'s coefficients; the shader dots rows.
+    g.uvRow0 = vec4(slot.uvTransform[0][0], slot.uvTransform[1][0], slot.uvTransform[2][0], 0.0f);
+    g.uvRow1 = vec4(slot.uvTransform[0][1], slot.uvTransform[1][1], slot.uvTransform[2][1], 0.0f);
+    return g;
+}
+
+MaterialGpu packMaterial(const SceneData& data, const Material& m, SceneTextures& textures) {
+    MaterialGpu g{};
+    g.baseColor = m.baseColor;
+    g.emissive = vec4(m.emissive, 0.0f);
+    g.metallic = m.metallic;
+    g.roughness = m.roughness;
+    g.alphaCutoff = m.alphaCutoff;
+    g.alphaMode = uint32_t(m.alphaMode);
+    // Only what is read is uploaded: base colour carries alpha for the alpha test, an emissive
+    // texture matters only where the factor emits.
+    g.baseColorTexture = packTextureRef(data, m.baseColorTexture, true, textures);
+    g.metallicRoughnessTexture = packTextureRef(data, m.metallicRoughnessTexture, false, textures);
+    g.emissiveTexture = packTextureRef(data, m.emits() ? m.emissiveTexture : TextureSlot{}, true, textures);
+    g.normalTexture = packTextureRef(data, m.normalTexture, false, textures);
+    return g;
 }
 
 /// §3.10.1: a camera looks down its node's -Z with +Y up. A transform that collapses those
@@ -150,7 +183,7 @@ std::shared_ptr<Scene> Scene::create(std::shared_ptr<Device> device, SceneData d
 }
 
 void Scene::upload() {
-    std::vector<vec4> positions, normals;
+    std::vector<vec4> positions, normals, texCoords, tangents;
     std::vector<uint32_t> indices;
     std::vector<MeshGpu> meshes;
     for (size_t m = 0; m < mData.meshes.size(); ++m) {
@@ -170,16 +203,27 @@ void Scene::upload() {
         for (size_t v = 0; v < mesh.positions.size(); ++v) {
             positions.emplace_back(mesh.positions[v], 1.0f);
             normals.emplace_back(v < mesh.normals.size() ? mesh.normals[v] : vec3(0, 0, 1), 0.0f);
+            const vec2 uv0 = v < mesh.texCoords[0].size() ? mesh.texCoords[0][v] : vec2(0.0f);
+            const vec2 uv1 = v < mesh.texCoords[1].size() ? mesh.texCoords[1][v] : vec2(0.0f);
+            texCoords.emplace_back(uv0, uv1);
+            tangents.push_back(v < mesh.tangents.size() ? mesh.tangents[v] : vec4(0.0f));
         }
         indices.insert(indices.end(), mesh.indices.begin(), mesh.indices.end());
         mTriangleCount += g.triangleCount;
     }
-    if (positions.empty()) positions.emplace_back(0.0f); // keeps every buffer non-empty
+    if (positions.empty()) { // keeps every buffer non-empty
+        positions.emplace_back(0.0f);
+        normals.emplace_back(0.0f);
+        texCoords.emplace_back(0.0f);
+        tangents.emplace_back(0.0f);
+    }
     if (indices.empty()) indices.assign(3, 0u);
     if (meshes.empty()) meshes.push_back({});
     constexpr VkBufferUsageFlags kAsInput = VK_BUFFER_USAGE_ACCELERATION_STRUCTURE_BUILD_INPUT_READ_ONLY_BIT_KHR;
     mVertexBuffer = Buffer::createFrom(mDevice, positions, kAsInput);
     mNormalBuffer = Buffer::createFrom(mDevice, normals);
+    mTexCoordBuffer = Buffer::createFrom(mDevice, texCoords);
+    mTangentBuffer = Buffer::createFrom(mDevice, tangents);
     mIndexBuffer = Buffer::createFrom(mDevice, indices, kAsInput);
     mMeshBuffer = Buffer::createFrom(mDevice, meshes);
 
@@ -195,6 +239,9 @@ void Scene::upload() {
         desc.indexBuffer = mIndexBuffer;
         desc.firstIndex = g.firstIndex;
         desc.triangleCount = g.triangleCount;
+        // Alpha-tested triangles must reach the shaders' candidate loop; the rest stay opaque.
+        desc.opaque = !mData.materials[g.materialIndex].isAlphaTested();
+        mHasAlphaTest |= !desc.opaque;
         mBlas.push_back(BottomLevelAS::build(mDevice, desc));
     }
     mBlasBuildMs = msSince(blasStart);
@@ -227,10 +274,18 @@ void Scene::upload() {
     mInstanceBuffer = Buffer::createFrom(mDevice, instances);
     mTlas = TopLevelAS::build(mDevice, accelInstances());
 
+    SceneTextures textures;
     std::vector<MaterialGpu> materials;
-    for (const Material& m : mData.materials)
-        materials.push_back({m.baseColor, vec4(m.emissive, 0.0f), m.metallic, m.roughness, 0.0f, 0.0f});
+    for (const Material& m : mData.materials) materials.push_back(packMaterial(mData, m, textures));
     mMaterialBuffer = Buffer::createFrom(mDevice, materials);
+    std::vector<TextureGpu> textureTable = textures.textures();
+    std::vector<uint32_t> texels = textures.texels();
+    mTextureCount = uint32_t(textureTable.size());
+    mTexelCount = texels.size();
+    if (textureTable.empty()) textureTable.push_back({});
+    if (texels.empty()) texels.push_back(0u);
+    mTextureBuffer = Buffer::createFrom(mDevice, textureTable);
+    mTexelBuffer = Buffer::createFrom(mDevice, texels);
 
     // One light array (punctual lights, then every emissive triangle in world space) with its
     // powers and sampling tables: the LightCollection owns both and their GPU buffers.
@@ -322,7 +377,7 @@ SceneUpdateFlags Scene::applyNodeTransforms(std::vector<bool>& movedInstances) {
         movedInstances[i] = true;
         flags.geometryMoved = true;
         if (inst.meshIndex < mData.meshes.size() && mData.meshes[inst.meshIndex].materialIndex < mData.materials.size() &&
-            isEmissive(mData.materials[mData.meshes[inst.meshIndex].materialIndex]))
+            mData.materials[mData.meshes[inst.meshIndex].materialIndex].emits())
             flags.lightsChanged = true;
     }
     for (PunctualLight& light : mData.lights) {
@@ -377,7 +432,8 @@ void Scene::bindShaderData(ComputeVars& vars) const {
     const std::pair<const char*, std::shared_ptr<Buffer>> buffers[] = {
         {"SceneConstants", mConstantsBuffer}, {"SceneVertexPositions", mVertexBuffer}, {"SceneVertexNormals", mNormalBuffer},
         {"SceneIndices", mIndexBuffer},       {"SceneMeshes", mMeshBuffer},            {"SceneInstances", mInstanceBuffer},
-        {"SceneMaterials", mMaterialBuffer},
+        {"SceneMaterials", mMaterialBuffer},  {"SceneVertexTexCoords", mTexCoordBuffer}, {"SceneVertexTangents", mTangentBuffer},
+        {"SceneTextures", mTextureBuffer},    {"SceneTexels", mTexelBuffer},
     };
     for (const auto& [name, buffer] : buffers)
         if (vars.hasVariable(name)) vars.setBuffer(name, buffer);
@@ -398,6 +454,8 @@ DefineList Scene::getDefines() const {
         {"SCENE_HAS_SPOT_LIGHTS", spot ? "1" : "0"},
         {"SCENE_HAS_DIRECTIONAL_LIGHTS", directional ? "1" : "0"},
         {"SCENE_HAS_EMISSIVE_TRIANGLES", mEmissiveTriangleCount > 0 ? "1" : "0"},
+        {"SCENE_HAS_ALPHA_TEST", mHasAlphaTest ? "1" : "0"},
+        {"SCENE_HAS_EMISSIVE_TEXTURES", mLights->hasEmissiveTextures() ? "1" : "0"},
     };
 }
 

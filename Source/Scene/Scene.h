@@ -87,6 +87,12 @@ public:
     std::shared_ptr<LightCollection> lights() const { return mLights; }
     uint32_t lightCount() const { return mLightCount; }
     uint32_t emissiveTriangleCount() const { return mEmissiveTriangleCount; }
+    /// GPU textures (one per texture and colour space a material reads) and their texels, mip
+    /// levels included.
+    uint32_t textureCount() const { return mTextureCount; }
+    uint64_t texelCount() const { return mTexelCount; }
+    /// Whether some geometry is alpha-tested (non-opaque in the acceleration structure).
+    bool hasAlphaTest() const { return mHasAlphaTest; }
     /// Writes the camera into the constants buffer (after camera() was changed).
     void updateCamera();
 
@@ -121,6 +127,10 @@ private:
     bool mPreviousTlasIsCurrent = true;
     std::shared_ptr<Buffer> mVertexBuffer;   ///< vec4 position
     std::shared_ptr<Buffer> mNormalBuffer;   ///< vec4 normal
+    std::shared_ptr<Buffer> mTexCoordBuffer; ///< vec4: TEXCOORD_0, TEXCOORD_1
+    std::shared_ptr<Buffer> mTangentBuffer;  ///< vec4 tangent, w = handedness (zero: none)
+    std::shared_ptr<Buffer> mTextureBuffer;  ///< TextureGpu per (texture, colour space)
+    std::shared_ptr<Buffer> mTexelBuffer;    ///< RGBA8 texels of every level
     std::shared_ptr<Buffer> mIndexBuffer;    ///< uint, presorted per mesh
     std::shared_ptr<Buffer> mMeshBuffer;     ///< per mesh: offsets
     std::shared_ptr<Buffer> mInstanceBuffer; ///< per instance: transforms, mesh, material
@@ -130,6 +140,9 @@ private:
     uint32_t mLightCount = 0;
     uint32_t mEmissiveTriangleCount = 0;
     uint64_t mTriangleCount = 0;
+    uint32_t mTextureCount = 0;
+    uint64_t mTexelCount = 0;
+    bool mHasAlphaTest = false;
     double mLoadMs = 0, mBlasBuildMs = 0;
     float mSceneRadius = 1.0f;
     vec3 mBoundsMin{-1.0f};

@@ -12,13 +12,71 @@ namespace viscache {
 /// code without a node hierarchy): it never moves.
 constexpr uint32_t kNoNode = ~0u;
 
-/// glTF metallic-roughness factors (no textures: they are warned about and ignored).
+/// One decoded glTF image (§3.8.4), 8 bits per channel RGBA, rows top to bottom as in the
+/// file (texture coordinate (0, 0) is the first texel, §3.8.4). Whether its values are sRGB or
+/// linear is decided by the material slot that uses it (§3.9.2, §3.9.3).
+struct Image {
+    std::string name;
+    uint32_t width = 0;
+    uint32_t height = 0;
+    std::vector<uint8_t> rgba;    ///< width × height × 4 bytes
+};
+
+/// §3.8.3 wrap modes (the glTF enums 10497, 33071, 33648).
+enum class TextureWrap : uint32_t { Repeat = 0, ClampToEdge = 1, MirroredRepeat = 2 };
+/// How texels are combined within one mip level, and how levels are chosen between.
+enum class TextureFilter : uint32_t { Nearest = 0, Linear = 1 };
+enum class MipFilter : uint32_t { None = 0, Nearest = 1, Linear = 2 };
+
+/// §3.8.3: a sampler. glTF leaves undefined filters to the implementation: linear, trilinear.
+struct Sampler {
+    TextureFilter magFilter = TextureFilter::Linear;
+    TextureFilter minFilter = TextureFilter::Linear;
+    MipFilter mipFilter = MipFilter::Linear;
+    TextureWrap wrapS = TextureWrap::Repeat;
+    TextureWrap wrapT = TextureWrap::Repeat;
+};
+
+/// §3.8.2: an image with a sampler.
+struct TextureDesc {
+    uint32_t image = 0;           ///< into SceneData::images
+    Sampler sampler;
+};
+
+/// A material's use of a texture (§3.9.2 textureInfo): which texture, which texture
+/// coordinate set, and KHR_texture_transform's uv matrix (identity without it).
+struct TextureSlot {
+    int32_t texture = -1;         ///< into SceneData::textures; -1 = none
+    uint32_t texCoord = 0;        ///< TEXCOORD_n (0 or 1)
+    /// uv' = uvTransform × (u, v, 1): KHR_texture_transform's translation × rotation × scale.
+    glm::mat3x2 uvTransform{1.0f};
+    float scale = 1.0f;           ///< normalTexture.scale (unused elsewhere)
+    bool present() const { return texture >= 0; }
+};
+
+/// §3.9.4 alphaMode. BLEND is rendered as MASK at alphaCutoff 0.5 (docs/DESIGN.md, "Textures
+/// and alpha"): visibility stays binary, which both the shadow rays and the cache assume.
+enum class AlphaMode : uint32_t { Opaque = 0, Mask = 1, Blend = 2 };
+
+/// glTF metallic-roughness material: factors and the textures that modulate them (§3.9).
+/// Occlusion textures are not used: they approximate the indirect light this renderer does not
+/// compute.
 struct Material {
     std::string name;
     vec4 baseColor{1.0f};
     float metallic = 1.0f;   ///< glTF default
     float roughness = 1.0f;  ///< glTF default
     vec3 emissive{0.0f};     ///< emissiveFactor × KHR_materials_emissive_strength
+    AlphaMode alphaMode = AlphaMode::Opaque;
+    float alphaCutoff = 0.5f;
+    TextureSlot baseColorTexture;         ///< sRGB; alpha in .a
+    TextureSlot metallicRoughnessTexture; ///< linear; roughness in .g, metallic in .b
+    TextureSlot emissiveTexture;          ///< sRGB
+    TextureSlot normalTexture;            ///< linear, tangent space
+    /// True when some rays must look at the texels to know whether the surface is there.
+    bool isAlphaTested() const { return alphaMode != AlphaMode::Opaque; }
+    /// Whether this material emits: its factor is positive (a texture only scales it down).
+    bool emits() const { return emissive.x > 0.0f || emissive.y > 0.0f || emissive.z > 0.0f; }
 };
 
 /// One triangle mesh primitive, in its own object space.
@@ -27,6 +85,12 @@ struct Mesh {
     std::vector<vec3> positions;
     std::vector<vec3> normals;    ///< per vertex, unit length (recomputed where missing)
     std::vector<uint32_t> indices;///< 3 per triangle, all < positions.size()
+    /// TEXCOORD_0 and TEXCOORD_1: empty, or one per position (a missing set reads (0, 0)).
+    std::vector<vec2> texCoords[2];
+    /// Per vertex, xyz unit tangent and w = ±1 with bitangent = w · cross(normal, tangent)
+    /// (§3.7.2.1). Empty unless the material has a normal texture; then from the file's TANGENT
+    /// or generated with MikkTSpace, as §3.7.2.1 asks.
+    std::vector<vec4> tangents;
     uint32_t materialIndex = 0;
 };
 
@@ -121,6 +185,8 @@ struct Animation {
 struct SceneData {
     std::string sourcePath;
     std::vector<Material> materials;  ///< never empty (a default material is added)
+    std::vector<Image> images;        ///< decoded, those a material uses
+    std::vector<TextureDesc> textures;
     std::vector<Mesh> meshes;
     std::vector<MeshInstance> instances;
     std::vector<PunctualLight> lights;

@@ -1,5 +1,7 @@
 #include "Scene/SceneImporter.h"
 #include "Core/Error.h"
+#include "Scene/ImageDecoder.h"
+#include "Scene/Tangents.h"
 #include "Core/Log.h"
 
 #include <nlohmann/json.hpp>
@@ -33,10 +35,11 @@ namespace {
 
 constexpr const char* kLightsPunctual = "KHR_lights_punctual";
 constexpr const char* kEmissiveStrength = "KHR_materials_emissive_strength";
+constexpr const char* kTextureTransform = "KHR_texture_transform";
 
 /// The extensions this importer understands; every other one is reported and ignored.
 bool isSupportedExtension(const std::string& name) {
-    return name == kLightsPunctual || name == kEmissiveStrength;
+    return name == kLightsPunctual || name == kEmissiveStrength || name == kTextureTransform;
 }
 
 /// Extensions that only change how a surface looks: ignoring them still gives the right
@@ -254,9 +257,14 @@ private:
         return bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0; // §4.4.2 magic
     }
 
-    /// Images are never decoded: textures are not modelled.
-    static bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-                          const unsigned char*, int, void*) {
+    /// tinygltf hands over each image's encoded bytes (read from a file, a data URI or a buffer
+    /// view). They are kept as they came and decoded only when a material uses the image
+    /// (decodeImage, which checks the header before it allocates), so an unused image costs no
+    /// decoding and every decoding error can name the field that led to the image.
+    static bool keepEncodedImage(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                                 const unsigned char* bytes, int size, void*) {
+        image->image.assign(bytes, bytes + std::max(size, 0));
+        image->width = image->height = -1; // encoded, not decoded
         return true;
     }
 
@@ -410,7 +418,7 @@ private:
         checkJsonNesting(json);
         checkExternalFilesStayInFolder(json);
         tinygltf::TinyGLTF loader;
-        loader.SetImageLoader(&GltfImporter::skipImage, nullptr);
+        loader.SetImageLoader(&GltfImporter::keepEncodedImage, nullptr);
         loader.SetFsCallbacks({&tinygltf::FileExists, &tinygltf::ExpandFilePath, &GltfImporter::readRegularFile,
                                &tinygltf::WriteWholeFile, this});
         std::string error, warning;
@@ -581,11 +589,177 @@ private:
             fail(path + ".emissiveFactor", formatNumbers(emissive), "; expected 3 numbers in [0, 1]");
         material.emissive = vec3(emissive[0], emissive[1], emissive[2]) * emissiveStrength(source, path);
 
-        noteMaterialTextures(source, path);
-        if (source.alphaMode != "OPAQUE")
-            mFeatures.note("alphaMode", "alphaMode MASK/BLEND is not modelled; surfaces are opaque", path + ".alphaMode");
+        material.baseColorTexture = importTextureSlot(pbr.baseColorTexture, pbrPath + ".baseColorTexture");
+        material.metallicRoughnessTexture = importTextureSlot(pbr.metallicRoughnessTexture, pbrPath + ".metallicRoughnessTexture");
+        material.emissiveTexture = importTextureSlot(source.emissiveTexture, path + ".emissiveTexture");
+        material.normalTexture = importTextureSlot(source.normalTexture, path + ".normalTexture");
+        if (material.normalTexture.present()) {
+            if (!std::isfinite(source.normalTexture.scale))
+                fail(path + ".normalTexture.scale", source.normalTexture.scale, "; expected a finite number");
+            material.normalTexture.scale = static_cast<float>(source.normalTexture.scale);
+        }
+        if (source.occlusionTexture.index >= 0)
+            mFeatures.note("occlusionTexture", "occlusion textures are not used (they stand in for indirect light, which is not rendered)",
+                           path + ".occlusionTexture");
+        importAlpha(source, path, material);
         noteExtensions(source.extensions, path);
         return material;
+    }
+
+    /// §3.9.4: MASK keeps the surface where alpha >= alphaCutoff. BLEND is rendered as MASK at
+    /// 0.5 with a warning: visibility stays binary (docs/DESIGN.md, "Textures and alpha").
+    void importAlpha(const tinygltf::Material& source, const std::string& path, Material& material) {
+        if (source.alphaMode == "OPAQUE") return;
+        if (source.alphaMode == "MASK") {
+            if (!std::isfinite(source.alphaCutoff) || source.alphaCutoff < 0)
+                fail(path + ".alphaCutoff", source.alphaCutoff, "; expected a number >= 0");
+            material.alphaMode = AlphaMode::Mask;
+            material.alphaCutoff = static_cast<float>(source.alphaCutoff);
+            return;
+        }
+        if (source.alphaMode == "BLEND") {
+            mFeatures.note("alphaBlend", "alphaMode BLEND is rendered as MASK with alphaCutoff 0.5 (binary visibility)",
+                           path + ".alphaMode");
+            material.alphaMode = AlphaMode::Blend;
+            material.alphaCutoff = 0.5f;
+            return;
+        }
+        fail(path + ".alphaMode", "'", source.alphaMode, "'; expected OPAQUE, MASK or BLEND (§3.9.4)");
+    }
+
+    // ---- Textures, samplers and images (§3.8) -------------------------------------------------
+
+    /// A material's textureInfo: the texture (imported on first use), its TEXCOORD set and
+    /// KHR_texture_transform. Sets past TEXCOORD_1 are not modelled: the slot is dropped with a
+    /// warning, so the factor alone applies.
+    template <typename Info> TextureSlot importTextureSlot(const Info& info, const std::string& path) {
+        TextureSlot slot;
+        if (info.index < 0) return slot;
+        if (static_cast<size_t>(info.index) >= mModel.textures.size())
+            fail(path + ".index", info.index, "; expected a texture index < ", mModel.textures.size());
+        int texCoord = info.texCoord;
+        const auto transform = info.extensions.find(kTextureTransform);
+        if (transform != info.extensions.end()) {
+            const std::string transformPath = concat(path, ".extensions.", kTextureTransform);
+            slot.uvTransform = uvTransform(transform->second, transformPath);
+            if (transform->second.Has("texCoord")) {
+                const tinygltf::Value& value = transform->second.Get("texCoord");
+                if (!value.IsInt()) fail(transformPath + ".texCoord", "not an integer; expected a TEXCOORD set index");
+                texCoord = value.GetNumberAsInt();
+            }
+        }
+        if (texCoord < 0) fail(path + ".texCoord", texCoord, "; expected an integer >= 0");
+        if (texCoord > 1) {
+            mFeatures.note("texCoord2", "texture coordinate sets past TEXCOORD_1 are not modelled; the texture is not used",
+                           path + ".texCoord");
+            return slot;
+        }
+        slot.texCoord = static_cast<uint32_t>(texCoord);
+        slot.texture = static_cast<int32_t>(textureIndexFor(info.index, path));
+        return slot;
+    }
+
+    /// KHR_texture_transform: translation × rotation × scale, exactly the extension's GLSL.
+    glm::mat3x2 uvTransform(const tinygltf::Value& extension, const std::string& path) const {
+        if (!extension.IsObject()) fail(path, "not an object; expected offset, rotation and scale");
+        auto pair = [&](const char* name, vec2 fallback) {
+            if (!extension.Has(name)) return fallback;
+            const tinygltf::Value& value = extension.Get(name);
+            if (!value.IsArray() || value.ArrayLen() != 2 || !value.Get(0).IsNumber() || !value.Get(1).IsNumber())
+                fail(path + "." + name, "expected an array of 2 numbers");
+            const vec2 result(value.Get(0).GetNumberAsDouble(), value.Get(1).GetNumberAsDouble());
+            if (!std::isfinite(result.x) || !std::isfinite(result.y)) fail(path + "." + name, "expected finite numbers");
+            return result;
+        };
+        const vec2 offset = pair("offset", vec2(0.0f));
+        const vec2 scale = pair("scale", vec2(1.0f));
+        float rotation = 0.0f;
+        if (extension.Has("rotation")) {
+            const tinygltf::Value& value = extension.Get("rotation");
+            if (!value.IsNumber() || !std::isfinite(value.GetNumberAsDouble()))
+                fail(path + ".rotation", "expected a finite number of radians");
+            rotation = static_cast<float>(value.GetNumberAsDouble());
+        }
+        const glm::mat3 translationMatrix(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
+        const glm::mat3 rotationMatrix(std::cos(rotation), std::sin(rotation), 0, -std::sin(rotation), std::cos(rotation), 0, 0, 0, 1);
+        const glm::mat3 scaleMatrix(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
+        const glm::mat3 m = translationMatrix * rotationMatrix * scaleMatrix;
+        return glm::mat3x2(vec2(m[0]), vec2(m[1]), vec2(m[2]));
+    }
+
+    /// The SceneData texture of glTF texture `gltfIndex`, imported (with its image) on first use.
+    uint32_t textureIndexFor(int gltfIndex, const std::string& refPath) {
+        const auto known = mTextureIndex.find(gltfIndex);
+        if (known != mTextureIndex.end()) return known->second;
+        const tinygltf::Texture& source = mModel.textures[gltfIndex];
+        const std::string path = concat("textures[", gltfIndex, "]");
+        if (source.source < 0 || static_cast<size_t>(source.source) >= mModel.images.size())
+            fail(path + ".source", source.source, "; expected an image index < ", mModel.images.size(), " (", path, " is ", refPath,
+                 "; a texture without a PNG or JPEG source needs an extension that is not modelled)");
+        TextureDesc texture;
+        texture.image = imageIndexFor(source.source, path);
+        if (source.sampler >= 0) {
+            if (static_cast<size_t>(source.sampler) >= mModel.samplers.size())
+                fail(path + ".sampler", source.sampler, "; expected a sampler index < ", mModel.samplers.size());
+            texture.sampler = importSampler(mModel.samplers[source.sampler], concat("samplers[", source.sampler, "]"));
+        }
+        noteExtensions(source.extensions, path);
+        const uint32_t index = static_cast<uint32_t>(mScene.textures.size());
+        mScene.textures.push_back(texture);
+        mTextureIndex[gltfIndex] = index;
+        return index;
+    }
+
+    Sampler importSampler(const tinygltf::Sampler& source, const std::string& path) const {
+        Sampler sampler;
+        switch (source.magFilter) {
+        case -1: break;
+        case TINYGLTF_TEXTURE_FILTER_NEAREST: sampler.magFilter = TextureFilter::Nearest; break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR: sampler.magFilter = TextureFilter::Linear; break;
+        default: fail(path + ".magFilter", source.magFilter, "; expected 9728 (NEAREST) or 9729 (LINEAR)");
+        }
+        switch (source.minFilter) {
+        case -1: break;
+        case TINYGLTF_TEXTURE_FILTER_NEAREST: sampler.minFilter = TextureFilter::Nearest; sampler.mipFilter = MipFilter::None; break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR: sampler.minFilter = TextureFilter::Linear; sampler.mipFilter = MipFilter::None; break;
+        case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST: sampler.minFilter = TextureFilter::Nearest; sampler.mipFilter = MipFilter::Nearest; break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST: sampler.minFilter = TextureFilter::Linear; sampler.mipFilter = MipFilter::Nearest; break;
+        case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR: sampler.minFilter = TextureFilter::Nearest; sampler.mipFilter = MipFilter::Linear; break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR: sampler.minFilter = TextureFilter::Linear; sampler.mipFilter = MipFilter::Linear; break;
+        default: fail(path + ".minFilter", source.minFilter, "; expected one of 9728, 9729, 9984, 9985, 9986, 9987 (§3.8.3)");
+        }
+        sampler.wrapS = wrapMode(source.wrapS, path + ".wrapS");
+        sampler.wrapT = wrapMode(source.wrapT, path + ".wrapT");
+        return sampler;
+    }
+
+    TextureWrap wrapMode(int value, const std::string& path) const {
+        switch (value) {
+        case TINYGLTF_TEXTURE_WRAP_REPEAT: return TextureWrap::Repeat;
+        case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return TextureWrap::ClampToEdge;
+        case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return TextureWrap::MirroredRepeat;
+        default: fail(path, value, "; expected 10497 (REPEAT), 33071 (CLAMP_TO_EDGE) or 33648 (MIRRORED_REPEAT)");
+        }
+    }
+
+    /// The SceneData image of glTF image `gltfIndex`, decoded on first use.
+    uint32_t imageIndexFor(int gltfIndex, const std::string& refPath) {
+        const auto known = mImageIndex.find(gltfIndex);
+        if (known != mImageIndex.end()) return known->second;
+        const tinygltf::Image& source = mModel.images[gltfIndex];
+        const std::string path = concat("images[", gltfIndex, "]");
+        if (source.image.empty()) {
+            const std::string from = !source.uri.empty() ? concat("uri '", source.uri.size() > 200 ? source.uri.substr(0, 200) + "…" : source.uri, "'")
+                                     : source.bufferView >= 0 ? concat("bufferViews[", source.bufferView, "]")
+                                                              : std::string("no uri and no bufferView");
+            fail(path, "no image data (", from, "; ", refPath, " uses it); expected a readable PNG or JPEG file, data URI or buffer view");
+        }
+        Image image = decodeImage(source.image.data(), source.image.size(), concat(mPath, ": ", path), mOptions.imageLimits);
+        image.name = source.name.empty() ? path : source.name;
+        const uint32_t index = static_cast<uint32_t>(mScene.images.size());
+        mScene.images.push_back(std::move(image));
+        mImageIndex[gltfIndex] = index;
+        return index;
     }
 
     float unitFactor(double value, const std::string& path) const {
@@ -603,19 +777,6 @@ private:
         const double strength = value.GetNumberAsDouble();
         if (!std::isfinite(strength) || strength < 0) fail(strengthPath, strength, "; expected a finite number >= 0");
         return static_cast<float>(strength);
-    }
-
-    void noteMaterialTextures(const tinygltf::Material& source, const std::string& path) {
-        const std::pair<int, const char*> references[] = {
-            {source.pbrMetallicRoughness.baseColorTexture.index, ".pbrMetallicRoughness.baseColorTexture"},
-            {source.pbrMetallicRoughness.metallicRoughnessTexture.index, ".pbrMetallicRoughness.metallicRoughnessTexture"},
-            {source.normalTexture.index, ".normalTexture"},
-            {source.occlusionTexture.index, ".occlusionTexture"},
-            {source.emissiveTexture.index, ".emissiveTexture"},
-        };
-        for (const auto& [index, member] : references)
-            if (index >= 0)
-                mFeatures.note("textures", "textures are not modelled; the material factors are used alone", path + member);
     }
 
     /// §3.7.2.1: a primitive without a material uses the default material (all factors at
@@ -891,14 +1052,75 @@ private:
             mesh.normals.assign(mesh.positions.size(), vec3(0.0f));
         }
 
+        for (uint32_t set = 0; set < 2; ++set) readTexCoords(primitive, set, path, mesh);
+        const Material* material = primitive.material >= 0 && static_cast<size_t>(primitive.material) < mScene.materials.size()
+                                       ? &mScene.materials[primitive.material] : nullptr;
+        const bool normalMapped = material && material->normalTexture.present();
+        if (normalMapped) readTangents(primitive, path, mesh);
+
         dropDegenerateTriangles(mesh);
         recomputeInvalidNormals(mesh, normalIsValid);
         if (mesh.indices.empty()) {
             mFeatures.note("noTriangles", "primitives whose triangles are all degenerate are skipped", path);
             return false;
         }
+        if (material) checkTexCoordsFor(*material, mesh, path);
+        if (normalMapped && mesh.tangents.empty() && !mesh.texCoords[material->normalTexture.texCoord].empty())
+            generateTangents(mesh, material->normalTexture.texCoord);
         mesh.materialIndex = materialIndexFor(primitive.material, path + ".material");
         return true;
+    }
+
+    /// TEXCOORD_n (§3.7.2.1): VEC2 of FLOAT or of normalized unsigned bytes or shorts.
+    void readTexCoords(const tinygltf::Primitive& primitive, uint32_t set, const std::string& path, Mesh& mesh) {
+        const auto it = primitive.attributes.find(concat("TEXCOORD_", set));
+        if (it == primitive.attributes.end()) return;
+        const std::string attributePath = concat(path, ".attributes.TEXCOORD_", set);
+        const std::vector<float> uv = readFloatElements(
+            it->second, attributePath,
+            {TINYGLTF_TYPE_VEC2, {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}});
+        if (uv.size() != mesh.positions.size() * 2)
+            fail(attributePath, "accessors[", it->second, "] has count ", uv.size() / 2, "; expected ", mesh.positions.size(),
+                 " (the POSITION count, §3.7.2.1)");
+        std::vector<vec2>& out = mesh.texCoords[set];
+        out.resize(mesh.positions.size());
+        for (size_t i = 0; i < out.size(); ++i) {
+            out[i] = vec2(uv[2 * i], uv[2 * i + 1]);
+            if (!std::isfinite(out[i].x) || !std::isfinite(out[i].y))
+                fail(attributePath, "element ", i, " of accessors[", it->second, "] is (", out[i].x, ", ", out[i].y,
+                     "); expected finite texture coordinates");
+        }
+    }
+
+    /// TANGENT (§3.7.2.1): VEC4 of FLOAT, xyz unit length, w = ±1. A tangent that is not usable
+    /// (zero, not finite) becomes zero: no normal mapping at that vertex.
+    void readTangents(const tinygltf::Primitive& primitive, const std::string& path, Mesh& mesh) {
+        const auto it = primitive.attributes.find("TANGENT");
+        if (it == primitive.attributes.end()) return;
+        const std::string attributePath = path + ".attributes.TANGENT";
+        const std::vector<float> t = readFloatElements(it->second, attributePath, {TINYGLTF_TYPE_VEC4, {TINYGLTF_COMPONENT_TYPE_FLOAT}});
+        if (t.size() != mesh.positions.size() * 4)
+            fail(attributePath, "accessors[", it->second, "] has count ", t.size() / 4, "; expected ", mesh.positions.size(),
+                 " (the POSITION count, §3.7.2.1)");
+        mesh.tangents.resize(mesh.positions.size());
+        for (size_t i = 0; i < mesh.tangents.size(); ++i) {
+            const vec3 xyz(t[4 * i], t[4 * i + 1], t[4 * i + 2]);
+            const float length = glm::length(xyz);
+            const bool usable = isFinite(xyz) && std::isfinite(length) && length > 0.0f && std::isfinite(t[4 * i + 3]);
+            mesh.tangents[i] = usable ? vec4(xyz / length, t[4 * i + 3] < 0.0f ? -1.0f : 1.0f) : vec4(0.0f);
+        }
+    }
+
+    /// A texture whose TEXCOORD set the primitive lacks reads coordinate (0, 0) everywhere (and
+    /// a normal texture is then not applied): said once per primitive and set.
+    void checkTexCoordsFor(const Material& material, const Mesh& mesh, const std::string& path) {
+        for (const TextureSlot* slot : {&material.baseColorTexture, &material.metallicRoughnessTexture, &material.emissiveTexture,
+                                        &material.normalTexture})
+            if (slot->present() && mesh.texCoords[slot->texCoord].empty())
+                mFeatures.note(concat("missingTexCoord", slot->texCoord),
+                               concat("a textured material on a primitive without TEXCOORD_", slot->texCoord,
+                                      " reads texture coordinate (0, 0) (normal textures are not applied)"),
+                               path + ".attributes");
     }
 
     void checkIndexRange(const std::vector<uint32_t>& indices, size_t vertexCount, int accessorIndex,
@@ -1286,7 +1508,7 @@ private:
         const std::string usedAs = concat(" (accessors[", accessorIndex, "] is ", refPath, ")");
         if (layout.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !accessor.normalized)
             fail(concat("accessors[", accessorIndex, "].normalized"), "false with componentType ",
-                 componentTypeName(layout.componentType), "; expected normalized: true for integer animation output (§3.11)",
+                 componentTypeName(layout.componentType), "; expected normalized: true for integer components here (§3.7.2.1, §3.11)",
                  usedAs);
         const size_t width = static_cast<size_t>(tinygltf::GetNumComponentsInType(accessor.type));
         const size_t componentSize = static_cast<size_t>(tinygltf::GetComponentSizeInBytes(layout.componentType));
@@ -1445,6 +1667,8 @@ private:
     UnmodelledFeatures mFeatures;
     std::map<int, std::vector<uint32_t>> mMeshesByGltfMesh;
     int mDefaultMaterialIndex = -1;
+    std::map<int, uint32_t> mTextureIndex; ///< glTF texture → SceneData::textures
+    std::map<int, uint32_t> mImageIndex;   ///< glTF image → SceneData::images
     /// Elements of accessors without a bufferView read so far; mutable because the accessor
     /// readers are otherwise pure queries of the model.
     mutable uint64_t mZeroFilledElements = 0;

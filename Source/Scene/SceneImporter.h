@@ -1,6 +1,7 @@
 #pragma once
 // glTF 2.0 import: turns a .gltf (buffers embedded as data URIs or beside it) or a .glb into
 // the host-side SceneData, keeping only what the shaders model (see SceneData.h).
+#include "Scene/ImageDecoder.h"
 #include "Scene/SceneData.h"
 #include <cstdint>
 #include <string>
@@ -19,6 +20,8 @@ struct ImportOptions {
     /// it is refused, naming the field, so that a scene cannot make the renderer read any file
     /// on the machine. True lets them point anywhere (mogwai --allow-outside-files).
     bool allowFilesOutsideSceneFolder = false;
+    /// The largest image a material may use (decodeImage refuses bigger ones, naming the image).
+    ImageLimits imageLimits;
 };
 
 /// importScene(path) with `options` applied; an unknown camera name throws, listing the

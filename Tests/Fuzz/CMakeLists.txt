@@ -4,7 +4,7 @@
 #   cmake -G Ninja -S Tests/Fuzz -B build/fuzz -DCMAKE_CXX_COMPILER=clang++
 # scripts/fuzz.sh does this and runs the targets for a bounded time.
 cmake_minimum_required(VERSION 3.25)
-project(VisCacheFuzz LANGUAGES CXX)
+project(VisCacheFuzz LANGUAGES CXX C)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -37,8 +37,11 @@ add_executable(FuzzSceneImporter
   FuzzSceneImporter.cpp
   TinyGltfImplementation.cpp
   ${VISCACHE_ROOT}/Source/Scene/SceneImporter.cpp
+  ${VISCACHE_ROOT}/Source/Scene/ImageDecoder.cpp
+  ${VISCACHE_ROOT}/Source/Scene/Tangents.cpp
+  ${VISCACHE_ROOT}/ThirdParty/MikkTSpace/mikktspace.c
   ${VISCACHE_ROOT}/Source/Core/Log.cpp)
-target_include_directories(FuzzSceneImporter PRIVATE ${VISCACHE_ROOT}/Source)
+target_include_directories(FuzzSceneImporter PRIVATE ${VISCACHE_ROOT}/Source ${VISCACHE_ROOT}/ThirdParty/MikkTSpace)
 target_compile_definitions(FuzzSceneImporter PRIVATE
   GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_ENABLE_EXPERIMENTAL
   # On every translation unit: tinygltf's inline constructor refers to the stb image functions

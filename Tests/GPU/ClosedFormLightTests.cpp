@@ -230,6 +230,53 @@ LightCase sunCase() {
     return c;
 }
 
+/// The sun case with an alpha-masked occluder (glTF alphaMode MASK, cutoff 0.5): a 2×2 quad at
+/// height 1 whose base-colour texture is an 8×8 checker of alpha 0 and 1 (nearest filtering,
+/// clamped, no mip levels), so each ground point is lit exactly when the ray toward the sun
+/// crosses the occluder's plane in a clear texel or outside it. Camera rays see the ground
+/// through the clear texels too. Points whose crossing lies within 0.08 of a texel of a texel
+/// edge are left out. It checks that shadow rays, primary rays and the cache's answers all go
+/// through the alpha test, with the coverage of the mask.
+LightCase alphaMaskedSunCase() {
+    LightCase c = sunCase();
+    c.name = "AlphaMaskedShadow";
+    c.data.sourcePath = c.name;
+    const PunctualLight sun = c.data.lights[0];
+    constexpr uint32_t kTexels = 8;
+    const float h = 1.0f, half = 1.0f;
+    auto clear = [](int x, int y) { return ((x + y) & 1) == 0 && !(x == 3 && y == 4); }; // one texel more blocked
+    Sampler nearest;
+    nearest.magFilter = nearest.minFilter = TextureFilter::Nearest;
+    nearest.mipFilter = MipFilter::None;
+    nearest.wrapS = nearest.wrapT = TextureWrap::ClampToEdge;
+    Material mask;
+    mask.baseColor = vec4(kGroundColor, 1.0f);
+    mask.metallic = 0.0f;
+    mask.roughness = kGroundRoughness;
+    mask.alphaMode = AlphaMode::Mask;
+    mask.alphaCutoff = 0.5f;
+    mask.baseColorTexture.texture = addTexture(
+        c.data, makeImage(kTexels, kTexels, [&](uint32_t x, uint32_t y) { return glm::u8vec4(255, 255, 255, clear(int(x), int(y)) ? 0 : 255); }),
+        nearest);
+    c.data.materials.push_back(mask);
+    Mesh occluder = quadMesh("masked occluder", vec3(0, h, 0), vec2(half), uint32_t(c.data.materials.size() - 1));
+    occluder.texCoords[0] = quadTexCoords(vec2(0.0f), vec2(1.0f));
+    c.data.meshes[1] = occluder;
+    c.reference = [sun, h, half, clear](const PixelSurface& s) {
+        const vec3 p = s.p;
+        if (p.y > 0.5f) return std::nan(""); // the occluder itself
+        const vec3 toSun = -sun.direction;
+        const vec3 hit = p + (h - p.y) / toSun.y * toSun;
+        const vec2 uv = (vec2(hit.x, hit.z) + half) / (2.0f * half) * float(kTexels);
+        const bool inside = uv.x > 0.0f && uv.y > 0.0f && uv.x < float(kTexels) && uv.y < float(kTexels);
+        const vec2 f = uv - glm::floor(uv);
+        if (std::min(std::min(f.x, 1.0f - f.x), std::min(f.y, 1.0f - f.y)) < 0.08f) return std::nan("");
+        if (inside && !clear(int(uv.x), int(uv.y))) return 0.0;
+        return luminanceOf(s.brdf(toSun)) * sun.intensity;
+    };
+    return c;
+}
+
 /// Independent sample images of one pipeline, kept whole (few and small).
 struct Samples {
     std::vector<std::vector<double>> luminance; ///< per sample, per pixel
@@ -400,6 +447,7 @@ TEST_F(ClosedFormLightTest, RectangleLight) { check(areaCase("RectangleLight", r
 TEST_F(ClosedFormLightTest, GrazingTriangle) { check(areaCase("GrazingTriangle", grazingEmitter())); }
 TEST_F(ClosedFormLightTest, SpotCone) { check(spotCase()); }
 TEST_F(ClosedFormLightTest, SunAndShadow) { check(sunCase()); }
+TEST_F(ClosedFormLightTest, AlphaMaskedShadow) { check(alphaMaskedSunCase()); }
 
 // ---- Hard cases (docs/ROBUSTNESS.md, "Numerical hard cases") --------------------------------------
 

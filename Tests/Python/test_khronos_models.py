@@ -37,15 +37,15 @@ REFUSED = {
 NO_LIGHTS = "the scene has no lights"
 EXPECTED_WARNINGS = {
     "2CylinderEngine-glTF-Binary/2CylinderEngine.glb": [NO_LIGHTS],
-    "BoxTextured-glTF-Binary/BoxTextured.glb": ["textures are not modelled", NO_LIGHTS],
+    "BoxTextured-glTF-Binary/BoxTextured.glb": [NO_LIGHTS],
     "BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf": ["KHR_materials_pbrSpecularGlossiness is not modelled"],
-    "ClearCoat-glTF/ClearCoatTest.gltf": ["KHR_materials_clearcoat is not modelled", "alphaMode MASK/BLEND is not modelled"],
+    "ClearCoat-glTF/ClearCoatTest.gltf": ["KHR_materials_clearcoat is not modelled", "alphaMode BLEND is rendered as MASK"],
     "cameras/Cameras.gltf": ["only perspective cameras are modelled"],
     "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_00.gltf": ["primitive mode POINTS is not modelled"],
     "glTF-Asset-Generator/Mesh_PrimitiveMode/Mesh_PrimitiveMode_01.gltf": ["primitive mode LINES is not modelled"],
     "glTF-Sample-Models/AnimatedMorphCube-glTF/AnimatedMorphCube.gltf": ["morph targets are not modelled"],
     "simple_skin/simple_skin.gltf": ["skins are not modelled"],
-    "textureTransform/TextureTransformTest.gltf": ["KHR_texture_transform is not modelled", "textures are not modelled"],
+    "textureTransform/TextureTransformTest.gltf": [NO_LIGHTS],
 }
 
 

@@ -52,4 +52,32 @@ inline Mesh boxMesh(const std::string& name, vec3 center, vec3 half, uint32_t ma
     return box;
 }
 
+/// Adds `image` with `sampler` to `data` as a new texture; returns the texture's index (for a
+/// TextureSlot).
+inline int32_t addTexture(SceneData& data, Image image, const Sampler& sampler) {
+    data.images.push_back(std::move(image));
+    data.textures.push_back({uint32_t(data.images.size() - 1), sampler});
+    return int32_t(data.textures.size() - 1);
+}
+
+/// An RGBA8 image whose texel (x, y) is texel(x, y) (row y = 0 first, as glTF stores images).
+template <typename TexelFn> Image makeImage(uint32_t width, uint32_t height, TexelFn texel) {
+    Image image;
+    image.name = "test image";
+    image.width = width;
+    image.height = height;
+    for (uint32_t y = 0; y < height; ++y)
+        for (uint32_t x = 0; x < width; ++x) {
+            const glm::u8vec4 c = texel(x, y);
+            image.rgba.insert(image.rgba.end(), {c.r, c.g, c.b, c.a});
+        }
+    return image;
+}
+
+/// Texture coordinates for quadMesh's four corners: (u, v) = (x, z) mapped from the quad's
+/// extent onto [uv0, uv1] (so v grows with z).
+inline std::vector<vec2> quadTexCoords(vec2 uv0, vec2 uv1) {
+    return {vec2(uv0.x, uv0.y), vec2(uv1.x, uv0.y), vec2(uv1.x, uv1.y), vec2(uv0.x, uv1.y)};
+}
+
 } // namespace viscache::test

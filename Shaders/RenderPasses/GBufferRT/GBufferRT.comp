@@ -1,7 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // One primary ray per pixel; writes the G-buffer channels of GBufferRT.
-#include "Scene/Scene.glsl"
+#include "Scene/Materials.glsl"
 #include "Common/Random.glsl"
 #include "RenderPasses/GBufferRT/GBufferHistory.glsl"
 
@@ -96,14 +96,17 @@ void main() {
         return;
     }
     SurfaceHit s = loadSurfaceHit(hit, ray.dir);
-    MaterialData m = gMaterials[s.materialIndex];
+    // The pixel's ray cone (Akenine-Möller et al. 2021 §4): spread angle of one pixel, width
+    // t · α at the hit; it picks each texture's mip level.
+    float spreadAngle = atan(2.0 * gSceneConstants.camera.positionW.w / float(gFrameDim.y));
+    MaterialSample m = evalMaterial(s, ray.dir, hit.t * spreadAngle);
     imageStore(gPosW, ip, vec4(s.posW, 1.0));
-    imageStore(gNormW, ip, vec4(s.normW, 0.0));
+    imageStore(gNormW, ip, vec4(m.N, 0.0));
     imageStore(gFaceNormalW, ip, vec4(s.faceNormalW, 0.0));
     imageStore(gAlbedo, ip, m.baseColor);
     imageStore(gViewW, ip, vec4(-ray.dir, 0.0));
     imageStore(gLinearZ, ip, vec4(hit.t * dot(ray.dir, gSceneConstants.camera.forwardW.xyz)));
     imageStore(gMtlParams, ip, vec4(m.metallic, m.roughness, float(s.materialIndex), 0.0));
-    imageStore(gEmissive, ip, vec4(m.emissive.rgb, 0.0));
+    imageStore(gEmissive, ip, vec4(m.emissive, 0.0));
     imageStore(gMotionVector, ip, vec4(motionVector(hit, s.posW, vec2(pixel) + jitter), 0.0, 0.0));
 }
