@@ -61,8 +61,12 @@ PER_INPUT_SECONDS=10
 
 start=$(date +%s)
 bash "$ROOT/scripts/install-deps.sh"
+# A build folder configured before the targets needed C (MikkTSpace) has no clang for it.
+if [ -f "$BUILD_DIR/CMakeCache.txt" ] && ! grep -q '^CMAKE_C_COMPILER:.*clang' "$BUILD_DIR/CMakeCache.txt"; then
+  rm -rf "$BUILD_DIR"
+fi
 if [ ! -f "$BUILD_DIR/build.ninja" ]; then
-  cmake -G Ninja -S "$FUZZ" -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  cmake -G Ninja -S "$FUZZ" -B "$BUILD_DIR" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo
 fi
 cmake --build "$BUILD_DIR" -- -j "${VISCACHE_JOBS:-$(nproc)}"
 built=$(date +%s)

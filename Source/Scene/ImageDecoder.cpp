@@ -34,6 +34,21 @@ const char* imageContainer(const uint8_t* bytes, size_t size) {
     return "";
 }
 
+namespace {
+
+/// Whether an FF D9 marker follows the last start-of-scan marker (FF DA). Inside entropy-coded
+/// data an FF byte is always followed by 00 or a restart marker, so FF D9 there is the end.
+bool jpegHasEndOfImage(const uint8_t* bytes, size_t size) {
+    size_t lastScan = 0;
+    for (size_t i = 0; i + 1 < size; ++i)
+        if (bytes[i] == 0xff && bytes[i + 1] == 0xda) lastScan = i;
+    for (size_t i = lastScan; i + 1 < size; ++i)
+        if (bytes[i] == 0xff && bytes[i + 1] == 0xd9) return lastScan > 0;
+    return false;
+}
+
+} // namespace
+
 Image decodeImage(const uint8_t* bytes, size_t size, const std::string& what, const ImageLimits& limits) {
     if (!bytes || size == 0) throwError(what, ": no image data; expected PNG or JPEG bytes");
     const std::string container = imageContainer(bytes, size);
@@ -48,6 +63,11 @@ Image decodeImage(const uint8_t* bytes, size_t size, const std::string& what, co
         uint64_t(width) * uint64_t(height) > limits.maxTexels)
         throwError(what, ": ", container, " of ", width, " × ", height, " texels; expected each side at most ", limits.maxDimension,
                    " and at most ", limits.maxTexels, " texels in all");
+    // stb_image fills a JPEG whose entropy-coded data stops early with grey rather than fail;
+    // a complete JPEG ends its last scan with the end-of-image marker FF D9 (ITU T.81 B.2.1).
+    if (container == "jpeg" && !jpegHasEndOfImage(bytes, size))
+        throwError(what, ": jpeg data of ", width, " × ", height, " texels has no end-of-image marker after its last scan",
+                   "; expected a complete, untruncated jpeg stream");
     int decodedWidth = 0, decodedHeight = 0, fileChannels = 0;
     std::unique_ptr<stbi_uc, void (*)(void*)> pixels(
         stbi_load_from_memory(bytes, length, &decodedWidth, &decodedHeight, &fileChannels, 4), stbi_image_free);

@@ -8,7 +8,11 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#define STB_IMAGE_WRITE_STATIC
+#include <stb/stb_image_write.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -173,6 +177,13 @@ std::string importError(const std::string& path) {
 void expectContainsAll(const std::string& text, std::initializer_list<std::string> parts) {
     for (const std::string& part : parts)
         EXPECT_NE(text.find(part), std::string::npos) << "expected \"" << part << "\" in: " << text;
+}
+
+/// importScene(path) must throw with every one of `parts` in its message.
+void expectImportError(const std::string& path, const std::vector<std::string>& parts) {
+    const std::string message = importError(path);
+    for (const std::string& part : parts)
+        EXPECT_NE(message.find(part), std::string::npos) << "expected \"" << part << "\" in: " << message;
 }
 
 size_t countWarningsContaining(const SceneData& scene, const std::string& part) {
@@ -559,19 +570,143 @@ TEST(SceneImporter, UnknownUsedExtensionGivesOneWarningNamingIt) {
     EXPECT_EQ(warningsBesidesNoLights(scene).size(), 1u);
 }
 
-TEST(SceneImporter, TexturesGiveOneWarningAndFactorsAreKept) {
+/// A PNG of `width` × `height` RGBA texels texel(x, y), encoded by stb_image_write.
+template <typename TexelFn> std::vector<uint8_t> encodePng(int width, int height, TexelFn texel) {
+    std::vector<uint8_t> rgba;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const std::array<uint8_t, 4> c = texel(x, y);
+            rgba.insert(rgba.end(), c.begin(), c.end());
+        }
+    std::vector<uint8_t> png;
+    stbi_write_png_to_func([](void* context, void* data, int size) {
+        auto* out = static_cast<std::vector<uint8_t>*>(context);
+        out->insert(out->end(), static_cast<uint8_t*>(data), static_cast<uint8_t*>(data) + size);
+    }, &png, width, height, 4, rgba.data(), width * 4);
+    return png;
+}
+
+std::string pngDataUri(const std::vector<uint8_t>& png) { return "data:image/png;base64," + base64(png); }
+
+/// A textured quad document: positions, normals, TEXCOORD_0, and one material using image 0.
+GltfWriter texturedQuad(const json& material) {
     GltfWriter gltf;
-    gltf.addTriangleScene()["material"] = 0;
-    gltf.doc["extensionsUsed"] = {"KHR_texture_transform"};
-    gltf.doc["images"] = json::array({{{"uri", "albedo.png"}}});
+    const int positions = gltf.addVec3({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}});
+    const int normals = gltf.addVec3({{0, 0, 1}, {0, 0, 1}, {0, 0, 1}, {0, 0, 1}});
+    const std::vector<vec2> uv = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+    const int texCoords = gltf.addAccessor(gltf.addBufferView(uv.data(), uv.size() * sizeof(vec2)), kFloat, uv.size(), "VEC2");
+    json& primitive = gltf.addMesh(positions, gltf.addIndices<uint16_t>({0, 1, 2, 0, 2, 3}, kUnsignedShort), normals);
+    primitive["attributes"]["TEXCOORD_0"] = texCoords;
+    primitive["material"] = 0;
+    gltf.setRoots({gltf.addNode({{"mesh", 0}})});
+    gltf.doc["materials"] = json::array({material});
     gltf.doc["textures"] = json::array({{{"source", 0}}});
-    gltf.doc["materials"] = json::array(
-        {{{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.25, 1.0, 1.0}}, {"baseColorTexture", {{"index", 0}}}}},
-          {"emissiveTexture", {{"index", 0}}}}});
+    return gltf;
+}
+
+TEST(SceneImporter, TexturesSamplersAndTextureTransformAreImported) {
+    GltfWriter gltf = texturedQuad(
+        {{"pbrMetallicRoughness",
+          {{"baseColorFactor", {0.5, 0.25, 1.0, 1.0}},
+           {"baseColorTexture",
+            {{"index", 0},
+             {"extensions", {{"KHR_texture_transform", {{"offset", {0.5, 0.0}}, {"rotation", 0.3}, {"scale", {2.0, 3.0}}}}}}}}}},
+         {"emissiveTexture", {{"index", 0}}},
+         {"alphaMode", "MASK"},
+         {"alphaCutoff", 0.3}});
+    gltf.doc["extensionsUsed"] = {"KHR_texture_transform"};
+    gltf.doc["images"] = json::array({{{"uri", pngDataUri(encodePng(3, 2, [](int x, int y) {
+                                           return std::array<uint8_t, 4>{uint8_t(10 * x), uint8_t(100 * y), 7, 200};
+                                       }))}}});
+    gltf.doc["samplers"] = json::array({{{"magFilter", 9728}, {"minFilter", 9986}, {"wrapS", 33071}, {"wrapT", 33648}}});
+    gltf.doc["textures"][0]["sampler"] = 0;
     const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "textured.gltf"));
-    EXPECT_EQ(countWarningsContaining(scene, "textures are not modelled"), 1u);
-    EXPECT_EQ(countWarningsContaining(scene, "KHR_texture_transform"), 1u);
-    expectNear(vec3(scene.materials[0].baseColor), vec3(0.5f, 0.25f, 1.0f));
+    EXPECT_TRUE(warningsBesidesNoLights(scene).empty()) << warningsBesidesNoLights(scene).front();
+    ASSERT_EQ(scene.images.size(), 1u);
+    ASSERT_EQ(scene.textures.size(), 1u) << "one texture used by two slots is imported once";
+    EXPECT_EQ(scene.images[0].width, 3u);
+    EXPECT_EQ(scene.images[0].height, 2u);
+    EXPECT_EQ(scene.images[0].rgba[4 * (1 * 3 + 2) + 0], 20); // texel (2, 1): red 10·2
+    EXPECT_EQ(scene.images[0].rgba[4 * (1 * 3 + 2) + 1], 100);
+    EXPECT_EQ(scene.images[0].rgba[3], 200);
+    const Sampler& sampler = scene.textures[0].sampler;
+    EXPECT_EQ(sampler.magFilter, TextureFilter::Nearest);
+    EXPECT_EQ(sampler.minFilter, TextureFilter::Nearest);
+    EXPECT_EQ(sampler.mipFilter, MipFilter::Linear);
+    EXPECT_EQ(sampler.wrapS, TextureWrap::ClampToEdge);
+    EXPECT_EQ(sampler.wrapT, TextureWrap::MirroredRepeat);
+    const Material& m = scene.materials[0];
+    EXPECT_EQ(m.alphaMode, AlphaMode::Mask);
+    EXPECT_FLOAT_EQ(m.alphaCutoff, 0.3f);
+    EXPECT_TRUE(m.baseColorTexture.present());
+    EXPECT_TRUE(m.emissiveTexture.present());
+    EXPECT_FALSE(m.normalTexture.present());
+    // uv (1, 0) → scale (2, 0) → rotate 0.3 → offset: (2 cos 0.3 + 0.5, 2 sin 0.3).
+    const vec2 moved = m.baseColorTexture.uvTransform * vec3(1.0f, 0.0f, 1.0f);
+    EXPECT_NEAR(moved.x, 2.0f * std::cos(0.3f) + 0.5f, 1e-6f);
+    EXPECT_NEAR(moved.y, 2.0f * std::sin(0.3f), 1e-6f);
+    ASSERT_EQ(scene.meshes[0].texCoords[0].size(), 4u);
+    EXPECT_EQ(scene.meshes[0].texCoords[0][1], vec2(1, 1));
+    EXPECT_TRUE(scene.meshes[0].texCoords[1].empty());
+}
+
+TEST(SceneImporter, NormalTexturesGetMikkTSpaceTangentsWhereTheFileHasNone) {
+    GltfWriter gltf = texturedQuad({{"normalTexture", {{"index", 0}, {"scale", 0.5}}}});
+    gltf.doc["images"] = json::array({{{"uri", pngDataUri(encodePng(1, 1, [](int, int) {
+                                           return std::array<uint8_t, 4>{128, 128, 255, 255};
+                                       }))}}});
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "normalmapped.gltf"));
+    const Mesh& mesh = scene.meshes[0];
+    EXPECT_FLOAT_EQ(scene.materials[0].normalTexture.scale, 0.5f);
+    ASSERT_EQ(mesh.tangents.size(), mesh.positions.size());
+    for (size_t i = 0; i < mesh.tangents.size(); ++i) {
+        // u grows with +x; v grows with -y, so the image's up (decreasing v) is +y: the tangent
+        // is +x and bitangent = w · cross(n, t) = w · (+y) must be +y, so w = +1.
+        expectNear(vec3(mesh.tangents[i]), vec3(1, 0, 0));
+        EXPECT_EQ(mesh.tangents[i].w, 1.0f);
+    }
+}
+
+TEST(SceneImporter, AlphaModesAreReadAndBlendIsRenderedAsMask) {
+    GltfWriter gltf = texturedQuad({{"alphaMode", "BLEND"}});
+    gltf.doc.erase("textures");
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "blend.gltf"));
+    EXPECT_EQ(scene.materials[0].alphaMode, AlphaMode::Blend);
+    EXPECT_FLOAT_EQ(scene.materials[0].alphaCutoff, 0.5f);
+    EXPECT_EQ(countWarningsContaining(scene, "alphaMode BLEND is rendered as MASK"), 1u);
+    GltfWriter unknown = texturedQuad({{"alphaMode", "DITHER"}});
+    unknown.doc.erase("textures");
+    expectImportError(unknown.writeGltf(testDirectory(), "dither.gltf"), {"materials[0].alphaMode", "'DITHER'", "expected OPAQUE, MASK or BLEND"});
+}
+
+TEST(SceneImporter, HostileImagesAreRefusedNamingTheImage) {
+    const json material = {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}};
+    std::vector<uint8_t> png = encodePng(4, 4, [](int x, int y) { return std::array<uint8_t, 4>{uint8_t(x * 60), uint8_t(y * 60), 0, 255}; });
+    // A PNG header that claims 100 000 × 3 texels (IHDR width at byte 16, big-endian).
+    std::vector<uint8_t> huge = png;
+    huge[16] = 0, huge[17] = 0x01, huge[18] = 0x86, huge[19] = 0xa0;
+    std::vector<uint8_t> truncated(png.begin(), png.begin() + png.size() / 2);
+    const std::vector<uint8_t> text = {'G', 'I', 'F', '8', '9', 'a', 0, 0, 0, 0};
+    const std::vector<uint8_t> jpegStart = {0xff, 0xd8, 0xff, 0xe0, 0x00, 0x10, 'J', 'F', 'I', 'F', 0};
+    struct Case {
+        const char* name;
+        std::vector<uint8_t> bytes;
+        std::vector<std::string> parts;
+    } cases[] = {
+        {"huge", huge, {"images[0]", "100000 × 4 texels", "expected each side at most 16384"}},
+        {"truncated", truncated, {"images[0]", "png data of 4 × 4 texels could not be decoded", "expected a complete"}},
+        {"gif", text, {"images[0]", "neither the PNG nor the JPEG signature", "image/png or image/jpeg"}},
+        {"jpegHeaderOnly", jpegStart, {"images[0]", "jpeg", "expected a valid jpeg file"}},
+    };
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.name);
+        GltfWriter gltf = texturedQuad(material);
+        gltf.doc["images"] = json::array({{{"uri", pngDataUri(c.bytes)}}});
+        expectImportError(gltf.writeGltf(testDirectory(), std::string(c.name) + ".gltf"), c.parts);
+    }
+    GltfWriter missing = texturedQuad(material);
+    missing.doc["images"] = json::array({{{"uri", "absent.png"}}});
+    expectImportError(missing.writeGltf(testDirectory(), "missingImage.gltf"), {"images[0]", "absent.png", "no image data"});
 }
 
 TEST(SceneImporter, SkinsAndMorphTargetsAreWarnedAboutOnce) {
