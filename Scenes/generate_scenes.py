@@ -28,7 +28,9 @@ import json
 import math
 import os
 import random
+import struct
 import sys
+import zlib
 
 SCENE_DIR = os.path.dirname(os.path.abspath(__file__))
 
@@ -109,6 +111,16 @@ def little_endian_bytes(values):
     return values.tobytes()
 
 
+def png_bytes(width, height, rgba_rows):
+    """A PNG (8-bit RGBA, no interlace) of `rgba_rows`: `height` rows of width × 4 bytes each.
+    Every row uses filter 0 and zlib runs at level 9, so the bytes depend on the texels alone."""
+    def chunk(kind, payload):
+        return struct.pack(">I", len(payload)) + kind + payload + struct.pack(">I", zlib.crc32(kind + payload) & 0xffffffff)
+    raw = b"".join(b"\x00" + bytes(row) for row in rgba_rows)
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 6, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
+
+
 def tidy(value):
     """JSON numbers with 7 significant digits (float32 precision): short, stable text."""
     if isinstance(value, float):
@@ -157,6 +169,9 @@ class GltfBuilder:
         self.lights = []
         self.cameras = []
         self.animations = []
+        self.images = []
+        self.textures = []
+        self.samplers = []
         self.extensions_used = set()
 
     # ---- raw data ----------------------------------------------------------------------------
@@ -178,7 +193,7 @@ class GltfBuilder:
         array('f') of such rows. min and max are taken from the float32 values actually stored,
         as the validator compares them exactly: §3.7.2.1 requires them on POSITION, §3.11 on
         animation inputs."""
-        width = {"SCALAR": 1, "VEC3": 3, "VEC4": 4}[accessor_type]
+        width = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4}[accessor_type]
         if isinstance(values, array.array):
             flat = values
         else:
@@ -216,12 +231,34 @@ class GltfBuilder:
         self.materials.append(material)
         return len(self.materials) - 1
 
+    def add_texture(self, name, png, sampler):
+        """A texture of the PNG bytes `png`, stored in a buffer view (§3.8.4, image/png), with
+        `sampler` (a glTF sampler object); returns its index."""
+        self.images.append({"name": name, "bufferView": self._add_buffer_view(png), "mimeType": "image/png"})
+        self.samplers.append(sampler)
+        self.textures.append({"name": name, "source": len(self.images) - 1, "sampler": len(self.samplers) - 1})
+        return len(self.textures) - 1
+
+    def add_masked_material(self, name, texture, base_color=(1.0, 1.0, 1.0), roughness=0.6, alpha_cutoff=0.5):
+        """A two-sided alpha-tested material (§3.9.4 MASK) whose base colour and alpha come from
+        `texture` (TEXCOORD_0)."""
+        material = {"name": name, "alphaMode": "MASK", "alphaCutoff": alpha_cutoff, "doubleSided": True,
+                    "pbrMetallicRoughness": {"baseColorFactor": list(base_color) + [1.0],
+                                             "baseColorTexture": {"index": texture},
+                                             "metallicFactor": 0.0, "roughnessFactor": roughness}}
+        self.materials.append(material)
+        return len(self.materials) - 1
+
     def add_mesh(self, name, primitives):
-        """primitives: list of (positions, normals, indices, material). normals may be None:
-        §3.7.2.1 then has the client compute flat normals, which is exact for geometry whose
-        faces own their vertices and halves the vertex data of a large scene."""
+        """primitives: list of (positions, normals, indices, material), or of (positions,
+        normals, indices, material, texcoords) with TEXCOORD_0 as a flat array('f') of u, v
+        pairs or a list of [u, v]. normals may be None: §3.7.2.1 then has the client compute
+        flat normals, which is exact for geometry whose faces own their vertices and halves the
+        vertex data of a large scene."""
         gltf_primitives = []
-        for positions, normals, indices, material in primitives:
+        for primitive in primitives:
+            positions, normals, indices, material = primitive[:4]
+            texcoords = primitive[4] if len(primitive) > 4 else None
             if isinstance(positions, array.array):  # flat float32 x, y, z rows (a large scene)
                 scaled = positions if self.scale == 1.0 else array.array("f", (c * self.scale for c in positions))
             else:
@@ -229,6 +266,8 @@ class GltfBuilder:
             attributes = {"POSITION": self._add_vec3_accessor(scaled)}
             if normals is not None:
                 attributes["NORMAL"] = self._add_vec3_accessor(normals)
+            if texcoords is not None:
+                attributes["TEXCOORD_0"] = self._add_float_accessor(texcoords, "VEC2", ARRAY_BUFFER)
             gltf_primitives.append({"attributes": attributes, "indices": self._add_index_accessor(indices),
                                     "material": material, "mode": TRIANGLES})
         self.meshes.append({"name": name, "primitives": gltf_primitives})
@@ -406,6 +445,10 @@ class GltfBuilder:
         gltf["buffers"] = [{"byteLength": len(self.data), "uri": uri}]
         if self.animations:
             gltf["animations"] = self.animations
+        if self.textures:
+            gltf["images"] = self.images
+            gltf["samplers"] = self.samplers
+            gltf["textures"] = self.textures
         if self.cameras:
             gltf["cameras"] = tidy(self.cameras)
         if self.lights:
@@ -920,6 +963,116 @@ def canopy(scale=1.0):
     return builder
 
 
+LEAF_TEXELS = 64
+
+
+def leaf_card_texture(rng):
+    """The leaf cards' texture, LEAF_TEXELS² RGBA: five pointed-oval leaves on a stem, alpha 255
+    inside them and 0 between (about 40 % of the card is leaf), green varied per leaf."""
+    n = LEAF_TEXELS
+    leaves = []
+    for k in range(5):
+        angle = -0.9 + 0.45 * k + 0.1 * (2.0 * rng.random() - 1.0)
+        length, width = 0.36 + 0.06 * rng.random(), 0.11 + 0.03 * rng.random()
+        base = (0.5, 0.95 - 0.12 * k)
+        leaves.append((base, angle, length, width, (40 + int(50 * rng.random()), 100 + int(70 * rng.random()),
+                                                    25 + int(30 * rng.random()))))
+    rows = []
+    for y in range(n):
+        row = bytearray()
+        for x in range(n):
+            u, v = (x + 0.5) / n, (y + 0.5) / n
+            texel = (0, 0, 0, 0)
+            if abs(u - 0.5) < 0.02 and v > 0.35:  # the stem
+                texel = (70, 60, 30, 255)
+            for (bu, bv), angle, length, width, colour in leaves:
+                du, dv = u - bu, v - bv
+                along = du * math.sin(angle) - dv * math.cos(angle)
+                across = du * math.cos(angle) + dv * math.sin(angle)
+                t = along / length
+                if 0.0 < t < 1.0 and abs(across) < width * math.sin(math.pi * t) ** 0.8:
+                    texel = colour + (255,)
+            row += bytes(texel)
+        rows.append(row)
+    return png_bytes(n, n, rows)
+
+
+def foliage(scale=1.0):
+    """Foliage: alpha-tested leaf cards, the shadow rays real scenes spend most on. 96 trees
+    whose crowns hold 36,864 cards (0.5 m quads, randomly turned) with one leaf texture, alpha
+    MASK at 0.5: a ray that meets a card's bounds must test its texel to know whether it is
+    blocked. A low sun makes leaf-shaped flecks on the ground, and 24 lamps (16 point lights, 8
+    emissive lanterns) stand under the crowns. The camera stands inside the wood."""
+    builder = GltfBuilder("Foliage", scale)
+    rng = random.Random(5000)
+    ground_material = builder.add_material("ForestFloor", base_color=(0.34, 0.29, 0.21), roughness=0.95)
+    bark = builder.add_material("Bark", base_color=(0.35, 0.26, 0.18), roughness=0.9)
+    stone = builder.add_material("Wall", base_color=(0.5, 0.5, 0.48), roughness=0.85)
+    # Nearest filtering within a level, trilinear between: a mask keeps crisp edges up close.
+    texture = builder.add_texture("LeafCard", leaf_card_texture(rng),
+                                  {"magFilter": 9728, "minFilter": 9986, "wrapS": 33071, "wrapT": 33071})
+    leaf = builder.add_masked_material("Leaf", texture)
+    half = 16.0
+    builder.add_node("Ground", mesh=builder.add_quad("Ground", [-half, 0, half], [2 * half, 0, 0], [0, 0, -2 * half],
+                                                        ground_material))
+    wall_parts = [transform_part(GltfBuilder.box((2 * half + 1.0, 7.0, 1.0), bottom=False), translation=t, yaw=y)
+                  for t, y in (((0.0, 3.5, half), 0.0), ((0.0, 3.5, -half), 0.0),
+                               ((half, 3.5, 0.0), 0.5 * math.pi), ((-half, 3.5, 0.0), 0.5 * math.pi))]
+    builder.add_node("Wall", mesh=builder.add_mesh("Wall", [GltfBuilder.merge(wall_parts) + (stone,)]))
+
+    cards_per_tree, trees = 384, (12, 8)
+    positions, texcoords, indices = array.array("f"), array.array("f"), []
+    trunk_parts = []
+    for i in range(trees[0]):
+        for j in range(trees[1]):
+            x = -0.5 * (trees[0] - 1) * 2.5 + i * 2.5 + 0.6 * (2.0 * rng.random() - 1.0)
+            z = -0.5 * (trees[1] - 1) * 3.5 + j * 3.5 + 0.6 * (2.0 * rng.random() - 1.0)
+            top = 3.5 + 1.0 * rng.random()
+            trunk_parts.append(transform_part(GltfBuilder.box((0.2, top, 0.2), bottom=False),
+                                              translation=(x, 0.5 * top, z), yaw=math.pi * rng.random()))
+            rx, ry = 1.5 + 0.4 * rng.random(), 1.1 + 0.3 * rng.random()
+            placed = 0
+            while placed < cards_per_tree:
+                a, b, c = 2.0 * rng.random() - 1.0, 2.0 * rng.random() - 1.0, 2.0 * rng.random() - 1.0
+                if a * a + b * b + c * c > 1.0:
+                    continue
+                centre = (x + rx * a, top + 0.5 * ry + ry * b, z + rx * c)
+                # A card 0.5 m square in a random plane (uniform normal), turned about it.
+                nz = 2.0 * rng.random() - 1.0
+                phi = 2.0 * math.pi * rng.random()
+                n = [math.sqrt(1.0 - nz * nz) * math.cos(phi), math.sqrt(1.0 - nz * nz) * math.sin(phi), nz]
+                t = normalize(cross(n, [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0]))
+                bt = cross(n, t)
+                theta = 2.0 * math.pi * rng.random()
+                eu = [0.25 * (math.cos(theta) * t[k] + math.sin(theta) * bt[k]) for k in range(3)]
+                ev = [0.25 * (-math.sin(theta) * t[k] + math.cos(theta) * bt[k]) for k in range(3)]
+                first = len(positions) // 3
+                for su, sv, u, v in ((-1, -1, 0, 1), (1, -1, 1, 1), (1, 1, 1, 0), (-1, 1, 0, 0)):
+                    positions.extend(centre[k] + su * eu[k] + sv * ev[k] for k in range(3))
+                    texcoords.extend((u, v))
+                indices += [first, first + 1, first + 2, first, first + 2, first + 3]
+                placed += 1
+    builder.add_node("Trunks", mesh=builder.add_mesh("Trunks", [GltfBuilder.merge(trunk_parts) + (bark,)]))
+    # Cards own their vertices and carry no NORMAL (the loader computes flat normals).
+    builder.add_node("LeafCards", mesh=builder.add_mesh("LeafCards", [(positions, None, indices, leaf, texcoords)]))
+
+    builder.add_directional_light("Sun", direction=(0.3, -0.75, -0.55), intensity=3.0, color=(1.0, 0.93, 0.8))
+    lantern = builder.add_material("Lantern", base_color=(0.0, 0.0, 0.0), roughness=1.0,
+                                   emissive=(1.0, 0.7, 0.4), emissive_strength=60.0)
+    lantern_mesh = builder.add_box("Lantern", (0.12, 0.12, 0.12), lantern)
+    for k in range(24):
+        x, z = (2.0 * rng.random() - 1.0) * (half - 2.0), (2.0 * rng.random() - 1.0) * (half - 2.0)
+        y = 0.5 + 1.5 * rng.random()
+        if k < 16:
+            builder.add_point_light("Lamp%02d" % k, (x, y, z), intensity=4.0, color=(1.0, 0.8, 0.55))
+        else:
+            builder.add_node("Lantern%02d" % k, mesh=lantern_mesh, translation=(x, y, z))
+
+    builder.add_camera("Camera", position=(-15.2, 2.4, 14.6), target=(-4.0, 0.9, 4.0), yfov=0.9,
+                       znear=0.05, zfar=100.0)
+    return builder
+
+
 def add_room(builder, name, extent, wall_material, floor_material, front=True):
     """A room x in [-hx, hx], y in [0, height], z in [-hz, hz] seen from inside: ceiling and
     walls in one primitive, the floor in another; without `front` the +Z wall is left out."""
@@ -1069,7 +1222,7 @@ SCENES = {"CornellBox": cornell_box, "CornellLights": cornell_lights, "Pillars":
 # The hard scenes of the benchmark (scripts/bench/run.py --suite hard): too large to commit
 # (Canopy's buffer is 48 MB), written on demand with --output-dir, never into this folder.
 HARD_SCENES = {"Canopy": canopy, "NightCity": lambda scale=1.0: city(scale, night=True), "Gratings": gratings,
-               "Fans": fans}
+               "Fans": fans, "Foliage": foliage}
 
 
 def main(arguments):

@@ -52,6 +52,7 @@ esac
 IMPORTER_RUNS=100000 IMPORTER_SEED=1001
 GRAPH_RUNS=20000 GRAPH_SEED=2002
 COMMAND_LINE_RUNS=200000 COMMAND_LINE_SEED=3003
+IMAGE_RUNS=100000 IMAGE_SEED=4004
 # Per-input limit, from times measured under ASan + lavapipe on the 2-core machine: the slowest
 # committed input takes 0.35 s (the importer's 10,000-node chain; a render-graph program whose
 # first execute JIT-compiles its shaders cold takes 0.25 s), and none of the 320,000 inputs of a
@@ -157,11 +158,13 @@ fuzz_target() {
   fi
 }
 
-# Open-ended: 4:3:2; the importer parses the most hostile bytes; the graph target is the slowest
-# per input (it records and submits lavapipe work); the command line saturates quickly.
-importer_seconds=$(( SECONDS_TO_FUZZ * 4 / 9 ))
-graph_seconds=$(( SECONDS_TO_FUZZ * 3 / 9 ))
-command_line_seconds=$(( SECONDS_TO_FUZZ - importer_seconds - graph_seconds ))
+# Open-ended: 4:3:2:2; the importer parses the most hostile bytes; the graph target is the slowest
+# per input (it records and submits lavapipe work); the command line saturates quickly, and so do
+# the image decoders' headers.
+importer_seconds=$(( SECONDS_TO_FUZZ * 4 / 11 ))
+graph_seconds=$(( SECONDS_TO_FUZZ * 3 / 11 ))
+image_seconds=$(( SECONDS_TO_FUZZ * 2 / 11 ))
+command_line_seconds=$(( SECONDS_TO_FUZZ - importer_seconds - graph_seconds - image_seconds ))
 FUZZ_REL=Tests/Fuzz
 fuzz_target FuzzSceneImporter "$FUZZ_REL/corpus/scene_importer" 16384 "$FUZZ_REL/gltf.dict" \
   "$IMPORTER_RUNS" "$IMPORTER_SEED" "$importer_seconds" on Tests/Data/gltf/hostile/*.gl*
@@ -169,6 +172,8 @@ fuzz_target FuzzRenderGraph "$FUZZ_REL/corpus/render_graph" 4096 "$FUZZ_REL/rend
   "$GRAPH_RUNS" "$GRAPH_SEED" "$graph_seconds" off
 fuzz_target FuzzMogwaiCommandLine "$FUZZ_REL/corpus/mogwai_command_line" 1024 "$FUZZ_REL/mogwai_command_line.dict" \
   "$COMMAND_LINE_RUNS" "$COMMAND_LINE_SEED" "$command_line_seconds" on
+fuzz_target FuzzImageDecoder "$FUZZ_REL/corpus/image_decoder" 4096 "$FUZZ_REL/image.dict" \
+  "$IMAGE_RUNS" "$IMAGE_SEED" "$image_seconds" on
 
 end=$(date +%s)
 echo "fuzz: all targets clean ($MODE): build $((built - start))s, total $((end - start))s"

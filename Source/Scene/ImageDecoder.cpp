@@ -1,6 +1,8 @@
 #include "Scene/ImageDecoder.h"
 #include "Core/Error.h"
 
+#include <algorithm>
+#include <cctype>
 #include <climits>
 #include <cstring>
 #include <memory>
@@ -47,6 +49,69 @@ bool jpegHasEndOfImage(const uint8_t* bytes, size_t size) {
     return false;
 }
 
+/// The first problem with the JPEG's Huffman tables that stb_image does not catch itself, or
+/// empty. Debian's stb_image (2022-09) builds a table from its 16 code counts without checking
+/// that they sum to at most 256 (ITU T.81 B.2.4.2), and writes past its 257-entry array when
+/// they do: a hostile file could corrupt memory. Every DHT segment of the stream (header and
+/// between scans, which stb_image also reads) is walked first.
+std::string jpegHuffmanTableProblem(const uint8_t* bytes, size_t size) {
+    size_t i = 2; // after SOI
+    while (i + 1 < size) {
+        if (bytes[i] != 0xff) { // entropy-coded data after a scan: skip to the next marker
+            ++i;
+            continue;
+        }
+        const uint8_t marker = bytes[i + 1];
+        if (marker == 0xff || marker == 0x00 || (marker >= 0xd0 && marker <= 0xd7) || marker == 0x01) {
+            i += marker == 0xff ? 1 : 2; // fill byte, stuffed zero, restart marker, TEM: no length
+            continue;
+        }
+        if (marker == 0xd9) return {};
+        if (i + 3 >= size) return {};
+        const size_t length = (size_t(bytes[i + 2]) << 8) | bytes[i + 3];
+        if (length < 2) return {}; // stb_image refuses the segment itself
+        const size_t end = i + 2 + length;
+        if (marker == 0xc4) {
+            // As stb_image reads it: tables while the segment's length lasts, and zeros past the
+            // end of the data.
+            auto at = [&](size_t k) { return k < size ? bytes[k] : uint8_t(0); };
+            for (size_t table = i + 4; table < end;) {
+                unsigned codes = 0;
+                for (size_t k = 1; k <= 16; ++k) codes += at(table + k);
+                if (codes > 256)
+                    return concat("a Huffman table (DHT at byte ", i, ") of ", codes, " codes; expected at most 256 (ITU T.81 B.2.4.2)");
+                table += 17 + codes;
+            }
+        }
+        i = end;
+    }
+    return {};
+}
+
+/// The first problem with the PNG's chunk layout that Debian's stb_image mishandles, or empty:
+/// a chunk whose length runs past the end of the data (stb_image allocates the declared length,
+/// up to 2 GiB, before it finds the data missing), and a first IDAT chunk of length 0 (stb_image
+/// then copies zero bytes to a null pointer, undefined behaviour a compiler may exploit).
+std::string pngChunkProblem(const uint8_t* bytes, size_t size) {
+    bool sawImageData = false;
+    for (size_t i = 8; i + 8 <= size;) {
+        const uint32_t length = (uint32_t(bytes[i]) << 24) | (uint32_t(bytes[i + 1]) << 16) | (uint32_t(bytes[i + 2]) << 8) | bytes[i + 3];
+        const std::string type(reinterpret_cast<const char*>(bytes + i + 4), 4);
+        const bool printable = std::all_of(type.begin(), type.end(), [](char c) { return std::isalpha(static_cast<unsigned char>(c)); });
+        const std::string name = printable ? "'" + type + "'" : std::string("of unknown type");
+        if (uint64_t(length) + 12 > size - i)
+            return concat("a chunk ", name, " at byte ", i, " of ", length, " bytes, but only ", size - i - 8,
+                          " follow its header; expected the chunk to fit in the data (truncated file?)");
+        if (type == "IDAT") {
+            if (length == 0 && !sawImageData) return concat("a first IDAT chunk (at byte ", i, ") of 0 bytes; expected image data");
+            sawImageData = true;
+        }
+        if (type == "IEND") break;
+        i += 12 + size_t(length);
+    }
+    return {};
+}
+
 } // namespace
 
 Image decodeImage(const uint8_t* bytes, size_t size, const std::string& what, const ImageLimits& limits) {
@@ -56,6 +121,8 @@ Image decodeImage(const uint8_t* bytes, size_t size, const std::string& what, co
         throwError(what, ": the data starts with neither the PNG nor the JPEG signature; expected image/png or image/jpeg (§3.8.4)");
     if (size > size_t(INT_MAX)) throwError(what, ": ", size, " bytes of image data; expected less than 2 GiB");
     const int length = static_cast<int>(size);
+    const std::string problem = container == "jpeg" ? jpegHuffmanTableProblem(bytes, size) : pngChunkProblem(bytes, size);
+    if (!problem.empty()) throwError(what, ": ", container, " with ", problem);
     int width = 0, height = 0, channels = 0;
     if (!stbi_info_from_memory(bytes, length, &width, &height, &channels))
         throwError(what, ": unreadable ", container, " header (", stbi_failure_reason(), "); expected a valid ", container, " file");

@@ -90,6 +90,13 @@ add_fuzz_target(FuzzRenderGraph FuzzRenderGraph.cpp
   ${VISCACHE_ROOT}/Tests/Graph/plugins/CopyPass.cpp)
 target_link_libraries(FuzzRenderGraph PRIVATE FuzzFramework)
 
+# The image decoder alone (stb_image's PNG and JPEG decoders behind the header check): embedded
+# images reach it through the importer too, but a target of its own fuzzes it at full speed.
+add_fuzz_target(FuzzImageDecoder FuzzImageDecoder.cpp ${VISCACHE_ROOT}/Source/Scene/ImageDecoder.cpp)
+target_include_directories(FuzzImageDecoder PRIVATE ${VISCACHE_ROOT}/Source)
+target_compile_definitions(FuzzImageDecoder PRIVATE GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_ENABLE_EXPERIMENTAL)
+target_link_libraries(FuzzImageDecoder PRIVATE glm::glm)
+
 # The runner's argument parser and script-file check (no device, no interpreter).
 add_fuzz_target(FuzzMogwaiCommandLine FuzzMogwaiCommandLine.cpp ${VISCACHE_ROOT}/Source/Mogwai/MogwaiOptions.cpp)
 target_include_directories(FuzzMogwaiCommandLine PRIVATE ${VISCACHE_ROOT}/Source)

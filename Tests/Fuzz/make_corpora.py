@@ -7,6 +7,8 @@
   Tests/Fuzz/corpus/render_graph/          graph-edit programs for FuzzRenderGraph (its header
                                            describes the format), valid graphs and refused edits
   Tests/Fuzz/corpus/mogwai_command_line/   NUL-separated argument lists for FuzzMogwaiCommandLine
+  Tests/Fuzz/corpus/image_decoder/         PNG files of every colour type and a baseline JPEG,
+                                           the seeds of FuzzImageDecoder
 
 Run from anywhere: python3 Tests/Fuzz/make_corpora.py. The output is deterministic.
 """
@@ -15,12 +17,14 @@ import json
 import math
 import os
 import struct
+import zlib
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 SEEDS = os.path.join(ROOT, "Tests", "Fuzz", "corpus", "scene_importer")
 HOSTILE = os.path.join(ROOT, "Tests", "Data", "gltf", "hostile")
 RENDER_GRAPH = os.path.join(ROOT, "Tests", "Fuzz", "corpus", "render_graph")
 COMMAND_LINE = os.path.join(ROOT, "Tests", "Fuzz", "corpus", "mogwai_command_line")
+IMAGE_DECODER = os.path.join(ROOT, "Tests", "Fuzz", "corpus", "image_decoder")
 
 FLOAT, UBYTE, USHORT, UINT = 5126, 5121, 5123, 5125
 TRIANGLE = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0)]
@@ -445,6 +449,80 @@ def render_graphs():
 
 # ---- Runner command lines ----------------------------------------------------------------------
 
+# ---- Images: PNG and JPEG seeds for FuzzImageDecoder (and one textured glTF) -------------------
+
+def png(width, height, colour_type, bit_depth, rows, palette=None):
+    """A PNG (no interlace) from `rows`: each the raw scanline bytes for the colour type and bit
+    depth, written with filter type 0."""
+    def chunk(kind, payload):
+        return struct.pack(">I", len(payload)) + kind + payload + struct.pack(">I", zlib.crc32(kind + payload) & 0xffffffff)
+    out = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, bit_depth, colour_type, 0, 0, 0))
+    if palette:
+        out += chunk(b"PLTE", bytes(c for rgb in palette for c in rgb))
+    raw = b"".join(b"\x00" + bytes(row) for row in rows)
+    return out + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b"")
+
+
+def jpeg_grey_8x8(level):
+    """A baseline JPEG (ITU T.81) of one 8 × 8 block of uniform grey `level`: quantization 1,
+    a DC Huffman table with the one symbol it needs and an AC table with EOB alone. The block's
+    DC coefficient is 8 · (level − 128)."""
+    dc = 8 * (level - 128)
+    category = abs(dc).bit_length()
+    magnitude = dc if dc >= 0 else dc + (1 << category) - 1
+    bits = "0" + (format(magnitude, "0%db" % category) if category else "") + "0"  # DC code, value, EOB
+    bits += "1" * (-len(bits) % 8)
+    scan = bytearray(int(bits[i:i + 8], 2) for i in range(0, len(bits), 8))
+    scan = scan.replace(b"\xff", b"\xff\x00")
+
+    def segment(marker, payload):
+        return bytes([0xff, marker]) + struct.pack(">H", len(payload) + 2) + payload
+    counts = bytes([1] + [0] * 15)  # one code of length 1
+    return (b"\xff\xd8" + segment(0xdb, b"\x00" + bytes([1] * 64)) +
+            segment(0xc0, bytes([8, 0, 8, 0, 8, 1, 1, 0x11, 0])) +
+            segment(0xc4, b"\x00" + counts + bytes([category])) + segment(0xc4, b"\x10" + counts + b"\x00") +
+            segment(0xda, bytes([1, 1, 0x00, 0, 63, 0])) + bytes(scan) + b"\xff\xd9")
+
+
+def images():
+    os.makedirs(IMAGE_DECODER, exist_ok=True)
+    write(IMAGE_DECODER, "rgba_4x4.png", png(4, 4, 6, 8, [[(17 * (x + 4 * y) + 60 * c) % 256 for x in range(4) for c in range(4)]
+                                                          for y in range(4)]))
+    write(IMAGE_DECODER, "grey_3x2.png", png(3, 2, 0, 8, [[40 * x + 100 * y for x in range(3)] for y in range(2)]))
+    write(IMAGE_DECODER, "grey_alpha_2x2.png", png(2, 2, 4, 8, [[90, 255, 30, 0], [200, 128, 10, 64]]))
+    write(IMAGE_DECODER, "rgb16_2x1.png", png(2, 1, 2, 16, [[0x12, 0x34, 0xff, 0xff, 0x00, 0x01, 0x80, 0x00, 0x7f, 0xff, 0x00, 0x00]]))
+    write(IMAGE_DECODER, "palette4_4x2.png", png(4, 2, 3, 4, [[0x01, 0x23], [0x32, 0x10]],
+                                                  palette=[(0, 0, 0), (255, 0, 0), (0, 255, 0), (0, 0, 255)]))
+    write(IMAGE_DECODER, "grey_1bit_8x1.png", png(8, 1, 0, 1, [[0b10110010]]))
+    write(IMAGE_DECODER, "grey_8x8.jpg", jpeg_grey_8x8(144))
+    write(IMAGE_DECODER, "dark_8x8.jpg", jpeg_grey_8x8(100))
+    # A Huffman table of 2 × 255 codes (T.81 allows 256): the decoder must refuse it before
+    # stb_image builds it (FuzzImageDecoder's first finding, an out-of-bounds write there).
+    good = jpeg_grey_8x8(144)
+    dht = good.index(b"\xff\xc4")
+    write(IMAGE_DECODER, "huffman_table_overflow.jpg",
+          good[:dht] + b"\xff\xc4" + struct.pack(">H", 2 + 17 + 510) + b"\x00" + bytes([255, 255] + [0] * 14) +
+          bytes(510) + good[dht:])
+
+    # The importer reaches the decoder through a material: a textured, alpha-masked quad whose
+    # PNG is a data URI, with a sampler and KHR_texture_transform.
+    g = Gltf()
+    uv = g.view(struct.pack("<8f", 0, 1, 1, 1, 1, 0, 0, 0))
+    g.mesh({"POSITION": g.vec3(QUAD), "TEXCOORD_0": g.accessor(uv, FLOAT, 4, "VEC2")}, g.indices([0, 1, 2, 0, 2, 3]),
+           material=0)
+    g.roots([g.node(mesh=0)])
+    g.doc["materials"] = [{"alphaMode": "MASK", "alphaCutoff": 0.4, "pbrMetallicRoughness": {
+        "baseColorTexture": {"index": 0, "extensions": {"KHR_texture_transform": {"offset": [0.5, 0], "rotation": 0.3,
+                                                                                  "scale": [2, 2]}}}},
+        "emissiveFactor": [1, 1, 1], "emissiveTexture": {"index": 0}}]
+    g.doc["extensionsUsed"] = ["KHR_texture_transform"]
+    image = png(2, 2, 6, 8, [[255, 0, 0, 255, 0, 255, 0, 0], [0, 0, 255, 128, 255, 255, 255, 255]])
+    g.doc["images"] = [{"uri": "data:image/png;base64," + base64.b64encode(image).decode()}]
+    g.doc["samplers"] = [{"magFilter": 9728, "minFilter": 9987, "wrapS": 33648, "wrapT": 33071}]
+    g.doc["textures"] = [{"source": 0, "sampler": 0}]
+    write(SEEDS, "textured_masked_quad.gltf", g.gltf_text())
+
+
 def command_lines():
     """Paths name the fuzzer's fixture directory: script.py, graphs/ (with Graph.py), dangling.py
     (a dangling link) and graphs_link (a link to graphs/)."""
@@ -474,3 +552,4 @@ if __name__ == "__main__":
     hostile()
     render_graphs()
     command_lines()
+    images()

@@ -17,6 +17,11 @@ import falcor
 from mogwai_test_support import DIRECT_LIGHTING, read_exr
 
 MODELS = "/usr/share/assimp/models/glTF2"
+ALBEDO = os.path.join(os.path.dirname(DIRECT_LIGHTING), "Albedo.py")
+# Textured models, each with the number of distinct colours its albedo image must exceed (one
+# material each: without textures they would show one colour, edges aside).
+TEXTURED = {"BoxTextured-glTF/BoxTextured.gltf": 20, "BoxTextured-glTF-Binary/BoxTextured.glb": 20,
+            "textureTransform/TextureTransformTest.gltf": 20}
 
 # The files the importer refuses, each with a part of its message (the rest render).
 REFUSED = {
@@ -92,6 +97,27 @@ class KhronosModels(unittest.TestCase):
                         self.assertTrue(warning.startswith(path + ": "), f"a warning that does not name the file: {warning}")
         print(f"{rendered} of {len(files)} models rendered, {len(files) - rendered} refused with their message")
         self.assertEqual(rendered, len(files) - len(REFUSED))
+        self.assertEqual(falcor.device().validation_message_count, 0, falcor.device().validation_messages)
+
+    def test_textured_models_show_their_textures(self):
+        """The Albedo graph (base colour, unlit) on the textured models: their textures make the
+        image vary where the factors alone would give one colour per material."""
+        runner = falcor.Mogwai(width=64, height=64, validation=True)
+        runner.add_graph(runpy.run_path(ALBEDO)["Albedo"])
+        with tempfile.TemporaryDirectory() as out:
+            runner.frame_capture.output_dir = out
+            for index, name in enumerate(TEXTURED):
+                with self.subTest(model=name):
+                    runner.load_scene(os.path.join(MODELS, name))
+                    for _ in range(4):
+                        runner.render_frame()
+                    runner.frame_capture.base_filename = f"textured{index}"
+                    exr = [p for p in runner.frame_capture.capture() if p.endswith(".exr")][0]
+                    _, _, image = read_exr(exr)
+                    seen = image[..., :3][image[..., :3].sum(axis=-1) > 0]
+                    self.assertGreater(len(seen), 200, "the model covers the view")
+                    colours = numpy.unique(numpy.round(seen, 2), axis=0)
+                    self.assertGreater(len(colours), TEXTURED[name], f"{len(colours)} distinct colours")
         self.assertEqual(falcor.device().validation_message_count, 0, falcor.device().validation_messages)
 
 

@@ -7,6 +7,7 @@ import json
 import os
 import shutil
 import struct
+import zlib
 import subprocess
 import sys
 import tempfile
@@ -18,7 +19,7 @@ SCENES_DIR = os.path.join(SOURCE_DIR, "Scenes")
 GENERATOR = os.path.join(SCENES_DIR, "generate_scenes.py")
 VALIDATE_GLTF = os.path.join(SOURCE_DIR, "Tests", "Scenes", "validate_gltf.js")
 SUITE = ["CornellBox", "CornellLights", "Pillars", "Blinds", "City", "Orbit", "Sun"]
-HARD = ["Canopy", "NightCity", "Gratings", "Fans"]
+HARD = ["Canopy", "NightCity", "Gratings", "Fans", "Foliage"]
 MAX_SCENE_BYTES = 3 * 1024 * 1024
 
 
@@ -236,6 +237,30 @@ class HardScenes(unittest.TestCase):
             self.assertAlmostEqual(housing["translation"][1] + housing_bottom, grille_node["translation"][1], delta=0.01)
         self.assertGreater(triangle_count({"accessors": gltf["accessors"], "meshes": [grille]}), 40 * 2 * 10,
                            "tens of bars each way")
+        self.assertGreater(emissive_triangle_count(gltf), 0)
+
+    def test_foliage_is_alpha_tested_leaf_cards_with_their_texture(self):
+        gltf = load("Foliage", self.directory)
+        cards = next(m for m in gltf["meshes"] if m["name"] == "LeafCards")
+        primitive = cards["primitives"][0]
+        material = gltf["materials"][primitive["material"]]
+        self.assertEqual(material["alphaMode"], "MASK")
+        self.assertIn("baseColorTexture", material["pbrMetallicRoughness"])
+        self.assertIn("TEXCOORD_0", primitive["attributes"])
+        self.assertGreaterEqual(triangle_count({"accessors": gltf["accessors"], "meshes": [cards]}), 2 * 36_000)
+        image = gltf["images"][gltf["textures"][material["pbrMetallicRoughness"]["baseColorTexture"]["index"]]["source"]]
+        self.assertEqual(image["mimeType"], "image/png")
+        # The texture is a mask: some texels are clear and some are leaf (PNG IHDR, then decoded).
+        data = open(os.path.join(self.directory, gltf["buffers"][0]["uri"]), "rb").read()
+        view = gltf["bufferViews"][image["bufferView"]]
+        png = data[view["byteOffset"]:view["byteOffset"] + view["byteLength"]]
+        width, height = struct.unpack(">II", png[16:24])
+        raw = zlib.decompress(png[png.index(b"IDAT") + 4:png.index(b"IEND") - 8])
+        alpha = [raw[y * (4 * width + 1) + 1 + 4 * x + 3] for y in range(height) for x in range(width)]
+        leaf = sum(a == 255 for a in alpha) / len(alpha)
+        self.assertTrue(0.2 < leaf < 0.7 and all(a in (0, 255) for a in alpha), f"leaf fraction {leaf}")
+        lights = punctual_lights(gltf)
+        self.assertEqual([light["type"] for light in lights].count("directional"), 1)
         self.assertGreater(emissive_triangle_count(gltf), 0)
 
     def test_fans_move_their_occluders_and_loop(self):

@@ -694,7 +694,7 @@ TEST(SceneImporter, HostileImagesAreRefusedNamingTheImage) {
         std::vector<std::string> parts;
     } cases[] = {
         {"huge", huge, {"images[0]", "100000 × 4 texels", "expected each side at most 16384"}},
-        {"truncated", truncated, {"images[0]", "png data of 4 × 4 texels could not be decoded", "expected a complete"}},
+        {"truncated", truncated, {"images[0]", "png with a chunk 'IDAT' at byte 33", "expected the chunk to fit in the data"}},
         {"gif", text, {"images[0]", "neither the PNG nor the JPEG signature", "image/png or image/jpeg"}},
         {"jpegHeaderOnly", jpegStart, {"images[0]", "jpeg", "expected a valid jpeg file"}},
     };

@@ -57,7 +57,7 @@ RESULTS = os.path.join(ROOT, "results")
 ANIMATED_SCENES = {"Orbit", "Fans"}
 REFERENCE_SEED = make_references.DEFAULT_SEED
 # The hard scenes (Scenes/generate_scenes.py --hard): generated here, never committed.
-HARD_SCENES = ["Canopy", "NightCity", "Gratings", "Fans"]
+HARD_SCENES = ["Canopy", "NightCity", "Gratings", "Fans", "Foliage"]
 HARD_SCENE_DIR = os.path.join(RESULTS, "scenes", "hard")
 VISCACHE_LEVELS = 8
 RESTIR_STATS = ["shadowRays", "shadowRays.candidates", "shadowRays.temporal", "shadowRays.spatial",
