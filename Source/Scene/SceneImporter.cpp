@@ -659,7 +659,7 @@ private:
         return slot;
     }
 
-    /// KHR_texture_transform: translation × rotation × scale, exactly the extension's GLSL.
+    /// KHR_texture_transform: translation × rotation × scale.
     glm::mat3x2 uvTransform(const tinygltf::Value& extension, const std::string& path) const {
         if (!extension.IsObject()) fail(path, "not an object; expected offset, rotation and scale");
         auto pair = [&](const char* name, vec2 fallback) {
@@ -681,7 +681,10 @@ private:
             rotation = static_cast<float>(value.GetNumberAsDouble());
         }
         const glm::mat3 translationMatrix(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1);
-        const glm::mat3 rotationMatrix(std::cos(rotation), std::sin(rotation), 0, -std::sin(rotation), std::cos(rotation), 0, 0, 0, 1);
+        // Counter-clockwise in uv space, whose v axis points down (the extension's text; the
+        // first GLSL listing had the transpose, KhronosGroup/glTF#1563): column-major
+        // (cos, −sin), (sin, cos). TextureTransformTest's arrow then points at its green marker.
+        const glm::mat3 rotationMatrix(std::cos(rotation), -std::sin(rotation), 0, std::sin(rotation), std::cos(rotation), 0, 0, 0, 1);
         const glm::mat3 scaleMatrix(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
         const glm::mat3 m = translationMatrix * rotationMatrix * scaleMatrix;
         return glm::mat3x2(vec2(m[0]), vec2(m[1]), vec2(m[2]));

@@ -151,7 +151,8 @@ TEST_F(TextureTest, CheckerTexelsDecodeSrgbAndWrap) {
 }
 
 TEST_F(TextureTest, TextureTransformFollowsTheExtensionsMatrix) {
-    // KHR_texture_transform: uv' = T(offset) · R(rotation) · S(scale) · uv, the extension's GLSL.
+    // KHR_texture_transform: uv' = T(offset) · R(rotation) · S(scale) · uv, R counter-clockwise in
+    // uv space, where v points down (KhronosGroup/glTF#1563): columns (cos, −sin), (sin, cos).
     constexpr int n = 4;
     const vec2 offset(0.3f, -0.2f), scale(1.7f, 0.8f);
     const float rotation = 0.4f;
@@ -161,7 +162,7 @@ TEST_F(TextureTest, TextureTransformFollowsTheExtensionsMatrix) {
     Material& material = data.materials[0];
     material.baseColorTexture.texture = addTexture(data, image, nearestSampler(TextureWrap::Repeat, TextureWrap::Repeat));
     const glm::mat3 matrix = glm::mat3(1, 0, 0, 0, 1, 0, offset.x, offset.y, 1) *
-                             glm::mat3(std::cos(rotation), std::sin(rotation), 0, -std::sin(rotation), std::cos(rotation), 0, 0, 0, 1) *
+                             glm::mat3(std::cos(rotation), -std::sin(rotation), 0, std::sin(rotation), std::cos(rotation), 0, 0, 0, 1) *
                              glm::mat3(scale.x, 0, 0, 0, scale.y, 0, 0, 0, 1);
     material.baseColorTexture.uvTransform = glm::mat3x2(vec2(matrix[0]), vec2(matrix[1]), vec2(matrix[2]));
     const GBuffer b = render(data);
@@ -207,6 +208,41 @@ TEST_F(TextureTest, RayConesPickTheAveragedLevelOfAFineChecker) {
         if (mips == MipFilter::Linear) EXPECT_EQ(grey, total);
         else EXPECT_EQ(pure, total);
     }
+}
+
+TEST_F(TextureTest, NormalTexturesTiltTheShadingNormalInTheTangentFrame) {
+    // §3.9.3: n = normalize(T·x·s + B·y·s + N·z) with (x, y, z) = texel · 2 − 1, B = w·cross(N, T).
+    // The quad's normal is +y and its tangent +x (w = +1, so B = −z; w = −1 mirrors B to +z).
+    const glm::u8vec4 texel(200, 90, 220, 255);
+    const vec3 t = vec3(texel) / 255.0f * 2.0f - 1.0f;
+    for (const float w : {1.0f, -1.0f})
+        for (const float scale : {1.0f, 0.4f}) {
+            SCOPED_TRACE(testing::Message() << "w " << w << ", scale " << scale);
+            SceneData data = texturedQuadScene(Material{}, vec2(0.0f), vec2(1.0f));
+            Material& m = data.materials[0];
+            m.normalTexture.texture = addTexture(data, makeImage(2, 2, [&](uint32_t, uint32_t) { return texel; }),
+                                                 nearestSampler(TextureWrap::Repeat, TextureWrap::Repeat));
+            m.normalTexture.scale = scale;
+            data.meshes[0].tangents.assign(4, vec4(1.0f, 0.0f, 0.0f, w));
+            auto scene = Scene::create(device, data);
+            auto g = RenderGraph::create(device, "NormalMap");
+            g->createPass("GBufferRT", "GBufferRT");
+            g->markOutput("GBufferRT.normW");
+            g->markOutput("GBufferRT.faceNormalW");
+            g->onResize(kDims);
+            g->setScene(*ctx, scene);
+            renderFrame(*ctx, *g);
+            const std::vector<float> n = g->getOutput("GBufferRT.normW")->readRGBA();
+            const std::vector<float> face = g->getOutput("GBufferRT.faceNormalW")->readRGBA();
+            const vec3 T(1, 0, 0), N(0, 1, 0), B = w * glm::cross(N, T);
+            const vec3 expected = glm::normalize(T * t.x * scale + B * t.y * scale + N * t.z);
+            size_t wrong = 0;
+            for (size_t i = 0; i < kDims.x * kDims.y; ++i) {
+                EXPECT_NEAR(face[4 * i + 1], 1.0f, 1e-6f) << "the geometric normal is untouched";
+                if (glm::length(vec3(n[4 * i], n[4 * i + 1], n[4 * i + 2]) - expected) > 1e-4f) ++wrong;
+            }
+            EXPECT_EQ(wrong, 0u) << "expected (" << expected.x << ", " << expected.y << ", " << expected.z << ")";
+        }
 }
 
 TEST(EmissiveTextureTest, LightSelectionUsesEachTrianglesTexelMean) {

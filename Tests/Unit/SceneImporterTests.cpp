@@ -641,10 +641,11 @@ TEST(SceneImporter, TexturesSamplersAndTextureTransformAreImported) {
     EXPECT_TRUE(m.baseColorTexture.present());
     EXPECT_TRUE(m.emissiveTexture.present());
     EXPECT_FALSE(m.normalTexture.present());
-    // uv (1, 0) → scale (2, 0) → rotate 0.3 → offset: (2 cos 0.3 + 0.5, 2 sin 0.3).
+    // uv (1, 0) → scale (2, 0) → rotate 0.3 counter-clockwise in v-down uv space → offset:
+    // (2 cos 0.3 + 0.5, −2 sin 0.3).
     const vec2 moved = m.baseColorTexture.uvTransform * vec3(1.0f, 0.0f, 1.0f);
     EXPECT_NEAR(moved.x, 2.0f * std::cos(0.3f) + 0.5f, 1e-6f);
-    EXPECT_NEAR(moved.y, 2.0f * std::sin(0.3f), 1e-6f);
+    EXPECT_NEAR(moved.y, -2.0f * std::sin(0.3f), 1e-6f);
     ASSERT_EQ(scene.meshes[0].texCoords[0].size(), 4u);
     EXPECT_EQ(scene.meshes[0].texCoords[0][1], vec2(1, 1));
     EXPECT_TRUE(scene.meshes[0].texCoords[1].empty());

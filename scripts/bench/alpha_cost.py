@@ -29,6 +29,7 @@ import cost  # noqa: E402
 import run  # noqa: E402
 import stats  # noqa: E402
 
+ALPHA_COMMAND = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/alpha_cost.py"
 VARIANTS = {"mask": ("MASK", 0.5), "all-pass": ("MASK", 0.0), "opaque": ("OPAQUE", None)}
 CONFIGS = ["Full", "None", "VisCache.cache"]
 
@@ -117,12 +118,39 @@ def main(argv):
     for k, value in summary["traceRatio"].items():
         print(f"  final-ray tracing time {k}: {cost.fmt_interval(value)}; Full frame {cost.fmt_interval(summary['frameRatioFull'][k])}")
     os.makedirs(args.output_dir, exist_ok=True)
-    meta = {"command": "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/alpha_cost.py " + " ".join(argv),
+    meta = {"command": (ALPHA_COMMAND + " " + " ".join(argv)).strip(), "suite": "alpha",
             "git": git, "machine": run.machine_info(falcor.device().name), "settings": vars(args),
             "seconds": round(time.monotonic() - start, 1), "summary": summary, "rows": {f"{v}.{c}": r for (v, c), r in rows.items()}}
     with open(os.path.join(args.output_dir, "alpha.json"), "w") as f:
         json.dump(meta, f, indent=1)
         f.write("\n")
+
+
+def markdown_section(data, images=None):
+    """The RESULTS.md section of one alpha_cost.py run (report.py --section alpha-cost)."""
+    s, m = data["settings"], data["summary"]
+    lines = [f"## What alpha testing costs, and the cache on foliage", "",
+             f"`{data['command']}` — the Foliage hard scene (36,864 alpha-masked leaf cards) at {s['size']}×{s['size']} "
+             f"in three variants of its leaf material, each with ReSTIR DI Spatiotemporal and full final visibility "
+             f"(`Full`), none (`None`) and the cache on (`VisCache.cache`, no fallback): nine runners round-robin in one "
+             f"process, {s['warmup']} warm-up and {s['frames']} measured frames, {s['repeats']} paired repeats (95 % "
+             f"intervals over them). `mask`: alphaMode MASK at cutoff 0.5, the scene as generated; `all-pass`: MASK at "
+             f"cutoff 0, so every texel passes — the visibility of opaque cards, but every card a ray meets runs the "
+             f"candidate loop and its texel fetch; `opaque`: alphaMode OPAQUE (the opaque fast path). 'final rays' is "
+             f"T_final(Full) − T_final(None), what tracing every final ray costs; F = (T_final − T_final(None)) / "
+             f"(T_final(Full) − T_final(None)) is the cache's share of it. {data['machine']['cpu']}, Mesa "
+             f"{data['machine']['mesa']}; {data['seconds'] / 60:.0f} min; commit `{data['git']['commit'][:12]}`"
+             + (" (with uncommitted changes)" if data["git"].get("dirtyFiles") else "") + ".", "",
+             "| variant | ms/frame Full | None | VisCache | final rays (ms) | VisCache / Full frame | F |",
+             "|---|---:|---:|---:|---:|---|---|"]
+    for v in VARIANTS:
+        lines.append(f"| `{v}` | {m['frameMs'][v + '.Full']:.1f} | {m['frameMs'][v + '.None']:.1f} | "
+                     f"{m['frameMs'][v + '.VisCache.cache']:.1f} | {m['finalTraceMs'][v]:.1f} | "
+                     f"{cost.fmt_interval(m['cacheFrameRatio'][v])} | {cost.fmt_interval(m['finalShare'][v])} |")
+    lines += ["", "| ratio | final rays | Full frame |", "|---|---|---|"]
+    for k in m["traceRatio"]:
+        lines.append(f"| {k} | {cost.fmt_interval(m['traceRatio'][k])} | {cost.fmt_interval(m['frameRatioFull'][k])} |")
+    return "\n".join(lines) + "\n"
 
 
 if __name__ == "__main__":

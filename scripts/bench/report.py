@@ -23,6 +23,7 @@ ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 sys.path.insert(0, HERE)
 from summary import Results, fit_exponent, run_modes, sweep, sweep_ratio  # noqa: E402
 import report_hard  # noqa: E402
+import alpha_cost  # noqa: E402
 import cost  # noqa: E402
 
 # docs/RESULTS.md holds the hard-scene section, the full-power unbiasedness test and the cache's
@@ -40,7 +41,17 @@ SECTIONS = {"hard": ("<!-- hard-scenes: begin -->", "<!-- hard-scenes: end -->",
                              ("shipped", "quick"), cost.markdown_section),
             "cost-capacity": ("<!-- cost-capacity: begin -->", "<!-- cost-capacity: end -->",
                               "What the cache costs: capacity suite", cost.COST_COMMAND + " --suite capacity", "cost.json",
-                              ("capacity",), cost.markdown_section)}
+                              ("capacity",), cost.markdown_section),
+            # The hard suite's configurations on Foliage alone (a run of its own, so the four-scene
+            # section above stays the run it names; no plot, which would replace that run's).
+            "hard-foliage": ("<!-- hard-foliage: begin -->", "<!-- hard-foliage: end -->",
+                             "Foliage (alpha-tested leaves) against unbiased Full",
+                             report_hard.HARD_COMMAND + " --scenes Foliage --output-dir results/bench-hard-foliage", "run.json",
+                             ("hard",), lambda data, images: report_hard.markdown_section(data, None).replace(
+                                 "## Hard scenes against unbiased Full", "## Foliage (alpha-tested leaves) against unbiased Full", 1)),
+            "alpha-cost": ("<!-- alpha-cost: begin -->", "<!-- alpha-cost: end -->",
+                           "What alpha testing costs, and the cache on foliage", alpha_cost.ALPHA_COMMAND, "alpha.json",
+                           ("alpha",), alpha_cost.markdown_section)}
 
 MODES_COMMAND = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite modes256"
 REPORT_COMMAND = "/usr/bin/python3 scripts/bench/report.py"
@@ -311,6 +322,8 @@ def main():
                              "stay as they were generated, each naming its own run)")
     args = parser.parse_args()
     section_results = {"hard": args.hard_results, "power": args.power_results,
+                       "hard-foliage": os.path.join(args.cost_results, "bench-hard-foliage"),
+                       "alpha-cost": os.path.join(args.cost_results, "bench-alpha"),
                        **{name: os.path.join(args.cost_results, "bench-" + name) for name in SECTIONS if name.startswith("cost-")}}
     if args.section:
         run_json = os.path.join(section_results[args.section], SECTIONS[args.section][4])
