@@ -869,17 +869,49 @@ def sun(scale=1.0):
     return builder
 
 
+def random_frame(rng):
+    """A uniformly random unit normal n with two unit tangents t, b (n, t, b right-handed)."""
+    z = 2.0 * rng.random() - 1.0
+    phi = 2.0 * math.pi * rng.random()
+    n = [math.sqrt(1.0 - z * z) * math.cos(phi), math.sqrt(1.0 - z * z) * math.sin(phi), z]
+    t = normalize(cross(n, [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0]))
+    return n, t, cross(n, t)
+
+
+def add_walled_ground(builder, half, wall_height, ground_material, wall_material):
+    """A 2·half square ground with a wall round it wall_height high: a ray that leaves the wood
+    low ends on the wall, not in the sky."""
+    builder.add_node("Ground", mesh=builder.add_quad("Ground", [-half, 0, half], [2 * half, 0, 0], [0, 0, -2 * half],
+                                                        ground_material))
+    h = 0.5 * wall_height
+    wall_parts = [transform_part(GltfBuilder.box((2 * half + 1.0, wall_height, 1.0), bottom=False), translation=t, yaw=y)
+                  for t, y in (((0.0, h, half), 0.0), ((0.0, h, -half), 0.0),
+                               ((half, h, 0.0), 0.5 * math.pi), ((-half, h, 0.0), 0.5 * math.pi))]
+    builder.add_node("Wall", mesh=builder.add_mesh("Wall", [GltfBuilder.merge(wall_parts) + (wall_material,)]))
+
+
+def add_forest_lamps(builder, rng, half, count, point_lights, heights, intensity):
+    """`count` small lamps at random places under the crowns, at heights[0] + heights[1]·u: the
+    first `point_lights` point lights, the rest emissive lanterns (0.12 m boxes)."""
+    lantern = builder.add_material("Lantern", base_color=(0.0, 0.0, 0.0), roughness=1.0,
+                                   emissive=(1.0, 0.7, 0.4), emissive_strength=60.0)
+    lantern_mesh = builder.add_box("Lantern", (0.12, 0.12, 0.12), lantern)
+    for k in range(count):
+        x, z = (2.0 * rng.random() - 1.0) * (half - 2.0), (2.0 * rng.random() - 1.0) * (half - 2.0)
+        y = heights[0] + heights[1] * rng.random()
+        if k < point_lights:
+            builder.add_point_light("Lamp%02d" % k, (x, y, z), intensity=intensity, color=(1.0, 0.8, 0.55))
+        else:
+            builder.add_node("Lantern%02d" % k, mesh=lantern_mesh, translation=(x, y, z))
+
+
 def leaf_shapes(rng, count=1024):
     """`count` leaf shapes (an equilateral triangle 5-9 cm across about its centre, randomly
     turned), 9 floats each, reused by every leaf: generating a million leaves one frame at a
     time would take minutes in Python."""
     shapes = []
     for _ in range(count):
-        z = 2.0 * rng.random() - 1.0
-        phi = 2.0 * math.pi * rng.random()
-        n = [math.sqrt(1.0 - z * z) * math.cos(phi), math.sqrt(1.0 - z * z) * math.sin(phi), z]
-        t = normalize(cross(n, [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0]))
-        b = cross(n, t)
+        _, t, b = random_frame(rng)
         theta = 2.0 * math.pi * rng.random()
         radius = 0.025 + 0.02 * rng.random()
         shapes.append([radius * (math.cos(theta + k * 2.0 * math.pi / 3) * t[i] +
@@ -919,13 +951,7 @@ def canopy(scale=1.0):
     leaf = builder.add_material("Leaf", base_color=(0.2, 0.42, 0.12), roughness=0.6)
     stone = builder.add_material("Wall", base_color=(0.5, 0.5, 0.48), roughness=0.85)
     half = 24.0
-    builder.add_node("Ground", mesh=builder.add_quad("Ground", [-half, 0, half], [2 * half, 0, 0], [0, 0, -2 * half],
-                                                        ground_material))
-    # A wall round the forest up into the crowns: a ray under the canopy ends on it, not in the sky.
-    wall_parts = [transform_part(GltfBuilder.box((2 * half + 1.0, 8.0, 1.0), bottom=False), translation=t, yaw=y)
-                  for t, y in (((0.0, 4.0, half), 0.0), ((0.0, 4.0, -half), 0.0),
-                               ((half, 4.0, 0.0), 0.5 * math.pi), ((-half, 4.0, 0.0), 0.5 * math.pi))]
-    builder.add_node("Wall", mesh=builder.add_mesh("Wall", [GltfBuilder.merge(wall_parts) + (stone,)]))
+    add_walled_ground(builder, half, 8.0, ground_material, stone)  # up into the crowns
 
     trees, spacing = 12, 3.6
     leaves_per_tree = -(-1_000_000 // (trees * trees))
@@ -947,16 +973,7 @@ def canopy(scale=1.0):
     builder.add_node("Leaves", mesh=builder.add_mesh("Leaves", [(leaves, None, range(3 * leaf_count), leaf)]))
 
     builder.add_directional_light("Sun", direction=(0.35, -0.8, -0.45), intensity=3.0, color=(1.0, 0.93, 0.8))
-    lantern = builder.add_material("Lantern", base_color=(0.0, 0.0, 0.0), roughness=1.0,
-                                   emissive=(1.0, 0.7, 0.4), emissive_strength=60.0)
-    lantern_mesh = builder.add_box("Lantern", (0.12, 0.12, 0.12), lantern)
-    for k in range(64):
-        x, z = (2.0 * rng.random() - 1.0) * (half - 2.0), (2.0 * rng.random() - 1.0) * (half - 2.0)
-        y = 0.6 + 2.0 * rng.random()
-        if k < 48:
-            builder.add_point_light("Lamp%02d" % k, (x, y, z), intensity=2.5, color=(1.0, 0.8, 0.55))
-        else:
-            builder.add_node("Lantern%02d" % k, mesh=lantern_mesh, translation=(x, y, z))
+    add_forest_lamps(builder, rng, half, 64, 48, (0.6, 2.0), 2.5)
 
     builder.add_camera("Camera", position=(-16.0, 2.2, 14.0), target=(-6.0, 0.0, 4.0), yfov=0.9,
                        znear=0.05, zfar=200.0)
@@ -1013,12 +1030,7 @@ def foliage(scale=1.0):
                                   {"magFilter": 9728, "minFilter": 9986, "wrapS": 33071, "wrapT": 33071})
     leaf = builder.add_masked_material("Leaf", texture)
     half = 16.0
-    builder.add_node("Ground", mesh=builder.add_quad("Ground", [-half, 0, half], [2 * half, 0, 0], [0, 0, -2 * half],
-                                                        ground_material))
-    wall_parts = [transform_part(GltfBuilder.box((2 * half + 1.0, 7.0, 1.0), bottom=False), translation=t, yaw=y)
-                  for t, y in (((0.0, 3.5, half), 0.0), ((0.0, 3.5, -half), 0.0),
-                               ((half, 3.5, 0.0), 0.5 * math.pi), ((-half, 3.5, 0.0), 0.5 * math.pi))]
-    builder.add_node("Wall", mesh=builder.add_mesh("Wall", [GltfBuilder.merge(wall_parts) + (stone,)]))
+    add_walled_ground(builder, half, 7.0, ground_material, stone)
 
     cards_per_tree, trees = 384, (12, 8)
     positions, texcoords, indices = array.array("f"), array.array("f"), []
@@ -1038,11 +1050,7 @@ def foliage(scale=1.0):
                     continue
                 centre = (x + rx * a, top + 0.5 * ry + ry * b, z + rx * c)
                 # A card 0.5 m square in a random plane (uniform normal), turned about it.
-                nz = 2.0 * rng.random() - 1.0
-                phi = 2.0 * math.pi * rng.random()
-                n = [math.sqrt(1.0 - nz * nz) * math.cos(phi), math.sqrt(1.0 - nz * nz) * math.sin(phi), nz]
-                t = normalize(cross(n, [0.0, 1.0, 0.0] if abs(n[1]) < 0.9 else [1.0, 0.0, 0.0]))
-                bt = cross(n, t)
+                _, t, bt = random_frame(rng)
                 theta = 2.0 * math.pi * rng.random()
                 eu = [0.25 * (math.cos(theta) * t[k] + math.sin(theta) * bt[k]) for k in range(3)]
                 ev = [0.25 * (-math.sin(theta) * t[k] + math.cos(theta) * bt[k]) for k in range(3)]
@@ -1057,16 +1065,7 @@ def foliage(scale=1.0):
     builder.add_node("LeafCards", mesh=builder.add_mesh("LeafCards", [(positions, None, indices, leaf, texcoords)]))
 
     builder.add_directional_light("Sun", direction=(0.3, -0.75, -0.55), intensity=3.0, color=(1.0, 0.93, 0.8))
-    lantern = builder.add_material("Lantern", base_color=(0.0, 0.0, 0.0), roughness=1.0,
-                                   emissive=(1.0, 0.7, 0.4), emissive_strength=60.0)
-    lantern_mesh = builder.add_box("Lantern", (0.12, 0.12, 0.12), lantern)
-    for k in range(24):
-        x, z = (2.0 * rng.random() - 1.0) * (half - 2.0), (2.0 * rng.random() - 1.0) * (half - 2.0)
-        y = 0.5 + 1.5 * rng.random()
-        if k < 16:
-            builder.add_point_light("Lamp%02d" % k, (x, y, z), intensity=4.0, color=(1.0, 0.8, 0.55))
-        else:
-            builder.add_node("Lantern%02d" % k, mesh=lantern_mesh, translation=(x, y, z))
+    add_forest_lamps(builder, rng, half, 24, 16, (0.5, 1.5), 4.0)
 
     builder.add_camera("Camera", position=(-15.2, 2.4, 14.6), target=(-4.0, 0.9, 4.0), yfov=0.9,
                        znear=0.05, zfar=100.0)
