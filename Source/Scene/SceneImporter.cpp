@@ -360,6 +360,24 @@ private:
         return std::string(reinterpret_cast<const char*>(bytes.data() + 20), jsonLength);
     }
 
+    /// glTF 1.0 files (still shipped, e.g. by Debian's assimp-testmodels) fail inside tinygltf with
+    /// messages about a missing `asset` or an invalid binary; they are named for what they are.
+    void checkNotGltf1(const std::vector<uint8_t>& bytes, bool binary, const std::string& json) const {
+        if (binary && bytes.size() >= 8) {
+            uint32_t version = 0;
+            std::memcpy(&version, bytes.data() + 4, 4);
+            if (version == 1)
+                throwError(mPath, ": a glTF 1.0 binary (GLB header version 1); expected glTF 2.0 (GLB version 2, §4.4.2): "
+                                  "convert the file to glTF 2.0");
+        }
+        const nlohmann::json root = nlohmann::json::parse(json, nullptr, /*allow_exceptions*/ false);
+        if (root.is_discarded() || !root.is_object()) return;
+        for (const char* array : {"accessors", "bufferViews", "buffers", "meshes", "nodes", "materials"})
+            if (root.contains(array) && root[array].is_object())
+                fail(array, "an object keyed by name, as glTF 1.0 has it; expected glTF 2.0, where it is an array "
+                            "(convert the file to glTF 2.0)");
+    }
+
     /// tinygltf converts `extras` and `extensions` to its Value type by recursion, one stack
     /// frame per level, so a document nested deeper than any real asset is refused before it
     /// runs (100 000 nested arrays overflow the stack).
@@ -416,6 +434,7 @@ private:
         const bool binary = isGlb(bytes);
         const std::string json = jsonDocument(bytes, binary);
         checkJsonNesting(json);
+        checkNotGltf1(bytes, binary, json);
         checkExternalFilesStayInFolder(json);
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(&GltfImporter::keepEncodedImage, nullptr);
@@ -510,7 +529,8 @@ private:
     void checkAssetVersion() const {
         // §3.2: the major version must match; a newer minor version is readable.
         if (mModel.asset.version.rfind("2.", 0) != 0)
-            fail("asset.version", "'", mModel.asset.version, "'; expected 2.x");
+            fail("asset.version", "'", mModel.asset.version, "'; expected 2.x",
+                 mModel.asset.version.rfind("1.", 0) == 0 ? " (convert glTF 1.0 files to glTF 2.0)" : "");
     }
 
     void checkExtensions() {

@@ -17,6 +17,7 @@ import falcor
 from mogwai_test_support import DIRECT_LIGHTING, read_exr
 
 MODELS = "/usr/share/assimp/models/glTF2"
+GLTF1_MODELS = "/usr/share/assimp/models/glTF"
 ALBEDO = os.path.join(os.path.dirname(DIRECT_LIGHTING), "Albedo.py")
 # Textured models, each with the number of distinct colours its albedo image must exceed (one
 # material each: without textures they would show one colour, edges aside).
@@ -119,6 +120,21 @@ class KhronosModels(unittest.TestCase):
                     colours = numpy.unique(numpy.round(seen, 2), axis=0)
                     self.assertGreater(len(colours), TEXTURED[name], f"{len(colours)} distinct colours")
         self.assertEqual(falcor.device().validation_message_count, 0, falcor.device().validation_messages)
+
+    @unittest.skipUnless(os.path.isdir(GLTF1_MODELS), f"{GLTF1_MODELS} is missing")
+    def test_gltf1_models_are_refused_naming_gltf_1(self):
+        """The package's glTF 1.0 folder (CesiumMilkTruck, BoxTextured, ... in the 1.0 format): each
+        file is refused with a message that starts with its path and says it is glTF 1.0."""
+        files = [os.path.join(d, n) for d, _, names in os.walk(GLTF1_MODELS) for n in names if n.endswith((".gltf", ".glb"))]
+        self.assertGreaterEqual(len(files), 7)
+        runner = falcor.Mogwai(width=8, height=8, validation=True)
+        for path in sorted(files):
+            with self.subTest(model=os.path.relpath(path, GLTF1_MODELS)):
+                with self.assertRaises(falcor.FalcorError) as caught:
+                    runner.load_scene(path)
+                message = str(caught.exception)
+                self.assertTrue(message.startswith(path + ": "), message)
+                self.assertIn("glTF 1.0", message)
 
 
 if __name__ == "__main__":

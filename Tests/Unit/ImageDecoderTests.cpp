@@ -95,6 +95,14 @@ TEST(ImageDecoder, BrokenImagesAreRefusedNamingTheInput) {
     EXPECT_NE(refusal(seed("huffman_table_overflow.jpg")).find("images[7]: jpeg with a Huffman table (DHT at byte 84) of 510 codes; expected at most 256"),
               std::string::npos);
     EXPECT_NE(refusal({'B', 'M', 0, 0}).find("neither the PNG nor the JPEG signature"), std::string::npos);
+    // Channel layouts PNG does not define: colour type 5, and 16-bit palette indices.
+    for (const auto& [byte, value] : {std::pair<int, uint8_t>{25, 5}, {24, 16}}) {
+        std::vector<uint8_t> bad = png;
+        bad[24] = 8, bad[25] = 6; // 8-bit RGBA as written, then one field made invalid
+        if (byte == 24) bad[25] = 3;
+        bad[size_t(byte)] = value;
+        EXPECT_NE(refusal(bad).find("images[7]: unreadable png header"), std::string::npos) << "IHDR byte " << byte;
+    }
 }
 
 } // namespace

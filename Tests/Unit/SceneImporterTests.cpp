@@ -680,6 +680,18 @@ TEST(SceneImporter, AlphaModesAreReadAndBlendIsRenderedAsMask) {
     expectImportError(unknown.writeGltf(testDirectory(), "dither.gltf"), {"materials[0].alphaMode", "'DITHER'", "expected OPAQUE, MASK or BLEND"});
 }
 
+TEST(SceneImporter, Gltf1FilesAreRefusedNamingGltf1) {
+    const std::filesystem::path dir = testDirectory();
+    std::ofstream(dir / "v1.gltf") << R"({"accessors": {"a": {}}, "meshes": {}, "asset": {"version": "1.0"}})";
+    expectImportError((dir / "v1.gltf").string(), {"v1.gltf: accessors: an object keyed by name, as glTF 1.0 has it",
+                                                    "convert the file to glTF 2.0"});
+    std::ofstream(dir / "v1version.gltf") << R"({"asset": {"version": "1.0"}, "scenes": []})";
+    expectImportError((dir / "v1version.gltf").string(), {"asset.version: '1.0'; expected 2.x (convert glTF 1.0 files to glTF 2.0)"});
+    const uint8_t glb[20] = {'g', 'l', 'T', 'F', 1, 0, 0, 0, 20, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+    std::ofstream(dir / "v1.glb", std::ios::binary).write(reinterpret_cast<const char*>(glb), sizeof(glb));
+    expectImportError((dir / "v1.glb").string(), {"v1.glb: a glTF 1.0 binary (GLB header version 1); expected glTF 2.0"});
+}
+
 TEST(SceneImporter, HostileImagesAreRefusedNamingTheImage) {
     const json material = {{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}};
     std::vector<uint8_t> png = encodePng(4, 4, [](int x, int y) { return std::array<uint8_t, 4>{uint8_t(x * 60), uint8_t(y * 60), 0, 255}; });
