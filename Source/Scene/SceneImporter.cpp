@@ -1,5 +1,6 @@
 #include "Scene/SceneImporter.h"
 #include "Core/Error.h"
+#include "Scene/Gltf1Upgrade.h"
 #include "Scene/ImageDecoder.h"
 #include "Scene/Tangents.h"
 #include "Core/Log.h"
@@ -233,6 +234,9 @@ public:
 private:
     template <typename... Args>
     [[noreturn]] void fail(const std::string& jsonPath, const Args&... what) const {
+        if (mUpgradedFromGltf1)
+            throwError(mPath, ": ", jsonPath, ": ", what..., " (in the glTF 2.0 form of this glTF 1.0 file, which numbers "
+                       "each collection's IDs in sorted order)");
         throwError(mPath, ": ", jsonPath, ": ", what...);
     }
 
@@ -360,22 +364,15 @@ private:
         return std::string(reinterpret_cast<const char*>(bytes.data() + 20), jsonLength);
     }
 
-    /// glTF 1.0 files (still shipped, e.g. by Debian's assimp-testmodels) fail inside tinygltf with
-    /// messages about a missing `asset` or an invalid binary; they are named for what they are.
-    void checkNotGltf1(const std::vector<uint8_t>& bytes, bool binary, const std::string& json) const {
-        if (binary && bytes.size() >= 8) {
-            uint32_t version = 0;
-            std::memcpy(&version, bytes.data() + 4, 4);
-            if (version == 1)
-                throwError(mPath, ": a glTF 1.0 binary (GLB header version 1); expected glTF 2.0 (GLB version 2, §4.4.2): "
-                                  "convert the file to glTF 2.0");
-        }
+    /// A 2.x file whose collections are objects keyed by name mixes the two versions: tinygltf
+    /// would say only that the field has the wrong type.
+    void checkCollectionsAreArrays(const std::string& json) const {
         const nlohmann::json root = nlohmann::json::parse(json, nullptr, /*allow_exceptions*/ false);
         if (root.is_discarded() || !root.is_object()) return;
         for (const char* array : {"accessors", "bufferViews", "buffers", "meshes", "nodes", "materials"})
             if (root.contains(array) && root[array].is_object())
-                fail(array, "an object keyed by name, as glTF 1.0 has it; expected glTF 2.0, where it is an array "
-                            "(convert the file to glTF 2.0)");
+                fail(array, "an object keyed by name, as glTF 1.0 has it, in a file whose asset.version is 2.x; "
+                            "expected an array");
     }
 
     /// tinygltf converts `extras` and `extensions` to its Value type by recursion, one stack
@@ -431,10 +428,21 @@ private:
         if (uint64_t(bytes.size()) >= (uint64_t(1) << 32))
             throwError(mPath, ": the file is ", bytes.size(), " bytes; expected less than 4 GiB");
         const std::string& baseDir = mBaseDir;
-        const bool binary = isGlb(bytes);
-        const std::string json = jsonDocument(bytes, binary);
+        const bool fileIsBinary = isGlb(bytes);
+        std::string json = jsonDocument(bytes, fileIsBinary);
         checkJsonNesting(json);
-        checkNotGltf1(bytes, binary, json);
+        // glTF 1.0 is rewritten as the 2.0 document it means (Gltf1Upgrade.h) and read as that.
+        Gltf1Upgrade upgrade;
+        if (isGltf1(bytes, fileIsBinary, json)) {
+            upgrade = upgradeGltf1(bytes, fileIsBinary, json, mPath);
+            mUpgradedFromGltf1 = true;
+            for (const std::string& note : upgrade.notes) addWarning(note);
+            json = upgrade.json;
+        } else {
+            checkCollectionsAreArrays(json);
+        }
+        const std::vector<uint8_t>& input = upgrade.bytes.empty() ? bytes : upgrade.bytes;
+        const bool binary = upgrade.bytes.empty() ? fileIsBinary : upgrade.binary;
         checkExternalFilesStayInFolder(json);
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(&GltfImporter::keepEncodedImage, nullptr);
@@ -442,11 +450,11 @@ private:
                                &tinygltf::WriteWholeFile, this});
         std::string error, warning;
         const bool loaded =
-            binary ? loader.LoadBinaryFromMemory(&mModel, &error, &warning, bytes.data(),
-                                                 static_cast<unsigned>(bytes.size()), baseDir)
+            binary ? loader.LoadBinaryFromMemory(&mModel, &error, &warning, input.data(),
+                                                 static_cast<unsigned>(input.size()), baseDir)
                    : loader.LoadASCIIFromString(&mModel, &error, &warning,
-                                                reinterpret_cast<const char*>(bytes.data()),
-                                                static_cast<unsigned>(bytes.size()), baseDir);
+                                                reinterpret_cast<const char*>(input.data()),
+                                                static_cast<unsigned>(input.size()), baseDir);
         for (const std::string& line : splitMessageLines(warning)) addWarning(concat(mPath, ": tinygltf: ", line));
         if (loaded && error.empty()) {
             checkByteFieldsAreUnsigned(json);
@@ -458,7 +466,7 @@ private:
         for (const std::string& line : lines) tinygltfText += (tinygltfText.empty() ? "" : " | ") + line;
         if (tinygltfText.empty()) tinygltfText = "no message";
         // tinygltf's buffer messages name neither the buffer nor the JSON path; find them.
-        const std::string diagnosis = diagnoseBuffers(bytes, binary, baseDir);
+        const std::string diagnosis = diagnoseBuffers(input, binary, baseDir);
         if (!diagnosis.empty()) throwError(mPath, ": ", diagnosis, " (tinygltf: ", tinygltfText, ")");
         throwError(mPath, ": tinygltf could not load the file: ", tinygltfText);
     }
@@ -529,8 +537,7 @@ private:
     void checkAssetVersion() const {
         // §3.2: the major version must match; a newer minor version is readable.
         if (mModel.asset.version.rfind("2.", 0) != 0)
-            fail("asset.version", "'", mModel.asset.version, "'; expected 2.x",
-                 mModel.asset.version.rfind("1.", 0) == 0 ? " (convert glTF 1.0 files to glTF 2.0)" : "");
+            fail("asset.version", "'", mModel.asset.version, "'; expected 2.x");
     }
 
     void checkExtensions() {
@@ -1684,6 +1691,7 @@ private:
     std::string mPath;
     std::string mBaseDir;
     const std::vector<uint8_t>* mBytes; ///< the input when it is not read from mPath
+    bool mUpgradedFromGltf1 = false;    ///< the file is glTF 1.0: JSON paths are those of its 2.0 form
     ImportOptions mOptions;
     tinygltf::Model mModel;
     SceneData mScene;

@@ -37,6 +37,7 @@ add_executable(FuzzSceneImporter
   FuzzSceneImporter.cpp
   TinyGltfImplementation.cpp
   ${VISCACHE_ROOT}/Source/Scene/SceneImporter.cpp
+  ${VISCACHE_ROOT}/Source/Scene/Gltf1Upgrade.cpp
   ${VISCACHE_ROOT}/Source/Scene/ImageDecoder.cpp
   ${VISCACHE_ROOT}/Source/Scene/Tangents.cpp
   ${VISCACHE_ROOT}/ThirdParty/MikkTSpace/mikktspace.c

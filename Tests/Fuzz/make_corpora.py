@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes the committed fuzzing corpora, so that every byte of them can be reviewed and rebuilt:
 
-  Tests/Fuzz/corpus/scene_importer/        small valid .gltf/.glb files, the importer's seeds
+  Tests/Fuzz/corpus/scene_importer/        small valid .gltf/.glb files (glTF 2.0 and 1.0), the
+                                           importer's seeds
   Tests/Data/gltf/hostile/                 invalid or abusive files and expected.json, which says
                                            what the importer must answer to each (HostileGltfTests)
   Tests/Fuzz/corpus/render_graph/          graph-edit programs for FuzzRenderGraph (its header
@@ -203,6 +204,64 @@ def seeds():
     g.roots([g.node(mesh=0, camera=0)])
     write(SEEDS, "strip_fan_sparse_interleaved.gltf", g.gltf_text())
 
+    # glTF 1.0, which the importer rewrites as glTF 2.0: as JSON with a texture and both material
+    # forms, and as a GLB 1.0 (KHR_binary_glTF).
+    doc, body = gltf1_textured_triangle()
+    doc["buffers"]["data"]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(body).decode()
+    write(SEEDS, "gltf1_textured.gltf", json.dumps(doc, separators=(",", ":")).encode())
+    write(SEEDS, "gltf1_binary.glb", gltf1_glb(*gltf1_textured_triangle()))
+
+
+def gltf1_textured_triangle():
+    """A glTF 1.0 document (collections keyed by ID, the stride on the accessor): a textured
+    triangle under a technique material and a KHR_materials_common one, a node with two meshes."""
+    vertices = b"".join(struct.pack("<5f", *p, u, v) for p, (u, v) in zip(TRIANGLE, [(0, 1), (1, 1), (0, 0)]))
+    body = vertices + struct.pack("<3H", 0, 1, 2)
+    image = png(2, 2, 2, 8, [[255, 0, 0, 0, 255, 0], [0, 0, 255, 255, 255, 255]])
+    primitive = {"attributes": {"POSITION": "position", "TEXCOORD_0": "uv"}, "indices": "index"}
+    doc = {
+        "asset": {"version": "1.0"},
+        "buffers": {"data": {"byteLength": len(body), "type": "arraybuffer"}},
+        "bufferViews": {"vertices": {"buffer": "data", "byteOffset": 0, "byteLength": len(vertices), "target": 34962},
+                        "indices": {"buffer": "data", "byteOffset": len(vertices), "byteLength": 6, "target": 34963}},
+        "accessors": {
+            "position": {"bufferView": "vertices", "byteOffset": 0, "byteStride": 20, "componentType": FLOAT,
+                         "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+            "uv": {"bufferView": "vertices", "byteOffset": 12, "byteStride": 20, "componentType": FLOAT, "count": 3,
+                   "type": "VEC2"},
+            "index": {"bufferView": "indices", "byteOffset": 0, "componentType": USHORT, "count": 3, "type": "SCALAR"}},
+        "images": {"leaf": {"uri": "data:image/png;base64," + base64.b64encode(image).decode()}},
+        "samplers": {"s": {"magFilter": 9729, "minFilter": 9987, "wrapS": 10497, "wrapT": 33071}},
+        "textures": {"t": {"source": "leaf", "sampler": "s", "format": 6408, "target": 3553}},
+        "techniques": {"blinn": {"parameters": {"diffuse": {"type": 35678}, "shininess": {"type": 5126, "value": 64}}}},
+        "materials": {
+            "textured": {"technique": "blinn", "values": {"diffuse": "t", "emission": [0.5, 0.5, 0.5, 1]}},
+            "common": {"extensions": {"KHR_materials_common": {"technique": "PHONG", "doubleSided": True,
+                                                                "values": {"diffuse": [0.2, 0.4, 0.6, 1],
+                                                                           "shininess": 16, "emission": [3, 0, 0, 1]}}}}},
+        "meshes": {"a": {"primitives": [dict(primitive, material="textured")]},
+                   "b": {"primitives": [dict(primitive, material="common")]}},
+        "cameras": {"c": {"type": "perspective", "perspective": {"yfov": 0.8, "znear": 0.1, "zfar": 100}}},
+        "nodes": {"root": {"meshes": ["a", "b"], "children": ["eye"]},
+                  "eye": {"camera": "c", "translation": [0, 0, 3]}},
+        "scenes": {"main": {"nodes": ["root"]}},
+        "scene": "main",
+        "extensionsUsed": ["KHR_materials_common"],
+    }
+    return doc, body
+
+
+def gltf1_glb(doc, body, total_length=None):
+    """GLB 1.0 (KHR_binary_glTF): magic, version 1, length, contentLength, contentFormat 0, the
+    JSON content, the binary body that the buffer 'binary_glTF' names."""
+    doc = dict(doc)
+    doc["buffers"] = {"binary_glTF": {"byteLength": len(body), "uri": "data:,"}}
+    doc["bufferViews"] = {k: dict(v, buffer="binary_glTF") for k, v in doc["bufferViews"].items()}
+    doc["extensionsUsed"] = doc.get("extensionsUsed", []) + ["KHR_binary_glTF"]
+    content = json.dumps(doc, separators=(",", ":")).encode()
+    length = 20 + len(content) + len(body) if total_length is None else total_length
+    return struct.pack("<4sIIII", b"glTF", 1, length, len(content), 0) + content + body
+
 
 # ---- Hostile files and what each must produce ---------------------------------------------------
 
@@ -229,6 +288,14 @@ def hostile():
     error("glb_total_length_too_long.glb", glb_container(doc, None, total_length=0xFFFFFFF0), "tinygltf")
     error("glb_bin_shorter_than_buffer.glb", Gltf().triangle_scene().glb(byte_length=4096),
           "buffers[0].byteLength", "expected byteLength <= the BIN chunk size")
+
+    doc, body = gltf1_textured_triangle()
+    error("gltf1_truncated.glb", gltf1_glb(doc, body, total_length=20 + 4096), "a glTF 1.0 binary whose header says 4116 bytes",
+          "expected the whole file (truncated?)")
+    doc["buffers"]["data"]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(body).decode()
+    doc["meshes"]["a"]["primitives"][0]["material"] = "missing"
+    error("gltf1_missing_id.gltf", json.dumps(doc).encode(),
+          'meshes["a"].primitives[0].material: \'missing\' is not an ID in materials')
 
     g = Gltf().triangle_scene()
     g.doc["accessors"][0]["count"] = 1 << 40

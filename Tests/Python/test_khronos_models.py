@@ -1,9 +1,10 @@
-"""Every glTF 2.0 file of Debian's assimp-testmodels package (its models/glTF2 folder: Khronos
-sample models, the glTF Asset Generator's primitive modes, and deliberately malformed files),
-loaded and rendered by the DirectLighting graph in one process (46 files in about 2 s): each one
-either renders a finite image, with the warnings that name what it uses and the renderer does not
-model, or is refused with a message that starts with its path and names the field at fault.
-Nothing crashes, and the validation layer stays quiet.
+"""Every glTF file of Debian's assimp-testmodels package (its models/glTF2 folder: Khronos
+sample models, the glTF Asset Generator's primitive modes, and deliberately malformed files; and
+its models/glTF folder of glTF 1.0 files, CesiumMilkTruck among them, which the importer reads
+as glTF 2.0), loaded and rendered by the DirectLighting graph in one process (53 files in a few
+seconds): each one either renders a finite image, with the warnings that name what it uses and
+the renderer does not model, or is refused with a message that starts with its path and names
+the field at fault. Nothing crashes, and the validation layer stays quiet.
 
 The package is installed by scripts/install-deps.sh; without it the test is skipped, saying so."""
 import os
@@ -22,7 +23,8 @@ ALBEDO = os.path.join(os.path.dirname(DIRECT_LIGHTING), "Albedo.py")
 # Textured models, each with the number of distinct colours its albedo image must exceed (one
 # material each: without textures they would show one colour, edges aside).
 TEXTURED = {"BoxTextured-glTF/BoxTextured.gltf": 20, "BoxTextured-glTF-Binary/BoxTextured.glb": 20,
-            "textureTransform/TextureTransformTest.gltf": 20}
+            "textureTransform/TextureTransformTest.gltf": 20,
+            "../glTF/CesiumMilkTruck/CesiumMilkTruck.gltf": 20, "../glTF/BoxTextured-glTF/BoxTextured.gltf": 20}
 
 # The files the importer refuses, each with a part of its message (the rest render).
 REFUSED = {
@@ -39,8 +41,16 @@ REFUSED = {
     "wrongTypes/badNumber.gltf": "'index' property is missing in NormalTextureInfo",
 }
 
+# The glTF 1.0 files the importer refuses: the package's BoxTextured.glb is 33 bytes shorter than
+# its header says (the end of its JPEG is missing), and Cube_v1 is the 1.0 twin of Cube.gltf.
+REFUSED_GLTF1 = {
+    "BoxTextured-glTF-Binary/BoxTextured.glb": "header says 17754 bytes, but the file has 17721",
+    "IncorrectVertexArrays/Cube_v1.gltf": "count 35; expected a multiple of 3 for TRIANGLES",
+}
+
 # Warnings some rendered files must give (a part of each).
 NO_LIGHTS = "the scene has no lights"
+READ_AS_2 = "glTF 1.0, read as glTF 2.0"
 EXPECTED_WARNINGS = {
     "2CylinderEngine-glTF-Binary/2CylinderEngine.glb": [NO_LIGHTS],
     "BoxTextured-glTF-Binary/BoxTextured.glb": [NO_LIGHTS],
@@ -55,9 +65,16 @@ EXPECTED_WARNINGS = {
 }
 
 
-def model_files():
+EXPECTED_WARNINGS_GLTF1 = {
+    "CesiumMilkTruck/CesiumMilkTruck.gltf": [READ_AS_2, "glTF 1.0 features not read: animations", NO_LIGHTS],
+    "BoxTextured-glTF-MaterialsCommon/BoxTextured.gltf": [READ_AS_2, NO_LIGHTS],
+    "TwoBoxes/TwoBoxes.gltf": [READ_AS_2],
+}
+
+
+def model_files(root):
     files = []
-    for folder, _, names in os.walk(MODELS):
+    for folder, _, names in os.walk(root):
         files += [os.path.join(folder, n) for n in names if n.endswith((".gltf", ".glb"))]
     return sorted(files)
 
@@ -65,40 +82,49 @@ def model_files():
 @unittest.skipUnless(os.path.isdir(MODELS), f"{MODELS} is missing: install Debian's assimp-testmodels "
                      "(scripts/install-deps.sh does)")
 class KhronosModels(unittest.TestCase):
-    def test_every_model_renders_or_is_refused_clearly(self):
-        files = model_files()
-        self.assertGreaterEqual(len(files), 46, "the package's glTF2 folder lost files")
+    def render_every_model(self, root, minimum, refused, expected_warnings):
+        files = model_files(root)
+        self.assertGreaterEqual(len(files), minimum, f"the package's {root} folder lost files")
         runner = falcor.Mogwai(width=32, height=32, validation=True)
         runner.add_graph(runpy.run_path(DIRECT_LIGHTING)["DirectLighting"])
         rendered = 0
         with tempfile.TemporaryDirectory() as out:
             runner.frame_capture.output_dir = out
             for index, path in enumerate(files):
-                name = os.path.relpath(path, MODELS)
+                name = os.path.relpath(path, root)
                 with self.subTest(model=name):
                     try:
                         runner.load_scene(path)
                         runner.render_frame()
                     except falcor.FalcorError as error:
                         message = str(error)
-                        self.assertIn(name, REFUSED, f"refused unexpectedly: {message}")
+                        self.assertIn(name, refused, f"refused unexpectedly: {message}")
                         self.assertTrue(message.startswith(path + ": "), message)
-                        self.assertIn(REFUSED[name], message)
+                        self.assertIn(refused[name], message)
                         continue
-                    self.assertNotIn(name, REFUSED, "rendered, but expected to be refused")
+                    self.assertNotIn(name, refused, "rendered, but expected to be refused")
                     rendered += 1
                     runner.frame_capture.base_filename = f"model{index}"
                     exr = [p for p in runner.frame_capture.capture() if p.endswith(".exr")][0]
                     _, _, image = read_exr(exr)
                     self.assertTrue(numpy.isfinite(image).all(), "non-finite pixels")
                     warnings = runner.scene_warnings
-                    for part in EXPECTED_WARNINGS.get(name, []):
+                    for part in expected_warnings.get(name, []):
                         self.assertTrue(any(part in w for w in warnings), f"no warning with '{part}': {warnings}")
                     for warning in warnings:
                         self.assertTrue(warning.startswith(path + ": "), f"a warning that does not name the file: {warning}")
-        print(f"{rendered} of {len(files)} models rendered, {len(files) - rendered} refused with their message")
-        self.assertEqual(rendered, len(files) - len(REFUSED))
+        print(f"{root}: {rendered} of {len(files)} models rendered, {len(files) - rendered} refused with their message")
+        self.assertEqual(rendered, len(files) - len(refused))
         self.assertEqual(falcor.device().validation_message_count, 0, falcor.device().validation_messages)
+
+    def test_every_model_renders_or_is_refused_clearly(self):
+        self.render_every_model(MODELS, 46, REFUSED, EXPECTED_WARNINGS)
+
+    @unittest.skipUnless(os.path.isdir(GLTF1_MODELS), f"{GLTF1_MODELS} is missing")
+    def test_every_gltf1_model_renders_or_is_refused_clearly(self):
+        """The package's glTF 1.0 folder (CesiumMilkTruck, BoxTextured in four forms, TwoBoxes, a
+        malformed cube), read as glTF 2.0."""
+        self.render_every_model(GLTF1_MODELS, 7, REFUSED_GLTF1, EXPECTED_WARNINGS_GLTF1)
 
     def test_textured_models_show_their_textures(self):
         """The Albedo graph (base colour, unlit) on the textured models: their textures make the
@@ -120,21 +146,6 @@ class KhronosModels(unittest.TestCase):
                     colours = numpy.unique(numpy.round(seen, 2), axis=0)
                     self.assertGreater(len(colours), TEXTURED[name], f"{len(colours)} distinct colours")
         self.assertEqual(falcor.device().validation_message_count, 0, falcor.device().validation_messages)
-
-    @unittest.skipUnless(os.path.isdir(GLTF1_MODELS), f"{GLTF1_MODELS} is missing")
-    def test_gltf1_models_are_refused_naming_gltf_1(self):
-        """The package's glTF 1.0 folder (CesiumMilkTruck, BoxTextured, ... in the 1.0 format): each
-        file is refused with a message that starts with its path and says it is glTF 1.0."""
-        files = [os.path.join(d, n) for d, _, names in os.walk(GLTF1_MODELS) for n in names if n.endswith((".gltf", ".glb"))]
-        self.assertGreaterEqual(len(files), 7)
-        runner = falcor.Mogwai(width=8, height=8, validation=True)
-        for path in sorted(files):
-            with self.subTest(model=os.path.relpath(path, GLTF1_MODELS)):
-                with self.assertRaises(falcor.FalcorError) as caught:
-                    runner.load_scene(path)
-                message = str(caught.exception)
-                self.assertTrue(message.startswith(path + ": "), message)
-                self.assertIn("glTF 1.0", message)
 
 
 if __name__ == "__main__":

@@ -17,6 +17,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <initializer_list>
 #include <memory>
 
@@ -680,16 +681,141 @@ TEST(SceneImporter, AlphaModesAreReadAndBlendIsRenderedAsMask) {
     expectImportError(unknown.writeGltf(testDirectory(), "dither.gltf"), {"materials[0].alphaMode", "'DITHER'", "expected OPAQUE, MASK or BLEND"});
 }
 
-TEST(SceneImporter, Gltf1FilesAreRefusedNamingGltf1) {
+/// A glTF 1.0 document: one triangle with interleaved position and uv (the stride on the
+/// accessors, as 1.0 has it), two materials (a technique whose default gives the diffuse colour,
+/// and a KHR_materials_common constant one that emits), a node with two meshes and a child.
+struct Gltf1Triangle {
+    std::vector<uint8_t> bin;
+    json doc;
+    Gltf1Triangle() {
+        const float vertices[3][5] = {{0, 0, 0, 0, 1}, {1, 0, 0, 1, 1}, {0, 1, 0, 0, 0}};
+        const uint16_t indices[3] = {0, 1, 2};
+        bin.resize(sizeof(vertices) + sizeof(indices));
+        std::memcpy(bin.data(), vertices, sizeof(vertices));
+        std::memcpy(bin.data() + sizeof(vertices), indices, sizeof(indices));
+        const json primitive = {{"attributes", {{"POSITION", "position"}, {"TEXCOORD_0", "uv"}, {"JOINT", "uv"}}},
+                                {"indices", "index"}};
+        json a = primitive, b = primitive;
+        a["material"] = "shiny";
+        b["material"] = "glow";
+        doc = {{"asset", {{"version", "1.0"}}},
+               {"buffers", {{"data", {{"byteLength", bin.size()}, {"type", "arraybuffer"}}}}},
+               {"bufferViews", {{"vertices", {{"buffer", "data"}, {"byteOffset", 0}, {"byteLength", 60}, {"target", 34962}}},
+                                {"indices", {{"buffer", "data"}, {"byteOffset", 60}, {"byteLength", 6}, {"target", 34963}}}}},
+               {"accessors", {{"position", {{"bufferView", "vertices"}, {"byteOffset", 0}, {"byteStride", 20},
+                                            {"componentType", kFloat}, {"count", 3}, {"type", "VEC3"},
+                                            {"min", {0, 0, 0}}, {"max", {1, 1, 0}}}},
+                              {"uv", {{"bufferView", "vertices"}, {"byteOffset", 12}, {"byteStride", 20},
+                                      {"componentType", kFloat}, {"count", 3}, {"type", "VEC2"}}},
+                              {"index", {{"bufferView", "indices"}, {"byteOffset", 0}, {"componentType", kUnsignedShort},
+                                         {"count", 3}, {"type", "SCALAR"}}}}},
+               {"techniques", {{"blinn", {{"parameters", {{"diffuse", {{"type", 35666}, {"value", {0.5, 0.25, 0.125, 1}}}}}}}}}},
+               {"materials", {{"shiny", {{"technique", "blinn"}, {"values", {{"shininess", 256}}}}},
+                              {"glow", {{"extensions", {{"KHR_materials_common",
+                                                         {{"technique", "CONSTANT"}, {"values", {{"emission", {2, 3, 4, 1}}}}}}}}}}}},
+               {"meshes", {{"a", {{"primitives", {a}}}}, {"b", {{"primitives", {b}}}}}},
+               {"nodes", {{"root", {{"meshes", {"a", "b"}}, {"children", {"child"}}}},
+                          {"child", {{"meshes", {"a"}}, {"translation", {0, 0, 5}}}}}},
+               {"scenes", {{"main", {{"nodes", {"root"}}}}}},
+               {"scene", "main"}};
+    }
+    std::string writeGltf(const std::filesystem::path& dir, const std::string& name) {
+        doc["buffers"]["data"]["uri"] = "data:application/octet-stream;base64," + base64(bin);
+        std::ofstream(dir / name) << doc.dump();
+        return (dir / name).string();
+    }
+    /// GLB 1.0 (KHR_binary_glTF): 20-byte header, the JSON content, then the binary body, which
+    /// the buffer 'binary_glTF' names.
+    std::string writeGlb(const std::filesystem::path& dir, const std::string& name, int64_t lengthError = 0) {
+        json glb = doc;
+        glb["buffers"] = {{"binary_glTF", {{"byteLength", bin.size()}, {"uri", "data:,"}}}};
+        for (auto& [id, view] : glb["bufferViews"].items()) view["buffer"] = "binary_glTF";
+        glb["extensionsUsed"] = {"KHR_binary_glTF"};
+        const std::string content = glb.dump();
+        const uint32_t header[5] = {0x46546C67, 1, uint32_t(20 + content.size() + bin.size() + lengthError),
+                                    uint32_t(content.size()), 0};
+        std::ofstream file(dir / name, std::ios::binary);
+        file.write(reinterpret_cast<const char*>(header), sizeof(header));
+        file << content;
+        file.write(reinterpret_cast<const char*>(bin.data()), std::streamsize(bin.size()));
+        return (dir / name).string();
+    }
+};
+
+void expectGltf1TriangleScene(const SceneData& scene) {
+    ASSERT_EQ(scene.materials.size(), 2u); // IDs in sorted order: glow, shiny
+    EXPECT_EQ(scene.materials[0].baseColor, vec4(0, 0, 0, 1));
+    EXPECT_EQ(scene.materials[0].emissive, vec3(2, 3, 4));
+    EXPECT_EQ(scene.materials[1].baseColor, vec4(0.5f, 0.25f, 0.125f, 1.0f));
+    EXPECT_EQ(scene.materials[1].metallic, 0.0f);
+    EXPECT_NEAR(scene.materials[1].roughness, std::pow(2.0 / 258.0, 0.25), 1e-6); // Blinn-Phong 256
+    ASSERT_EQ(scene.instances.size(), 3u); // the root's two meshes and the child's
+    ASSERT_FALSE(scene.meshes.empty());
+    for (const MeshInstance& instance : scene.instances) {
+        const Mesh& mesh = scene.meshes[instance.meshIndex];
+        ASSERT_EQ(mesh.positions.size(), 3u);
+        EXPECT_EQ(mesh.positions[1], vec3(1, 0, 0)); // read through the 20-byte stride
+        EXPECT_EQ(mesh.positions[2], vec3(0, 1, 0));
+        ASSERT_EQ(mesh.texCoords[0].size(), 3u);
+        EXPECT_EQ(mesh.texCoords[0][1], vec2(1, 1));
+        EXPECT_EQ(mesh.texCoords[0][2], vec2(0, 0));
+    }
+    size_t moved = 0;
+    for (const MeshInstance& instance : scene.instances) moved += instance.transform[3].z == 5.0f;
+    EXPECT_EQ(moved, 1u);
+    EXPECT_EQ(countWarningsContaining(scene, "glTF 1.0, read as glTF 2.0"), 1u);
+}
+
+TEST(SceneImporter, Gltf1FilesAreReadAsTheGltf2DocumentTheyMean) {
+    Gltf1Triangle gltf;
+    expectGltf1TriangleScene(importScene(gltf.writeGltf(testDirectory(), "v1.gltf")));
+    expectGltf1TriangleScene(importScene(gltf.writeGlb(testDirectory(), "v1.glb")));
+    // collada2gltf wrote the version as the number 1; older files have no asset at all.
+    gltf.doc["asset"] = {{"version", 1}};
+    expectGltf1TriangleScene(importScene(gltf.writeGltf(testDirectory(), "v1number.gltf")));
+    gltf.doc.erase("asset");
+    expectGltf1TriangleScene(importScene(gltf.writeGltf(testDirectory(), "v1noasset.gltf")));
+    gltf.doc["animations"] = {{"spin", json::object()}};
+    gltf.doc["materials"]["shiny"]["values"]["transparency"] = 0.5;
+    const SceneData scene = importScene(gltf.writeGltf(testDirectory(), "v1dropped.gltf"));
+    EXPECT_EQ(countWarningsContaining(scene, "glTF 1.0 features not read: animations, transparency (1 materials render opaque)"), 1u);
+}
+
+TEST(SceneImporter, MalformedGltf1FilesAreRefusedNamingTheGltf1Field) {
     const std::filesystem::path dir = testDirectory();
-    std::ofstream(dir / "v1.gltf") << R"({"accessors": {"a": {}}, "meshes": {}, "asset": {"version": "1.0"}})";
-    expectImportError((dir / "v1.gltf").string(), {"v1.gltf: accessors: an object keyed by name, as glTF 1.0 has it",
-                                                    "convert the file to glTF 2.0"});
-    std::ofstream(dir / "v1version.gltf") << R"({"asset": {"version": "1.0"}, "scenes": []})";
-    expectImportError((dir / "v1version.gltf").string(), {"asset.version: '1.0'; expected 2.x (convert glTF 1.0 files to glTF 2.0)"});
-    const uint8_t glb[20] = {'g', 'l', 'T', 'F', 1, 0, 0, 0, 20, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
-    std::ofstream(dir / "v1.glb", std::ios::binary).write(reinterpret_cast<const char*>(glb), sizeof(glb));
-    expectImportError((dir / "v1.glb").string(), {"v1.glb: a glTF 1.0 binary (GLB header version 1); expected glTF 2.0"});
+    const auto refused = [&](const std::string& name, const std::function<void(json&)>& change,
+                             const std::vector<std::string>& parts) {
+        Gltf1Triangle gltf;
+        change(gltf.doc);
+        SCOPED_TRACE(name);
+        expectImportError(gltf.writeGltf(dir, name), parts);
+    };
+    refused("material.gltf", [](json& d) { d["meshes"]["a"]["primitives"][0]["material"] = "nope"; },
+            {"material.gltf: meshes[\"a\"].primitives[0].material: 'nope' is not an ID in materials"});
+    refused("child.gltf", [](json& d) { d["nodes"]["root"]["children"] = {7}; },
+            {"nodes[\"root\"].children[0]: 7; expected the ID (a string) of an entry of nodes"});
+    refused("past.gltf", [](json& d) { d["accessors"]["uv"]["count"] = 4; },
+            {"accessors[\"uv\"]: bytes 12 to 80 of buffer view 'vertices', which has 60; expected them inside it"});
+    refused("stride.gltf", [](json& d) { d["accessors"]["position"]["byteStride"] = 8; },
+            {"accessors[\"position\"].byteStride: 8; expected 0 or at least the element size, 12"});
+    refused("type.gltf", [](json& d) { d["accessors"]["index"]["type"] = "VEC5"; },
+            {"accessors[\"index\"].type: \"VEC5\"; expected SCALAR"});
+    refused("scenes.gltf", [](json& d) { d["scenes"] = json::array(); },
+            {"scenes: []; expected an object keyed by ID, as glTF 1.0 has it"});
+    refused("colour.gltf", [](json& d) { d["materials"]["shiny"]["values"]["diffuse"] = {1, "red"}; },
+            {"materials[\"shiny\"].values.diffuse: [1,\"red\"]; expected a texture ID or an RGB(A) array"});
+    refused("buffertype.gltf", [](json& d) { d["buffers"]["data"]["type"] = "text"; },
+            {"buffers[\"data\"].type: \"text\"; expected \"arraybuffer\""});
+    // What the 2.0 importer finds is named in the file's 2.0 form, saying so.
+    refused("mode.gltf", [](json& d) { d["meshes"]["b"]["primitives"][0]["mode"] = 9; },
+            {"meshes[1].primitives[0].mode", "(in the glTF 2.0 form of this glTF 1.0 file, which numbers each collection's IDs in sorted order)"});
+    Gltf1Triangle gltf;
+    expectImportError(gltf.writeGlb(dir, "truncated.glb", 33),
+                      {"truncated.glb: a glTF 1.0 binary whose header says ", "bytes, but the file has ", "expected the whole file (truncated?)"});
+    // A 2.x file with 1.0's keyed collections mixes the versions.
+    std::ofstream(dir / "mixed.gltf") << R"({"accessors": {"a": {}}, "asset": {"version": "2.0"}})";
+    expectImportError((dir / "mixed.gltf").string(), {"mixed.gltf: accessors: an object keyed by name, as glTF 1.0 has it, "
+                                                      "in a file whose asset.version is 2.x; expected an array"});
 }
 
 TEST(SceneImporter, HostileImagesAreRefusedNamingTheImage) {
