@@ -4,6 +4,7 @@
 #include "Core/Log.h"
 #include "Mogwai/Mogwai.h"
 #include "Mogwai/PythonJson.h"
+#include "RenderGraph/PluginRegistry.h"
 #include "RenderGraph/RenderGraph.h"
 #include "Scene/Scene.h"
 #include <pybind11/stl.h>
@@ -131,9 +132,20 @@ void bindRenderGraph(py::module_& module) {
         .def_property_readonly("type", &RenderPass::getType)
         .def_property_readonly("properties", [](const RenderPass& pass) { return jsonToPython(pass.getProperties().toJson()); })
         .def_property_readonly("statistics", &RenderPass::getStatistics)
+        .def("getDictionary", [](const RenderPass& pass) { return jsonToPython(pass.getProperties().toJson()); },
+             "The pass's properties, as Falcor's RenderPass.getDictionary() gives them.")
         .def("__repr__", [](const RenderPass& pass) {
             return concat("<falcor.RenderPass '", pass.getName(), "' of type '", pass.getType(), "'>");
         });
+    // Falcor 5-7 scripts: pass = createPass(type, dict), then graph.addPass(pass, name).
+    module.def("createPass", [](const std::string& type, const py::object& dict) {
+        try {
+            return PluginRegistry::instance().createPass(type, currentDevice(), toProperties(dict, concat("createPass('", type, "') properties")));
+        } catch (const Exception& e) {
+            throwError("createPass('", type, "'): ", e.what());
+        }
+    }, "type"_a, "properties"_a = py::none(),
+               "Creates a pass of `type` that belongs to no graph yet (Falcor's createPass); add it with graph.addPass(pass, name).");
 
     py::class_<RenderGraph, std::shared_ptr<RenderGraph>> graph(module, "RenderGraph",
                                                                  "A graph of render passes (Falcor's RenderGraph).");
@@ -145,7 +157,13 @@ void bindRenderGraph(py::module_& module) {
                    return g.createPass(name, type, toProperties(dict, concat("pass '", name, "' properties")));
                },
                "name"_a, "type"_a, "properties"_a = py::none());
+    defAliased(graph, "add_pass", "addPass", &RenderGraph::addPass, "pass_"_a, "name"_a);
     defAliased(graph, "remove_pass", "removePass", &RenderGraph::removePass, "name"_a);
+    defAliased(graph, "update_pass", "updatePass",
+               [](RenderGraph& g, const std::string& name, const py::object& dict) {
+                   g.updatePass(name, toProperties(dict, concat("pass '", name, "' properties")));
+               },
+               "name"_a, "properties"_a);
     defAliased(graph, "get_pass", "getPass", [](const RenderGraph& g, const std::string& name) {
         // A missing pass is a KeyError, as for a dict lookup (the graph itself throws its own error).
         std::vector<std::string> names = g.getPassNames();

@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 
 namespace viscache {
 namespace {
@@ -69,7 +70,11 @@ void PluginRegistry::loadPluginFor(const std::string& type) {
     try {
         path = loadPluginLibrary(type);
     } catch (const Exception& e) {
-        throwError("unknown render pass type '", type, "': ", e.what());
+        // A Falcor script may name a Falcor pass this renderer does not have (PathTracer,
+        // GBufferRaster, DLSS, ...): say which types there are.
+        std::vector<std::string> available;
+        for (const std::string& name : availablePassTypes()) available.push_back("'" + name + "'");
+        throwError("unknown render pass type '", type, "'; the pass types are ", joinComma(available), " (", e.what(), ")");
     }
     if (!mPasses.count(type)) {
         std::vector<std::string> types;
@@ -143,6 +148,18 @@ std::vector<PluginRegistry::PassInfo> PluginRegistry::registeredPasses() const {
     std::vector<PassInfo> passes;
     for (const auto& [type, info] : mPasses) passes.push_back(info);
     return passes;
+}
+
+std::vector<std::string> PluginRegistry::availablePassTypes() const {
+    std::lock_guard<std::recursive_mutex> lock(mMutex);
+    std::set<std::string> types;
+    for (const auto& [name, info] : mPasses) types.insert(name);
+    for (const std::string& dir : searchPaths()) {
+        std::error_code ec;
+        for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+            if (it->path().extension() == ".so" && it->is_regular_file(ec)) types.insert(it->path().stem().string());
+    }
+    return {types.begin(), types.end()};
 }
 
 std::vector<std::string> PluginRegistry::searchPaths() const {

@@ -34,6 +34,9 @@ public:
     /// no-op.
     std::string loadPluginLibrary(const std::string& libraryName);
     std::vector<PassInfo> registeredPasses() const;
+    /// Every pass type that createPass() can make: those registered and those whose plugin
+    /// library ("<Type>.so") lies in a search path, sorted.
+    std::vector<std::string> availablePassTypes() const;
 
     /// Directories searched for plugin libraries, in order: VISCACHE_PLUGIN_PATH entries
     /// (colon separated), then those given to addSearchPath(), then plugins/ next to the

@@ -57,13 +57,24 @@ std::shared_ptr<RenderPass> RenderGraph::createPass(const std::string& passName,
     return pass;
 }
 
+RenderGraph::~RenderGraph() {
+    // Passes that outlive the graph (a script still holds them) may join another one.
+    for (auto& [name, entry] : mPasses) entry.pass->setOwnerGraph({});
+}
+
 void RenderGraph::addPass(const std::shared_ptr<RenderPass>& pass, const std::string& passName) {
     if (!pass) fail("addPass('", passName, "'): the pass is null");
+    if (!pass->getOwnerGraph().empty())
+        fail("addPass('", passName, "'): the pass of type '", pass->getType(), "' is already in graph '",
+             pass->getOwnerGraph(), "' as '", pass->getName(), "'; create another pass with createPass()");
+    if (pass->getDevice() != mDevice)
+        fail("addPass('", passName, "'): the pass was created on another device than the graph's");
     // Pass names are the left half of "Pass.field" and the GPU timer names.
     if (passName.empty() || passName.find('.') != std::string::npos)
         fail("invalid pass name '", passName, "': it must be non-empty and contain no '.'");
     if (mPasses.count(passName)) fail("a pass named '", passName, "' already exists");
     pass->setName(passName);
+    pass->setOwnerGraph(mName);
     mPasses[passName] = PassEntry{pass, {}};
     mPassOrderOfCreation.push_back(passName);
     if (mScene) mPassesAwaitingScene.insert(passName);
@@ -82,7 +93,44 @@ void RenderGraph::removePass(const std::string& passName) {
                    mOutputs.end());
     mPassOrderOfCreation.erase(std::find(mPassOrderOfCreation.begin(), mPassOrderOfCreation.end(), passName));
     mPassesAwaitingScene.erase(passName);
+    mPasses.at(passName).pass->setOwnerGraph({});
     mPasses.erase(passName);
+    invalidate();
+}
+
+void RenderGraph::updatePass(const std::string& passName, const Properties& props) {
+    PassEntry& entry = findPass(passName, "updatePass");
+    const std::string type = entry.pass->getType();
+    std::shared_ptr<RenderPass> pass;
+    try {
+        pass = PluginRegistry::instance().createPass(type, mDevice, props);
+    } catch (const std::exception& e) {
+        fail("cannot update pass '", passName, "' of type '", type, "': ", e.what());
+    }
+    pass->setName(passName);
+    PassEntry previous = entry;
+    entry = PassEntry{pass, {}};
+    // The edges were checked against the old pass's channels; the new properties may remove one.
+    try {
+        const RenderPassReflection& reflection = reflectForEditing(passName);
+        for (const DataEdge& e : mDataEdges) {
+            const bool out = e.srcPass == passName, in = e.dstPass == passName;
+            if ((out && !reflection.findField(e.srcField)) || (in && !reflection.findField(e.dstField)))
+                fail("updatePass('", passName, "'): the new properties remove field '", out ? e.srcField : e.dstField,
+                     "', which edge '", e.srcPass, ".", e.srcField, "' -> '", e.dstPass, ".", e.dstField, "' uses");
+        }
+        for (const std::string& output : mOutputs) {
+            const auto [outputPass, field] = splitName(output, true);
+            if (outputPass == passName && !reflection.findField(field))
+                fail("updatePass('", passName, "'): the new properties remove field '", field, "', a marked output");
+        }
+    } catch (...) {
+        entry = previous;
+        throw;
+    }
+    previous.pass->setOwnerGraph({});
+    pass->setOwnerGraph(mName);
+    if (mScene) mPassesAwaitingScene.insert(passName);
     invalidate();
 }
 

@@ -16,14 +16,23 @@ namespace viscache {
 class RenderGraph {
 public:
     static std::shared_ptr<RenderGraph> create(std::shared_ptr<Device> device, const std::string& name = "RenderGraph");
+    ~RenderGraph();
+    RenderGraph(const RenderGraph&) = delete;
+    RenderGraph& operator=(const RenderGraph&) = delete;
 
     const std::string& getName() const { return mName; }
 
     /// Creates a pass through the PluginRegistry. Throws on a duplicate name or unknown type.
     std::shared_ptr<RenderPass> createPass(const std::string& passName, const std::string& passType,
                                            const Properties& props = {});
+    /// Adds a pass made by PluginRegistry::createPass (Falcor's createPass + addPass). Throws on
+    /// a duplicate or malformed name, a pass of another device, and a pass already in a graph.
     void addPass(const std::shared_ptr<RenderPass>& pass, const std::string& passName);
     void removePass(const std::string& passName);
+    /// Falcor's updatePass: replaces the pass with a new one of its type made from `props`,
+    /// keeping its name, edges and marked outputs. Throws, leaving the graph as it was, when
+    /// the new pass cannot be made or no longer has a field an edge uses.
+    void updatePass(const std::string& passName, const Properties& props);
     std::shared_ptr<RenderPass> getPass(const std::string& passName) const;
     std::vector<std::string> getPassNames() const;
 

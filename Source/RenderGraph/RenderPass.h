@@ -54,6 +54,11 @@ public:
     const std::string& getName() const { return mName; }
     void setName(const std::string& name) { mName = name; }
     void setType(const std::string& type) { mType = type; }
+    const std::shared_ptr<Device>& getDevice() const { return mDevice; }
+    /// The graph the pass belongs to (empty while it belongs to none): a pass is in one graph
+    /// at a time, since the graph names it and owns its channels.
+    const std::string& getOwnerGraph() const { return mOwnerGraph; }
+    void setOwnerGraph(const std::string& graph) { mOwnerGraph = graph; }
 
     virtual RenderPassReflection reflect(const CompileData& compileData) = 0;
     virtual void compile(RenderContext& ctx, const CompileData& compileData) {}
@@ -75,6 +80,7 @@ protected:
 private:
     std::string mType;
     std::string mName;
+    std::string mOwnerGraph;
     bool mRecompileRequested = false;
 };
 
