@@ -16,8 +16,6 @@ layout(std430) readonly buffer SceneMaterials { MaterialData gMaterials[]; };
 layout(std430) readonly buffer SceneLights { LightData gLights[]; };
 layout(std430) readonly buffer SceneVertexTexCoords { vec4 gVertexTexCoords[]; }; // xy: TEXCOORD_0, zw: TEXCOORD_1
 layout(std430) readonly buffer SceneVertexTangents { vec4 gVertexTangents[]; };   // xyz, w = ±1; zero: none
-layout(std430) readonly buffer SceneTextures { TextureData gTextures[]; };
-layout(std430) readonly buffer SceneTexels { uint gTexels[]; };
 uniform accelerationStructureEXT gScene;
 
 #include "Scene/Textures.glsl"

@@ -18,7 +18,7 @@ struct InstanceData {
     uint pad0, pad1;
 };
 
-/// A material's use of a texture: the texture (into SceneTextures, -1 = none), its TEXCOORD
+/// A material's use of a texture: the texture (into gSceneTextures, -1 = none), its TEXCOORD
 /// set and KHR_texture_transform's matrix, uv' = (dot(uvRow0.xyz, (u, v, 1)), dot(uvRow1.xyz, …)).
 struct TextureRef {
     int texture;
@@ -46,17 +46,6 @@ struct MaterialData {
     TextureRef normalTexture;            // linear, tangent space
 };
 
-/// One texture's levels in SceneTexels (Source/Scene/SceneTextures.h).
-struct TextureData {
-    uint firstTexel;     // level 0; level k follows level k - 1
-    uint width;
-    uint height;
-    uint levels;
-    uint wrapS;          // 0 repeat, 1 clamp to edge, 2 mirrored repeat
-    uint wrapT;
-    uint filters;        // bit 0: magnify linear; bit 1: minify linear; bits 2-3: 0 no mips, 1 nearest, 2 linear
-    uint srgb;
-};
 
 const uint kLightPoint = 0u;
 const uint kLightSpot = 1u;

@@ -36,7 +36,7 @@ void ComputeProgram::init(std::shared_ptr<Device> device, CompiledShader compile
         VkDescriptorSetLayoutBinding lb{};
         lb.binding = b.binding;
         lb.descriptorType = b.type;
-        lb.descriptorCount = 1;
+        lb.descriptorCount = b.count;
         lb.stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
         bindings.push_back(lb);
     }
@@ -82,20 +82,32 @@ const ProgramReflection::Binding& ComputeVars::findBinding(const std::string& na
 void ComputeVars::setBuffer(const std::string& name, std::shared_ptr<Buffer> buffer) {
     const auto& b = findBinding(name, "buffer");
     if (b.type != VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) throwError(mProgram->name(), ": '", name, "' is not a buffer block");
-    mResources[b.binding] = {std::move(buffer), nullptr, nullptr};
+    mResources[b.binding] = {std::move(buffer), nullptr, nullptr, {}};
 }
 
 void ComputeVars::setTexture(const std::string& name, std::shared_ptr<Texture> texture) {
     const auto& b = findBinding(name, "image");
     if (b.type != VK_DESCRIPTOR_TYPE_STORAGE_IMAGE) throwError(mProgram->name(), ": '", name, "' is not a storage image");
-    mResources[b.binding] = {nullptr, std::move(texture), nullptr};
+    mResources[b.binding] = {nullptr, std::move(texture), nullptr, {}};
+}
+
+void ComputeVars::setSampledTextures(const std::string& name, std::vector<std::shared_ptr<SampledTexture>> textures) {
+    const auto& b = findBinding(name, "sampler-array");
+    if (b.type != VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER) throwError(mProgram->name(), ": '", name, "' is not a sampler2D array");
+    if (textures.size() != b.count)
+        throwError(mProgram->name(), ": '", name, "' holds ", b.count, " textures in the shader, ", textures.size(), " given");
+    for (const auto& t : textures)
+        if (!t) throwError(mProgram->name(), ": '", name, "' given a null texture");
+    BoundResource resource;
+    resource.sampled = std::move(textures);
+    mResources[b.binding] = std::move(resource);
 }
 
 void ComputeVars::setAccelerationStructure(const std::string& name, std::shared_ptr<TopLevelAS> tlas) {
     const auto& b = findBinding(name, "acceleration-structure");
     if (b.type != VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR)
         throwError(mProgram->name(), ": '", name, "' is not an accelerationStructureEXT");
-    mResources[b.binding] = {nullptr, nullptr, std::move(tlas)};
+    mResources[b.binding] = {nullptr, nullptr, std::move(tlas), {}};
 }
 
 void ComputeVars::setRaw(const std::string& name, const void* data, size_t size) {

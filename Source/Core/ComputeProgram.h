@@ -1,10 +1,12 @@
 #pragma once
 #include "Core/Buffer.h"
 #include "Core/ShaderCompiler.h"
+#include "Core/SampledTexture.h"
 #include "Core/Texture.h"
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 namespace viscache {
 
@@ -55,6 +57,8 @@ public:
     void setBuffer(const std::string& name, std::shared_ptr<Buffer> buffer);
     void setTexture(const std::string& name, std::shared_ptr<Texture> texture);
     void setAccelerationStructure(const std::string& name, std::shared_ptr<TopLevelAS> tlas);
+    /// A `sampler2D name[N]`: exactly N textures, each with its own sampler.
+    void setSampledTextures(const std::string& name, std::vector<std::shared_ptr<SampledTexture>> textures);
     /// A member of the uniform block; the size must match the shader's.
     template <typename T> void set(const std::string& name, const T& value) { setRaw(name, &value, sizeof(T)); }
     void setRaw(const std::string& name, const void* data, size_t size);
@@ -68,6 +72,7 @@ public:
         std::shared_ptr<Buffer> buffer;
         std::shared_ptr<Texture> texture;
         std::shared_ptr<TopLevelAS> tlas;
+        std::vector<std::shared_ptr<SampledTexture>> sampled; ///< an array of sampler2D
     };
     /// Resources by binding index; throws naming the first unbound variable.
     const BoundResource& resourceAt(const ProgramReflection::Binding& binding) const;

@@ -80,6 +80,9 @@ const Requirement kRequiredFeatures[] = {
     {"shaderBufferInt64Atomics", [](const FeatureChain& f) { return f.v12.shaderBufferInt64Atomics == VK_TRUE; }},
     {"timelineSemaphore", [](const FeatureChain& f) { return f.v12.timelineSemaphore == VK_TRUE; }},
     {"synchronization2", [](const FeatureChain& f) { return f.v13.synchronization2 == VK_TRUE; }},
+    // Descriptor indexing: materials' textures are one array of samplers indexed per invocation.
+    {"shaderSampledImageArrayNonUniformIndexing",
+     [](const FeatureChain& f) { return f.v12.shaderSampledImageArrayNonUniformIndexing == VK_TRUE; }},
 };
 
 const char* kRequiredExtensions[] = {
@@ -226,7 +229,7 @@ void Device::init(const DeviceDesc& desc) {
     if (!mPhysicalDevice) {
         if (devices.empty()) report << "\n  (no Vulkan devices found)";
         throwError("no Vulkan device supports what VisCache needs (ray queries, acceleration structures, "
-                   "buffer device address, 64-bit integers and buffer atomics):", report.str());
+                   "buffer device address, 64-bit integers and buffer atomics, descriptor indexing of sampled images):", report.str());
     }
 
     vkGetPhysicalDeviceProperties(mPhysicalDevice, &mProperties);
@@ -258,6 +261,7 @@ void Device::init(const DeviceDesc& desc) {
     enable.v12.shaderBufferInt64Atomics = VK_TRUE;
     enable.v12.shaderSharedInt64Atomics = chosen.v12.shaderSharedInt64Atomics;
     enable.v12.timelineSemaphore = VK_TRUE;
+    enable.v12.shaderSampledImageArrayNonUniformIndexing = VK_TRUE;
     enable.v12.scalarBlockLayout = chosen.v12.scalarBlockLayout;
     enable.v12.shaderFloat16 = chosen.v12.shaderFloat16;
     enable.v12.storageBuffer8BitAccess = chosen.v12.storageBuffer8BitAccess;

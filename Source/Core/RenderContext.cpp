@@ -2,6 +2,7 @@
 #include "Core/AccelerationStructure.h"
 #include "Core/Error.h"
 #include <algorithm>
+#include <list>
 
 namespace viscache {
 
@@ -78,14 +79,21 @@ void RenderContext::submit() {
     mFrameReferences.clear();
 }
 
-VkDescriptorSet RenderContext::allocateSet(VkDescriptorSetLayout layout) {
-    for (;;) {
+VkDescriptorSet RenderContext::allocateSet(VkDescriptorSetLayout layout, uint32_t samplerDescriptors) {
+    // Pools are sized for the largest texture array seen so far; a larger one starts a new pool.
+    if (samplerDescriptors > mSamplersPerSet) {
+        mSamplersPerSet = std::max(samplerDescriptors, 2 * mSamplersPerSet);
+        mPoolIndex = mPools.size();
+    }
+    for (bool fresh = false;; fresh = false) {
         if (mPoolIndex == mPools.size()) {
+            fresh = true;
             VkDescriptorPoolSize sizes[] = {
                 {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSetsPerPool * 16},
                 {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kSetsPerPool},
                 {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, kSetsPerPool * 16},
                 {VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, kSetsPerPool},
+                {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kSetsPerPool * mSamplersPerSet},
             };
             VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
             pci.maxSets = kSetsPerPool;
@@ -103,6 +111,7 @@ VkDescriptorSet RenderContext::allocateSet(VkDescriptorSetLayout layout) {
         VkResult r = vkAllocateDescriptorSets(mDevice->vk(), &ai, &set);
         if (r == VK_SUCCESS) return set;
         if (r != VK_ERROR_OUT_OF_POOL_MEMORY && r != VK_ERROR_FRAGMENTED_POOL) checkVk(r, "vkAllocateDescriptorSets");
+        if (fresh) throwError("vkAllocateDescriptorSets: a fresh descriptor pool cannot hold one set (VkResult ", int(r), ")");
         ++mPoolIndex;
     }
 }
@@ -149,13 +158,17 @@ void RenderContext::dispatchIndirect(ComputeVars& vars, const std::shared_ptr<Bu
 void RenderContext::bindProgram(ComputeVars& vars) {
     const ComputeProgram& program = vars.program();
     const ProgramReflection& refl = program.reflection();
-    VkDescriptorSet set = allocateSet(program.setLayout());
+    uint32_t samplers = 0;
+    for (const auto& b : refl.bindings)
+        if (b.type == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER) samplers += b.count;
+    VkDescriptorSet set = allocateSet(program.setLayout(), samplers);
 
     std::vector<VkWriteDescriptorSet> writes;
     std::vector<VkDescriptorBufferInfo> bufferInfos;
     std::vector<VkDescriptorImageInfo> imageInfos;
     std::vector<VkWriteDescriptorSetAccelerationStructureKHR> accelInfos;
     std::vector<VkAccelerationStructureKHR> accelHandles;
+    std::list<std::vector<VkDescriptorImageInfo>> samplerInfos;
     bufferInfos.reserve(refl.bindings.size());
     imageInfos.reserve(refl.bindings.size());
     accelInfos.reserve(refl.bindings.size());
@@ -182,6 +195,17 @@ void RenderContext::bindProgram(ComputeVars& vars) {
                 imageInfos.push_back({VK_NULL_HANDLE, res.texture->view(), VK_IMAGE_LAYOUT_GENERAL});
                 w.pImageInfo = &imageInfos.back();
                 mFrameReferences.push_back(res.texture);
+            } else if (b.type == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER) {
+                if (res.sampled.size() != b.count) throwError(program.name(), ": '", b.name, "' needs ", b.count, " textures");
+                // The infos of one array must be contiguous: reserve() above covers one per
+                // binding, so these go to a list of their own.
+                samplerInfos.emplace_back();
+                for (const auto& t : res.sampled) {
+                    samplerInfos.back().push_back({t->sampler(), t->view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+                    mFrameReferences.push_back(t);
+                }
+                w.descriptorCount = b.count;
+                w.pImageInfo = samplerInfos.back().data();
             } else if (b.type == VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR) {
                 if (!res.tlas) throwError(program.name(), ": '", b.name, "' needs an acceleration structure");
                 accelHandles.push_back(res.tlas->vk());

@@ -52,7 +52,9 @@ public:
 private:
     /// Writes vars' descriptor set and binds it with the program's pipeline.
     void bindProgram(ComputeVars& vars);
-    VkDescriptorSet allocateSet(VkDescriptorSetLayout layout);
+    /// A set of `layout`, from a pool that holds `samplerDescriptors` combined image samplers
+    /// per set (the program's texture arrays).
+    VkDescriptorSet allocateSet(VkDescriptorSetLayout layout, uint32_t samplerDescriptors);
     VkDeviceSize writeUniforms(const std::vector<uint8_t>& data);
 
     std::shared_ptr<Device> mDevice;
@@ -60,6 +62,7 @@ private:
     VkFence mFence = VK_NULL_HANDLE;
     std::vector<VkDescriptorPool> mPools;
     size_t mPoolIndex = 0;
+    uint32_t mSamplersPerSet = 16; ///< combined image samplers per set the newest pool holds
     std::shared_ptr<Buffer> mUniformRing;
     VkDeviceSize mUniformOffset = 0;
     std::vector<std::shared_ptr<Buffer>> mRetiredRings;

@@ -33,7 +33,7 @@ const ProgramReflection::UniformMember* ProgramReflection::findUniform(const std
 namespace {
 
 // Bump when the compile options or the reflection format change, so old cache entries die.
-constexpr const char* kCacheVersion = "viscache-spirv-3";
+constexpr const char* kCacheVersion = "viscache-spirv-4";
 
 std::once_flag gGlslangInit;
 
@@ -135,7 +135,7 @@ VkDescriptorType descriptorTypeOf(const glslang::TType* type) {
 
 nlohmann::json reflectionToJson(const ProgramReflection& r) {
     nlohmann::json j;
-    for (auto& b : r.bindings) j["bindings"].push_back({b.name, b.binding, int(b.type)});
+    for (auto& b : r.bindings) j["bindings"].push_back({b.name, b.binding, int(b.type), b.count});
     for (auto& u : r.uniforms) j["uniforms"].push_back({u.name, u.offset, u.size});
     j["uniformBlockBinding"] = r.uniformBlockBinding;
     j["uniformBlockSize"] = r.uniformBlockSize;
@@ -146,7 +146,8 @@ nlohmann::json reflectionToJson(const ProgramReflection& r) {
 ProgramReflection reflectionFromJson(const nlohmann::json& j) {
     ProgramReflection r;
     if (j.contains("bindings"))
-        for (auto& b : j["bindings"]) r.bindings.push_back({b[0].get<std::string>(), b[1].get<uint32_t>(), VkDescriptorType(b[2].get<int>())});
+        for (auto& b : j["bindings"])
+            r.bindings.push_back({b[0].get<std::string>(), b[1].get<uint32_t>(), VkDescriptorType(b[2].get<int>()), b.at(3).get<uint32_t>()});
     if (j.contains("uniforms"))
         for (auto& u : j["uniforms"]) r.uniforms.push_back({u[0].get<std::string>(), u[1].get<uint32_t>(), u[2].get<uint32_t>()});
     r.uniformBlockBinding = j.at("uniformBlockBinding");
@@ -278,7 +279,16 @@ CompiledShader ShaderCompiler::compileComputeSource(const std::string& source, c
         if (u.index >= 0) { // a member of the uniform block
             r.uniforms.push_back({u.name, uint32_t(u.offset), uniformSize(u.glDefineType, type)});
         } else if (u.getBinding() >= 0) {
-            r.bindings.push_back({u.name, uint32_t(u.getBinding()), descriptorTypeOf(type)});
+            // An array of samplers is one binding of as many descriptors; its reflected name
+            // may carry the first element's "[0]".
+            std::string name = u.name;
+            if (name.size() > 3 && name.compare(name.size() - 3, 3, "[0]") == 0) name.resize(name.size() - 3);
+            uint32_t count = 1;
+            if (type && type->isArray()) {
+                if (type->isUnsizedArray()) throwError(virtualName, ": '", name, "' is an unsized array; give it a size (a define)");
+                count = uint32_t(type->getCumulativeArraySize());
+            }
+            r.bindings.push_back({name, uint32_t(u.getBinding()), descriptorTypeOf(type), count});
         }
     }
 

@@ -17,6 +17,7 @@ struct ProgramReflection {
         std::string name;  ///< the shader variable (block instance or block name for buffers)
         uint32_t binding = 0;
         VkDescriptorType type = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        uint32_t count = 1; ///< descriptors: the size of an array of samplers (e.g. the scene's textures)
     };
     struct UniformMember {
         std::string name;

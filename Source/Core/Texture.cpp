@@ -58,6 +58,18 @@ ResourceFormat parseResourceFormat(const std::string& name) {
     throwError("unknown resource format '", name, "' (expected RGBA32Float, RGBA16Float, RG32Float, R32Float, R32Uint or RGBA8Unorm)");
 }
 
+void recordImageBarrier(VkCommandBuffer cmd, VkImage image, const VkImageSubresourceRange& range, const ImageTransition& t) {
+    VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+    b.srcAccessMask = t.srcAccess;
+    b.dstAccessMask = t.dstAccess;
+    b.oldLayout = t.from;
+    b.newLayout = t.to;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = image;
+    b.subresourceRange = range;
+    vkCmdPipelineBarrier(cmd, t.srcStage, t.dstStage, 0, 0, nullptr, 0, nullptr, 1, &b);
+}
+
 std::shared_ptr<Texture> Texture::create(std::shared_ptr<Device> device, uint32_t width, uint32_t height, ResourceFormat format) {
     if (width == 0 || height == 0) throwError("Texture::create: size ", width, "x", height, " must be non-zero");
     std::shared_ptr<Texture> tex(new Texture());
@@ -93,21 +105,15 @@ std::shared_ptr<Texture> Texture::create(std::shared_ptr<Device> device, uint32_
 
     // Compute-only renderer: every image lives in GENERAL, cleared to zero at birth.
     device->submitAndWait([&](VkCommandBuffer cmd) {
-        VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
-        b.srcAccessMask = 0;
-        b.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-        b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-        b.newLayout = VK_IMAGE_LAYOUT_GENERAL;
-        b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        b.image = tex->mImage;
-        b.subresourceRange = vci.subresourceRange;
-        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
+        recordImageBarrier(cmd, tex->mImage, vci.subresourceRange,
+                           {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_GENERAL, 0, VK_ACCESS_TRANSFER_WRITE_BIT,
+                            VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT});
         VkClearColorValue zero{};
         vkCmdClearColorImage(cmd, tex->mImage, VK_IMAGE_LAYOUT_GENERAL, &zero, 1, &vci.subresourceRange);
-        b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-        b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT;
-        b.oldLayout = b.newLayout = VK_IMAGE_LAYOUT_GENERAL;
-        vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
+        recordImageBarrier(cmd, tex->mImage, vci.subresourceRange,
+                           {VK_IMAGE_LAYOUT_GENERAL, VK_IMAGE_LAYOUT_GENERAL, VK_ACCESS_TRANSFER_WRITE_BIT,
+                            VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT,
+                            VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT});
     });
     return tex;
 }

@@ -20,6 +20,14 @@ bool isFloatFormat(ResourceFormat format);
 /// Parses the name toString() gives; throws naming the text on anything else.
 ResourceFormat parseResourceFormat(const std::string& name);
 
+/// An image layout transition (or, with from == to, a plain image barrier) recorded into `cmd`.
+struct ImageTransition {
+    VkImageLayout from, to;
+    VkAccessFlags srcAccess, dstAccess;
+    VkPipelineStageFlags srcStage, dstStage;
+};
+void recordImageBarrier(VkCommandBuffer cmd, VkImage image, const VkImageSubresourceRange& range, const ImageTransition& t);
+
 /// A 2-D storage image, always in VK_IMAGE_LAYOUT_GENERAL (compute-only renderer).
 class Texture {
 public:

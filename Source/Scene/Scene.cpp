@@ -278,14 +278,7 @@ void Scene::upload() {
     std::vector<MaterialGpu> materials;
     for (const Material& m : mData.materials) materials.push_back(packMaterial(mData, m, textures));
     mMaterialBuffer = Buffer::createFrom(mDevice, materials);
-    std::vector<TextureGpu> textureTable = textures.textures();
-    std::vector<uint32_t> texels = textures.texels();
-    mTextureCount = uint32_t(textureTable.size());
-    mTexelCount = texels.size();
-    if (textureTable.empty()) textureTable.push_back({});
-    if (texels.empty()) texels.push_back(0u);
-    mTextureBuffer = Buffer::createFrom(mDevice, textureTable);
-    mTexelBuffer = Buffer::createFrom(mDevice, texels);
+    uploadTextures(textures);
 
     // One light array (punctual lights, then every emissive triangle in world space) with its
     // powers and sampling tables: the LightCollection owns both and their GPU buffers.
@@ -428,15 +421,43 @@ void Scene::updateEmissiveTriangles(const std::vector<bool>&) {
     mLights->updateTransforms(mData);
 }
 
+void Scene::uploadTextures(const SceneTextures& textures) {
+    mTextureCount = uint32_t(textures.textures().size());
+    mTexelCount = textures.texelCount();
+    const VkPhysicalDeviceLimits& limits = mDevice->properties().limits;
+    const uint32_t allowed = std::min({limits.maxPerStageDescriptorSamplers, limits.maxPerStageDescriptorSampledImages,
+                                       limits.maxDescriptorSetSamplers, limits.maxDescriptorSetSampledImages});
+    if (mTextureCount > allowed)
+        throwError(mData.sourcePath, ": the materials use ", mTextureCount, " textures (one per texture and colour space); the device "
+                   "binds at most ", allowed, " to a shader (maxPerStageDescriptorSampledImages and related limits)");
+    const auto address = [](TextureWrap wrap) {
+        return wrap == TextureWrap::ClampToEdge ? SamplerAddress::ClampToEdge
+               : wrap == TextureWrap::MirroredRepeat ? SamplerAddress::MirroredRepeat : SamplerAddress::Repeat;
+    };
+    mSampledTextures.clear();
+    for (const TextureLevels& t : textures.textures()) {
+        SamplerDesc sampler;
+        sampler.magLinear = t.sampler.magFilter == TextureFilter::Linear;
+        sampler.minLinear = t.sampler.minFilter == TextureFilter::Linear;
+        sampler.mip = t.sampler.mipFilter == MipFilter::Linear ? SamplerMip::Linear
+                      : t.sampler.mipFilter == MipFilter::Nearest ? SamplerMip::Nearest : SamplerMip::None;
+        sampler.addressU = address(t.sampler.wrapS);
+        sampler.addressV = address(t.sampler.wrapT);
+        mSampledTextures.push_back(SampledTexture::create(mDevice, t.width, t.height, t.levels,
+                                                          t.linearized ? TexelFormat::RGBA16Unorm : TexelFormat::RGBA8Unorm,
+                                                          sampler, t.bytes.data(), t.bytes.size()));
+    }
+}
+
 void Scene::bindShaderData(ComputeVars& vars) const {
     const std::pair<const char*, std::shared_ptr<Buffer>> buffers[] = {
         {"SceneConstants", mConstantsBuffer}, {"SceneVertexPositions", mVertexBuffer}, {"SceneVertexNormals", mNormalBuffer},
         {"SceneIndices", mIndexBuffer},       {"SceneMeshes", mMeshBuffer},            {"SceneInstances", mInstanceBuffer},
         {"SceneMaterials", mMaterialBuffer},  {"SceneVertexTexCoords", mTexCoordBuffer}, {"SceneVertexTangents", mTangentBuffer},
-        {"SceneTextures", mTextureBuffer},    {"SceneTexels", mTexelBuffer},
     };
     for (const auto& [name, buffer] : buffers)
         if (vars.hasVariable(name)) vars.setBuffer(name, buffer);
+    if (vars.hasVariable("gSceneTextures")) vars.setSampledTextures("gSceneTextures", mSampledTextures);
     mLights->bindShaderData(vars); // SceneLights, SceneLightSampling
     if (vars.hasVariable("gScene")) vars.setAccelerationStructure("gScene", mTlas);
     if (vars.hasVariable("gScenePrev")) vars.setAccelerationStructure("gScenePrev", previousTlas());
@@ -456,6 +477,7 @@ DefineList Scene::getDefines() const {
         {"SCENE_HAS_EMISSIVE_TRIANGLES", mEmissiveTriangleCount > 0 ? "1" : "0"},
         {"SCENE_HAS_ALPHA_TEST", mHasAlphaTest ? "1" : "0"},
         {"SCENE_HAS_EMISSIVE_TEXTURES", mLights->hasEmissiveTextures() ? "1" : "0"},
+        {"SCENE_TEXTURE_COUNT", std::to_string(mTextureCount)},
     };
 }
 

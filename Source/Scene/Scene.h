@@ -10,6 +10,8 @@
 
 namespace viscache {
 
+class SceneTextures;
+
 /// What changed in a scene since the last update (passes react: a cache must learn that
 /// geometry moved).
 struct SceneUpdateFlags {
@@ -99,6 +101,8 @@ public:
 private:
     Scene() = default;
     void upload();
+    /// The materials' textures as sampled images (SampledTexture), checked against the device's limits.
+    void uploadTextures(const SceneTextures& textures);
     /// Copies the animator's world transforms into the instances, lights and cameras of the
     /// nodes that moved (marking the moved instances); returns what that changed.
     SceneUpdateFlags applyNodeTransforms(std::vector<bool>& movedInstances);
@@ -129,8 +133,8 @@ private:
     std::shared_ptr<Buffer> mNormalBuffer;   ///< vec4 normal
     std::shared_ptr<Buffer> mTexCoordBuffer; ///< vec4: TEXCOORD_0, TEXCOORD_1
     std::shared_ptr<Buffer> mTangentBuffer;  ///< vec4 tangent, w = handedness (zero: none)
-    std::shared_ptr<Buffer> mTextureBuffer;  ///< TextureGpu per (texture, colour space)
-    std::shared_ptr<Buffer> mTexelBuffer;    ///< RGBA8 texels of every level
+    /// Per (texture, colour space), the gSceneTextures array (Shaders/Scene/Textures.glsl).
+    std::vector<std::shared_ptr<SampledTexture>> mSampledTextures;
     std::shared_ptr<Buffer> mIndexBuffer;    ///< uint, presorted per mesh
     std::shared_ptr<Buffer> mMeshBuffer;     ///< per mesh: offsets
     std::shared_ptr<Buffer> mInstanceBuffer; ///< per instance: transforms, mesh, material

@@ -7,17 +7,21 @@
 namespace viscache {
 
 float srgbToLinear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
-float linearToSrgb(float c) { return c <= 0.0031308f ? c * 12.92f : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f; }
 
 namespace {
 
-uint32_t packRgba8(const vec4& c) {
-    uint32_t packed = 0;
+/// Appends `c` (each channel clamped to [0, 1]) as 8- or 16-bit unsigned normalized channels.
+void appendUnorm(std::vector<uint8_t>& out, const vec4& c, bool sixteenBit) {
     for (int k = 0; k < 4; ++k) {
         const float v = std::clamp(c[k], 0.0f, 1.0f);
-        packed |= uint32_t(std::lround(v * 255.0f)) << (8 * k);
+        if (sixteenBit) {
+            const uint16_t q = uint16_t(std::lround(double(v) * 65535.0));
+            out.push_back(uint8_t(q & 0xff));
+            out.push_back(uint8_t(q >> 8));
+        } else {
+            out.push_back(uint8_t(std::lround(v * 255.0f)));
+        }
     }
-    return packed;
 }
 
 /// One level of float texels (linear light for sRGB textures), row-major.
@@ -79,37 +83,33 @@ uint32_t SceneTextures::request(const SceneData& data, uint32_t texture, bool sr
         throwError(data.sourcePath, ": image '", image.name, "' holds ", image.rgba.size(), " bytes for ", image.width, " × ",
                    image.height, " texels; expected width × height × 4");
 
-    TextureGpu gpu;
-    gpu.firstTexel = uint32_t(mTexels.size());
-    gpu.width = image.width;
-    gpu.height = image.height;
-    gpu.wrapS = uint32_t(desc.sampler.wrapS);
-    gpu.wrapT = uint32_t(desc.sampler.wrapT);
-    gpu.filters = (desc.sampler.magFilter == TextureFilter::Linear ? 1u : 0u) | (desc.sampler.minFilter == TextureFilter::Linear ? 2u : 0u) |
-                  (uint32_t(desc.sampler.mipFilter) << 2);
-    gpu.srgb = srgb ? 1u : 0u;
-    // Level 0 is the file's bytes exactly; the others are averaged in linear light.
-    for (size_t i = 0; i < size_t(image.width) * image.height; ++i) {
-        uint32_t texel = 0;
-        for (int k = 0; k < 4; ++k) texel |= uint32_t(image.rgba[i * 4 + k]) << (8 * k);
-        mTexels.push_back(texel);
-    }
-    gpu.levels = 1;
-    if (desc.sampler.mipFilter != MipFilter::None && (image.width > 1 || image.height > 1)) {
-        Level level{image.width, image.height, {}};
-        level.texels.resize(size_t(image.width) * image.height);
-        for (size_t i = 0; i < level.texels.size(); ++i) level.texels[i] = decodeTexel(image, i, srgb);
+    TextureLevels entry;
+    entry.width = image.width;
+    entry.height = image.height;
+    entry.sampler = desc.sampler;
+    entry.linearized = srgb;
+    Level level{image.width, image.height, {}};
+    level.texels.resize(size_t(image.width) * image.height);
+    for (size_t i = 0; i < level.texels.size(); ++i) level.texels[i] = decodeTexel(image, i, srgb);
+    // Level 0 of a data texture is the file's bytes exactly; a colour texture's is their exact
+    // linear value in 16 bits (an 8-bit alpha a is a · 257 / 65535, exact too). Further levels
+    // are averaged in linear light.
+    const size_t bytesPerTexel = srgb ? 8 : 4;
+    if (!srgb) entry.bytes.assign(image.rgba.begin(), image.rgba.end());
+    else for (const vec4& c : level.texels) appendUnorm(entry.bytes, c, true);
+    entry.levels = 1;
+    if (desc.sampler.mipFilter != MipFilter::None) {
         while (level.width > 1 || level.height > 1) {
             level = halve(level);
-            for (const vec4& c : level.texels)
-                mTexels.push_back(packRgba8(srgb ? vec4(linearToSrgb(c.r), linearToSrgb(c.g), linearToSrgb(c.b), c.a) : c));
-            ++gpu.levels;
+            for (const vec4& c : level.texels) appendUnorm(entry.bytes, c, srgb);
+            ++entry.levels;
         }
     }
-    if (mTexels.size() >= (uint64_t(1) << 32) / 4)
-        throwError(data.sourcePath, ": the scene's textures need ", mTexels.size(), " texels with their mip levels; expected fewer than 2^30");
+    mTexelCount += entry.bytes.size() / bytesPerTexel;
+    if (mTexelCount >= (uint64_t(1) << 30))
+        throwError(data.sourcePath, ": the scene's textures need ", mTexelCount, " texels with their mip levels; expected fewer than 2^30");
     const uint32_t index = uint32_t(mTextures.size());
-    mTextures.push_back(gpu);
+    mTextures.push_back(std::move(entry));
     mIndex[key] = index;
     return index;
 }

@@ -1,10 +1,11 @@
 #pragma once
-// Textures as the shaders read them: every mip level of every texture in one buffer of RGBA8
-// texels, with a small descriptor per texture (Shaders/Scene/Textures.glsl samples them).
-// One storage buffer instead of an array of sampled images needs no descriptor indexing and no
-// sampler objects, and filtering is the same code on every device; on lavapipe, whose texture
-// units are software too, it costs nothing a sampler would save (docs/DESIGN.md, "Textures and
-// alpha").
+// The materials' textures as the GPU gets them (Source/Core/SampledTexture.h): every mip level
+// of each texture, with the glTF sampler it is read through. Colour textures (base colour,
+// emissive: sRGB in the file) are decoded to linear light here, exactly, and stored as 16-bit
+// linear texels, so the texture unit filters in linear light without an sRGB format: lavapipe's
+// sRGB decode approximates the transfer function (up to 1.2 % off for dark texels), and 16 bits
+// keep every 8-bit sRGB value to within 8e-6 (docs/DESIGN.md, "Textures and alpha"). Data
+// textures (metallic-roughness, normal) keep their 8-bit values.
 #include "Scene/SceneData.h"
 #include <cstdint>
 #include <map>
@@ -13,19 +14,18 @@
 
 namespace viscache {
 
-/// Host mirror of TextureData in Shaders/Scene/SceneTypes.glsl (std430).
-struct TextureGpu {
-    uint32_t firstTexel = 0;  ///< level 0; level k follows level k-1
+/// One texture's levels, level 0 first, each half the size of the one before (rounded down,
+/// at least 1), rows tightly packed.
+struct TextureLevels {
     uint32_t width = 0, height = 0, levels = 0;
-    uint32_t wrapS = 0, wrapT = 0;
-    uint32_t filters = 0;     ///< bit 0: magnify linear; bit 1: minify linear; bits 2-3: MipFilter
-    uint32_t srgb = 0;        ///< 1: rgb is sRGB-encoded (decoded per texel, before filtering)
+    Sampler sampler;
+    /// true: RGBA16 unorm texels holding linear light (a colour texture); false: RGBA8 as stored.
+    bool linearized = false;
+    std::vector<uint8_t> bytes;
 };
-static_assert(sizeof(TextureGpu) == 32);
 
-/// sRGB transfer functions (IEC 61966-2-1).
+/// sRGB's decoding (IEC 61966-2-1).
 float srgbToLinear(float encoded);
-float linearToSrgb(float linear);
 
 /// The GPU textures a scene's materials need. A glTF texture read as colour (base colour,
 /// emissive: sRGB) and as data (metallic-roughness, normal: linear) gets one entry per reading,
@@ -36,13 +36,14 @@ public:
     /// The entry for SceneData texture `texture` read as sRGB or not, built on first request.
     uint32_t request(const SceneData& data, uint32_t texture, bool srgb);
 
-    const std::vector<uint32_t>& texels() const { return mTexels; }
-    const std::vector<TextureGpu>& textures() const { return mTextures; }
+    const std::vector<TextureLevels>& textures() const { return mTextures; }
+    /// Texels of every level of every entry.
+    uint64_t texelCount() const { return mTexelCount; }
 
 private:
-    std::vector<uint32_t> mTexels;   ///< RGBA8, r in the low byte (GLSL unpackUnorm4x8)
-    std::vector<TextureGpu> mTextures;
+    std::vector<TextureLevels> mTextures;
     std::map<std::pair<uint32_t, bool>, uint32_t> mIndex;
+    uint64_t mTexelCount = 0;
 };
 
 /// The wrap of texel coordinate `i` into [0, n) for `mode` (§3.8.3, as Vulkan's address modes).

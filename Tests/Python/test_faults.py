@@ -25,7 +25,8 @@ CAPTURE_NAME = re.compile(r"^Mogwai\.(ToneMapper\.dst|AccumulatePass\.output)\.(
 INTERRUPTED = re.compile(r"^mogwai: interrupted by (SIG[A-Z]+) after (\d+) frame\(s\); every capture written so far "
                          r"is complete, the end-of-run capture was skipped$", re.M)
 REQUIRED = ["rayQuery", "accelerationStructure", "bufferDeviceAddress", "shaderInt64", "shaderBufferInt64Atomics",
-            "timelineSemaphore", "synchronization2", "VK_KHR_acceleration_structure", "VK_KHR_ray_query",
+            "timelineSemaphore", "synchronization2", "shaderSampledImageArrayNonUniformIndexing",
+            "VK_KHR_acceleration_structure", "VK_KHR_ray_query",
             "VK_KHR_deferred_host_operations"]
 
 
@@ -172,7 +173,7 @@ class DeviceFeatures(unittest.TestCase):
                 lines = result.stderr.splitlines()
                 self.assertEqual(lines[0], "error: no Vulkan device supports what VisCache needs (ray queries, "
                                            "acceleration structures, buffer device address, 64-bit integers and "
-                                           "buffer atomics):", describe(result))
+                                           "buffer atomics, descriptor indexing of sampled images):", describe(result))
                 # One line per device; lavapipe lacks nothing else, so its line names just this one.
                 self.assertTrue(all(re.match(r"^  .+: missing( \S+)+$", line) for line in lines[1:]), describe(result))
                 self.assertTrue(any(line.endswith(f": missing {name}") for line in lines[1:]), describe(result))
