@@ -8,6 +8,11 @@ namespace viscache {
 nlohmann::ordered_json pythonToJson(py::handle value, const std::string& path) {
     using json = nlohmann::ordered_json;
     if (value.is_none()) return nullptr;
+    // An enum value (Falcor's ToneMapOp.Aces, AccumulatePrecision.Single, or a Python enum)
+    // is its name, the string the pass reads; checked first, since pybind enums are also ints.
+    if (py::hasattr(value.get_type(), "__members__") && py::hasattr(value, "name") &&
+        py::isinstance<py::str>(value.attr("name")))
+        return value.attr("name").cast<std::string>();
     // bool before int: Python's bool is a subclass of int, and True must stay a boolean.
     if (py::isinstance<py::bool_>(value)) return value.cast<bool>();
     if (py::isinstance<py::int_>(value)) {

@@ -23,4 +23,17 @@ void Properties::warnUnknownKeys(const std::string& owner) const {
         if (mRead.count(item.key()) == 0) logWarning(owner, ": unknown property '", item.key(), "'");
 }
 
+void Properties::noteUnmodelled(const std::string& owner, const std::string& key, const json& falcorDefault,
+                                const std::string& instead) const {
+    mRead.insert(key);
+    if (!mJson.contains(key)) return;
+    const json& value = mJson.at(key);
+    // 6500 and 6500.0 are one value to a script, and Falcor's scripts print its float
+    // defaults through a double (whiteScale 11.199999809265137 for 11.2f).
+    const bool isDefault = value.is_number() && falcorDefault.is_number()
+                               ? float(value.get<double>()) == float(falcorDefault.get<double>())
+                               : value == falcorDefault;
+    if (!isDefault) logWarning(owner, ": property '", key, "' = ", value.dump(), " is not modelled (Falcor's option); ", instead);
+}
+
 } // namespace viscache

@@ -34,6 +34,12 @@ public:
     const json& toJson() const { return mJson; }
     /// Logs one warning per key that no get() asked for: "<owner>: unknown property 'key'".
     void warnUnknownKeys(const std::string& owner) const;
+    /// A Falcor option the pass accepts but does not model: marks `key` read and, when the
+    /// script set it to something other than Falcor's default `falcorDefault`, logs one warning
+    /// naming it and saying what is done instead. A script that sets Falcor's default asks for
+    /// nothing this renderer does differently, so it stays silent.
+    void noteUnmodelled(const std::string& owner, const std::string& key, const json& falcorDefault,
+                        const std::string& instead) const;
     std::set<std::string> unknownKeys() const;
 
 private:

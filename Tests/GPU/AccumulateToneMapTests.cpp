@@ -155,6 +155,55 @@ TEST_F(AccumulatePassTest, MaxFrameCountHoldsTheMean) {
     EXPECT_EQ(pass->getStatistics().at("accumulatedFrames"), 2.0);
 }
 
+TEST_F(AccumulatePassTest, OverflowModesResetOrTurnIntoAnExponentialMovingAverage) {
+    // Falcor's overflowMode after maxFrameCount = 2 frames of 1 and 3: Reset starts a new mean
+    // with the third frame; EMA weighs it 1/2 (mean 2 → 2 + (100 − 2) / 2 = 51), then 1/2 again.
+    auto out = output(2, 2);
+    auto image = [&](float v) { return texture(2, 2, std::vector<float>(16, v)); };
+    for (const char* mode : {"Reset", "EMA"}) {
+        SCOPED_TRACE(mode);
+        Properties props;
+        props.set("maxFrameCount", 2);
+        props.set("overflowMode", std::string(mode));
+        auto pass = createPass<AccumulatePass>(props);
+        EXPECT_TRUE(props.unknownKeys().empty());
+        accumulate(*pass, image(1.0f), out);
+        accumulate(*pass, image(3.0f), out);
+        const std::vector<float> third = accumulate(*pass, image(100.0f), out);
+        const std::vector<float> fourth = accumulate(*pass, image(0.0f), out);
+        if (std::string(mode) == "Reset") {
+            EXPECT_EQ(third, std::vector<float>(16, 100.0f));
+            EXPECT_EQ(fourth, std::vector<float>(16, 50.0f));
+        } else {
+            EXPECT_EQ(third, std::vector<float>(16, 51.0f));
+            EXPECT_EQ(fourth, std::vector<float>(16, 25.5f));
+        }
+        EXPECT_EQ(pass->getProperties().get<std::string>("overflowMode", ""), mode);
+    }
+    Properties bad;
+    bad.set("overflowMode", std::string("Wrap"));
+    try {
+        createPass<AccumulatePass>(bad);
+        ADD_FAILURE() << "overflowMode Wrap was accepted";
+    } catch (const std::exception& e) {
+        EXPECT_NE(std::string(e.what()).find("'overflowMode' must be \"Stop\", \"Reset\" or \"EMA\", got \"Wrap\""),
+                  std::string::npos) << e.what();
+    }
+}
+
+TEST_F(AccumulatePassTest, FalcorsPrecisionModesAreAcceptedAndTheMeanStaysIncremental) {
+    for (const char* precision : {"Single", "SingleCompensated", "Double"}) {
+        Properties props;
+        props.set("precisionMode", std::string(precision));
+        props.set("autoReset", true);
+        auto pass = createPass<AccumulatePass>(props);
+        EXPECT_TRUE(props.unknownKeys().empty());
+        auto out = output(2, 2);
+        accumulate(*pass, texture(2, 2, std::vector<float>(16, 1.0f)), out);
+        EXPECT_EQ(accumulate(*pass, texture(2, 2, std::vector<float>(16, 2.0f)), out), std::vector<float>(16, 1.5f));
+    }
+}
+
 TEST_F(AccumulatePassTest, DisabledPassCopiesInputAndRestartsWhenEnabled) {
     Properties props;
     props.set("enabled", false);
@@ -197,7 +246,7 @@ TEST_F(AccumulatePassTest, PropertiesRoundTripAndUnknownKeysAreReported) {
     auto pass = createPass<AccumulatePass>(props);
     EXPECT_EQ(props.unknownKeys(), (std::set<std::string>{"maxFrameCout"}));
     const Properties out = pass->getProperties();
-    EXPECT_EQ(keysOf(out), (std::set<std::string>{"enabled", "maxFrameCount"}));
+    EXPECT_EQ(keysOf(out), (std::set<std::string>{"enabled", "maxFrameCount", "overflowMode", "precisionMode"}));
     EXPECT_EQ(out.get<bool>("enabled", true), false);
     EXPECT_EQ(out.get<uint32_t>("maxFrameCount", 0), 64u);
 
@@ -461,8 +510,40 @@ TEST_F(ToneMapperTest, PropertiesRoundTripAndBadValuesNameTheKey) {
         }
     };
     expectError("operator", "Filmic", "Filmic");
+    Properties both;
+    both.set("exposure", 1.0f);
+    both.set("exposureCompensation", 1.0f);
+    try {
+        createPass<ToneMapper>(both);
+        ADD_FAILURE() << "exposure and exposureCompensation together were accepted";
+    } catch (const std::exception& e) {
+        EXPECT_NE(std::string(e.what()).find("are one setting"), std::string::npos) << e.what();
+    }
     expectError("exposure", 100.0, "exposure");
     expectError("clamp", "yes", "clamp");
+}
+
+TEST_F(ToneMapperTest, FalcorsOptionNamesMapToOurs) {
+    // RTXDI.py's ToneMapper: {'autoExposure': False, 'exposureCompensation': 0.0}; and a script
+    // saved by Falcor's UI, which writes every option at its default.
+    Properties props;
+    props.set("exposureCompensation", -2.5);
+    props.set("autoExposure", false);
+    props.set("operator", std::string("Linear"));
+    for (const auto& [key, value] : std::initializer_list<std::pair<const char*, Properties::json>>{
+             {"exposureValue", 0.0}, {"filmSpeed", 100.0}, {"whiteBalance", false}, {"whitePoint", 6500.0},
+             {"clamp", true}, {"whiteMaxLuminance", 1.0}, {"whiteScale", 11.199999809265137}, {"fNumber", 1.0},
+             {"shutter", 1.0}, {"exposureMode", "AperturePriority"}})
+        props.set(key, value);
+    auto pass = createPass<ToneMapper>(props);
+    EXPECT_TRUE(props.unknownKeys().empty());
+    EXPECT_EQ(pass->getExposure(), -2.5f);
+    EXPECT_EQ(pass->getOperator(), ToneMapper::Operator::Linear);
+    for (const char* unmodelled : {"ReinhardModified", "HejiHableAlu", "HableUc2"}) {
+        Properties op;
+        op.set("operator", std::string(unmodelled));
+        EXPECT_EQ(createPass<ToneMapper>(op)->getOperator(), ToneMapper::Operator::Aces) << unmodelled;
+    }
 }
 
 } // namespace

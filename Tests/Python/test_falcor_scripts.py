@@ -72,6 +72,35 @@ class FalcorScriptingApi(unittest.TestCase):
                 self.assertIn(known, message)
 
 
+class FalcorOptionNames(unittest.TestCase):
+    def test_enums_and_their_names_are_one_value(self):
+        tone = falcor.createPass("ToneMapper", {"operator": falcor.ToneMapOp.Reinhard, "exposureCompensation": 1.5})
+        self.assertEqual(tone.getDictionary()["operator"], "Reinhard")
+        self.assertEqual(tone.getDictionary()["exposure"], 1.5)
+        self.assertEqual(falcor.createPass("ToneMapper", {"operator": "Reinhard"}).getDictionary(), tone.getDictionary()
+                         | {"exposure": 0.0})
+        accumulate = falcor.createPass("AccumulatePass", {"overflowMode": falcor.AccumulateOverflowMode.EMA,
+                                                          "precisionMode": falcor.AccumulatePrecision.Single,
+                                                          "maxFrameCount": 8})
+        self.assertEqual(accumulate.getDictionary(), {"enabled": True, "maxFrameCount": 8, "overflowMode": "EMA",
+                                                      "precisionMode": "Single"})
+        with self.assertRaises(falcor.FalcorError) as caught:
+            falcor.createPass("AccumulatePass", {"overflowMode": "Wrap"})
+        self.assertIn("'overflowMode' must be", str(caught.exception))
+
+    def test_unmodelled_options_set_to_other_than_falcors_defaults_are_warned_about_once(self):
+        result = run_mogwai("--headless", "-S", CORNELL_BOX, "-s", script("falcor_options.py"), "--frames", "2",
+                            "--width", "16", "--height", "16")
+        self.assertEqual(result.returncode, 0, describe(result))
+        warnings = [line for line in result.stderr.splitlines() if "is not modelled" in line]
+        self.assertEqual(len(warnings), 3, describe(result))
+        for key in ["'precisionMode' = \"Double\"", "'whiteBalance' = true", "'exposureValue' = 1.0"]:
+            self.assertEqual(sum(key in w for w in warnings), 1, f"{key}: {warnings}")
+        self.assertNotIn("whitePoint", result.stderr)
+        self.assertNotIn("filmSpeed", result.stderr)
+        self.assertNotIn("unknown property", result.stderr)
+
+
 class FalcorStyleScriptRendersLikeOurs(unittest.TestCase):
     def test_same_capture_as_the_graph_written_with_our_api(self):
         """8 frames of CornellBox at 32² through mogwai: the Falcor-style script (createPass,

@@ -244,9 +244,10 @@ class MissingPlugin(unittest.TestCase):
         result = run_mogwai("--headless", "-s", script("unknown_pass.py"),
                             env={"VISCACHE_PLUGIN_PATH": "/nonexistent/first:/nonexistent/second"})
         self.assertEqual(result.returncode, 1, describe(result))
-        self.assertIn("unknown render pass type 'NoSuchPassType': no plugin library NoSuchPassType.so in "
-                      f"/nonexistent/first, /nonexistent/second, {os.path.normpath(plugins)} (searched "
-                      "VISCACHE_PLUGIN_PATH, addSearchPath() directories and the framework's plugins/ directory)",
+        self.assertIn("unknown render pass type 'NoSuchPassType'; the pass types are 'AccumulatePass', 'DirectLighting', "
+                      "'ErrorMeasure', 'GBufferRT', 'ReSTIRDI', 'ToneMapper', 'VisCache' (no plugin library "
+                      f"NoSuchPassType.so in /nonexistent/first, /nonexistent/second, {os.path.normpath(plugins)} (searched "
+                      "VISCACHE_PLUGIN_PATH, addSearchPath() directories and the framework's plugins/ directory))",
                       result.stderr)
 
 

@@ -1,6 +1,8 @@
 #include "RenderPasses/AccumulatePass/AccumulatePass.h"
+#include "Core/Log.h"
 #include "RenderGraph/PluginRegistry.h"
 #include "RenderGraph/RenderPassHelpers.h"
+#include <algorithm>
 #include <limits>
 
 namespace viscache {
@@ -11,6 +13,9 @@ const char* const kShaderFile = "RenderPasses/AccumulatePass/Accumulate.comp";
 // Property keys.
 const char* const kEnabled = "enabled";
 const char* const kMaxFrameCount = "maxFrameCount";
+const char* const kOverflowMode = "overflowMode";
+const char* const kPrecisionMode = "precisionMode";
+const char* const kOverflowNames[] = {"Stop", "Reset", "EMA"}; // AccumulatePass::Overflow order
 
 // The input may have any float format (the shader is compiled for it); the listed format is
 // what the graph allocates when it has to create the input itself.
@@ -43,6 +48,21 @@ std::shared_ptr<AccumulatePass> AccumulatePass::create(std::shared_ptr<Device> d
 AccumulatePass::AccumulatePass(std::shared_ptr<Device> device, const Properties& props) : RenderPass(std::move(device)) {
     mEnabled = props.get<bool>(kEnabled, true);
     mMaxFrameCount = parseFrameCount(props);
+    const std::string overflow = props.get<std::string>(kOverflowMode, kOverflowNames[0]);
+    const auto known = std::find(std::begin(kOverflowNames), std::end(kOverflowNames), overflow);
+    if (known == std::end(kOverflowNames))
+        throwError(kType, ": property '", kOverflowMode, "' must be \"Stop\", \"Reset\" or \"EMA\", got \"", overflow, "\"");
+    mOverflow = Overflow(known - std::begin(kOverflowNames));
+    const std::string precision = props.get<std::string>(kPrecisionMode, "Single");
+    if (precision != "Single" && precision != "SingleCompensated" && precision != "Double")
+        throwError(kType, ": property '", kPrecisionMode, "' must be \"Single\", \"SingleCompensated\" or \"Double\", got \"",
+                   precision, "\"");
+    if (precision != "Single")
+        logWarning(kType, ": property '", kPrecisionMode, "' = \"", precision, "\" is not modelled (Falcor's option); the mean "
+                   "is updated incrementally in single precision, about 6e-5 relative after 10^6 frames");
+    props.noteUnmodelled(kType, "autoReset", true, "the mean restarts when the scene is set or the frame size changes");
+    props.noteUnmodelled(kType, "outputSize", "Default", "the output has the frame's size");
+    props.noteUnmodelled(kType, "outputFormat", "Unknown", "the output is RGBA32Float");
     props.warnUnknownKeys(kType);
 }
 
@@ -50,6 +70,8 @@ Properties AccumulatePass::getProperties() const {
     Properties props;
     props.set(kEnabled, mEnabled);
     props.set(kMaxFrameCount, mMaxFrameCount);
+    props.set(kOverflowMode, std::string(kOverflowNames[uint32_t(mOverflow)]));
+    props.set(kPrecisionMode, std::string("Single"));
     return props;
 }
 
@@ -93,12 +115,11 @@ void AccumulatePass::execute(RenderContext& ctx, const RenderData& renderData) {
 
     Mode mode = Mode::PassThrough;
     if (mEnabled) {
-        if (mMaxFrameCount != 0 && mFrameCount >= mMaxFrameCount) {
-            mode = Mode::Hold;
-        } else {
-            mode = Mode::Accumulate;
-            ++mFrameCount;
-        }
+        mode = Mode::Accumulate;
+        if (mMaxFrameCount == 0 || mFrameCount < mMaxFrameCount) ++mFrameCount;
+        else if (mOverflow == Overflow::Stop) mode = Mode::Hold;
+        else if (mOverflow == Overflow::Reset) mFrameCount = 1; // the first sample replaces the mean
+        // EMA: the count stays at maxFrameCount, so mean += (x − mean) / maxFrameCount.
     }
 
     ComputeVars& vars = mPass->vars();

@@ -14,10 +14,18 @@ namespace viscache {
 /// Non-finite inputs are accumulated like any other value: a NaN makes the mean NaN, which is
 /// the honest answer for a broken sample (the ToneMapper keeps its display finite).
 ///
-/// Properties:
+/// Properties (Falcor's names and defaults):
 ///   enabled        bool, default true: false copies the input to the output unchanged.
-///   maxFrameCount  integer >= 0, frames, default 0 (unlimited): after that many frames the
-///                  mean is held and further inputs are ignored.
+///   maxFrameCount  integer >= 0, frames, default 0 (unlimited): what happens after that many
+///                  frames is overflowMode's.
+///   overflowMode   "Stop" (default: the mean is held, further inputs are ignored), "Reset" (a
+///                  new mean starts), "EMA" (an exponential moving average with weight
+///                  1 / maxFrameCount from then on).
+///   precisionMode  "Single" (default), "SingleCompensated", "Double": the mean is always
+///                  updated incrementally in single precision (Accumulate.comp says why that
+///                  is enough); the other two are accepted with a warning.
+///   autoReset, outputSize, outputFormat: Falcor's, accepted; a value other than Falcor's
+///                  default is warned about and has no effect.
 /// Statistics: "accumulatedFrames", the number of frames in the current mean.
 class AccumulatePass : public RenderPass {
 public:
@@ -49,6 +57,9 @@ public:
     uint32_t getMaxFrameCount() const { return mMaxFrameCount; }
     /// Frames in the current mean.
     uint32_t getFrameCount() const { return mFrameCount; }
+    /// What happens once maxFrameCount frames are in the mean (the property overflowMode).
+    enum class Overflow : uint32_t { Stop = 0, Reset = 1, Ema = 2 };
+    Overflow getOverflowMode() const { return mOverflow; }
 
 private:
     AccumulatePass(std::shared_ptr<Device> device, const Properties& props);
@@ -56,6 +67,7 @@ private:
 
     bool mEnabled = true;
     uint32_t mMaxFrameCount = 0;
+    Overflow mOverflow = Overflow::Stop;
     uint32_t mFrameCount = 0;
 
     std::shared_ptr<ComputePass> mPass;

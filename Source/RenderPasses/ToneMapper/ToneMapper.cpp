@@ -1,4 +1,5 @@
 #include "RenderPasses/ToneMapper/ToneMapper.h"
+#include "Core/Log.h"
 #include "RenderGraph/PluginRegistry.h"
 #include "RenderGraph/RenderPassHelpers.h"
 #include <cmath>
@@ -12,6 +13,7 @@ const char* const kReduceShader = "RenderPasses/ToneMapper/LuminanceReduce.comp"
 
 // Property keys.
 const char* const kExposure = "exposure";
+const char* const kExposureCompensation = "exposureCompensation";
 const char* const kAutoExposure = "autoExposure";
 const char* const kOperator = "operator";
 const char* const kClamp = "clamp";
@@ -53,13 +55,34 @@ std::shared_ptr<ToneMapper> ToneMapper::create(std::shared_ptr<Device> device, c
 }
 
 ToneMapper::ToneMapper(std::shared_ptr<Device> device, const Properties& props) : RenderPass(std::move(device)) {
-    mExposure = props.get<float>(kExposure, 0.0f);
+    // Falcor calls the exposure offset exposureCompensation.
+    if (props.has(kExposure) && props.has(kExposureCompensation))
+        throwError(kType, ": properties '", kExposure, "' and '", kExposureCompensation, "' are one setting; give one");
+    mExposure = props.get<float>(props.has(kExposureCompensation) ? kExposureCompensation : kExposure, 0.0f);
     if (!(std::abs(mExposure) <= kMaxExposureStops))
         throwError(kType, ": property '", kExposure, "' must be in [", -kMaxExposureStops, ", ", kMaxExposureStops,
                    "] EV, got ", mExposure);
     mAutoExposure = props.get<bool>(kAutoExposure, false);
-    mOperator = parseOperator(props.get<std::string>(kOperator, toString(Operator::Aces)));
+    const std::string op = props.get<std::string>(kOperator, toString(Operator::Aces));
+    if (op == "ReinhardModified" || op == "HejiHableAlu" || op == "HableUc2") {
+        logWarning(kType, ": property '", kOperator, "' = \"", op, "\" is not modelled (Falcor's operator); Aces is used");
+        mOperator = Operator::Aces;
+    } else {
+        mOperator = parseOperator(op);
+    }
     mClamp = props.get<bool>(kClamp, true);
+    props.noteUnmodelled(kType, "whiteBalance", false, "no white balance is applied");
+    props.noteUnmodelled(kType, "whitePoint", 6500.0, "no white balance is applied");
+    const char* const noCamera = "exposure is exposureCompensation (and autoExposure) only, no physical camera";
+    props.noteUnmodelled(kType, "exposureValue", 0.0, noCamera);
+    props.noteUnmodelled(kType, "filmSpeed", 100.0, noCamera);
+    props.noteUnmodelled(kType, "fNumber", 1.0, noCamera);
+    props.noteUnmodelled(kType, "shutter", 1.0, noCamera);
+    props.noteUnmodelled(kType, "exposureMode", "AperturePriority", noCamera);
+    props.noteUnmodelled(kType, "whiteMaxLuminance", 1.0, "only Falcor's ReinhardModified operator uses it");
+    props.noteUnmodelled(kType, "whiteScale", 11.2, "only Falcor's Hable operators use it");
+    props.noteUnmodelled(kType, "outputSize", "Default", "the output has the frame's size");
+    props.noteUnmodelled(kType, "outputFormat", "Unknown", "the output is RGBA32Float");
     props.warnUnknownKeys(kType);
 }
 

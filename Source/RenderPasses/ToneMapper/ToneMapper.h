@@ -14,12 +14,18 @@ namespace viscache {
 ///
 /// Properties:
 ///   exposure      number, EV stops in [-64, 64], default 0: the input is scaled by 2^exposure.
+///                 Falcor's name, exposureCompensation, is accepted for it.
 ///   autoExposure  bool, default false: additionally scale so the frame's log-average
 ///                 luminance (finite pixels only) maps to 0.18 (Reinhard et al. 2002); computed
 ///                 on the GPU each frame, so it follows the image without a read-back.
 ///   operator      "Linear" | "Aces" (Narkowicz 2015 fit) | "Reinhard" (on luminance),
 ///                 default "Aces".
 ///   clamp         bool, default true: clamp the operator's output to [0,1] before encoding.
+/// Falcor's other options are accepted, and warned about when a script sets them to other than
+/// Falcor's defaults: the operators ReinhardModified, HejiHableAlu and HableUc2 (Aces is used),
+/// whiteBalance and whitePoint (no white balance), exposureValue, filmSpeed, fNumber, shutter
+/// and exposureMode (no physical camera exposure), whiteMaxLuminance and whiteScale (no
+/// operator of ours uses them), outputSize and outputFormat.
 class ToneMapper : public RenderPass {
 public:
     static constexpr const char* kType = "ToneMapper";
