@@ -126,33 +126,20 @@ void bindDevice(py::module_& module) {
     module.def("device", &currentDevice, "The device RenderGraph(name) creates graphs on (created on first use).");
 }
 
-// Falcor's enums for pass options, as scripts name them (ToneMapOp.Aces); a value converts to
-// its name, the string the pass reads, so a script may write either.
-enum class ToneMapOp { Linear, Reinhard, ReinhardModified, HejiHableAlu, HableUc2, Aces };
-enum class ExposureMode { AperturePriority, ShutterPriority };
-enum class AccumulatePrecision { Double, Single, SingleCompensated };
-enum class AccumulateOverflowMode { Stop, Reset, EMA };
-
-template <typename Enum>
-void bindOptionEnum(py::module_& module, const char* name, std::initializer_list<std::pair<const char*, Enum>> values) {
-    py::enum_<Enum> e(module, name);
-    for (const auto& [valueName, value] : values) e.value(valueName, value);
-}
-
+// Falcor's enums for pass options, as scripts name them (ToneMapOp.Aces): Python enum.Enum
+// classes made with the functional API, since a value only ever travels as its name, the
+// string the pass reads (pythonToJson converts it), so a script may write either. (pybind11's
+// py::enum_ would do as well, but its types outlive the interpreter: LeakSanitizer reports
+// their function records at exit.)
 void bindOptionEnums(py::module_& module) {
-    bindOptionEnum<ToneMapOp>(module, "ToneMapOp",
-                              {{"Linear", ToneMapOp::Linear}, {"Reinhard", ToneMapOp::Reinhard},
-                               {"ReinhardModified", ToneMapOp::ReinhardModified}, {"HejiHableAlu", ToneMapOp::HejiHableAlu},
-                               {"HableUc2", ToneMapOp::HableUc2}, {"Aces", ToneMapOp::Aces}});
-    bindOptionEnum<ExposureMode>(module, "ExposureMode",
-                                 {{"AperturePriority", ExposureMode::AperturePriority},
-                                  {"ShutterPriority", ExposureMode::ShutterPriority}});
-    bindOptionEnum<AccumulatePrecision>(module, "AccumulatePrecision",
-                                        {{"Double", AccumulatePrecision::Double}, {"Single", AccumulatePrecision::Single},
-                                         {"SingleCompensated", AccumulatePrecision::SingleCompensated}});
-    bindOptionEnum<AccumulateOverflowMode>(module, "AccumulateOverflowMode",
-                                           {{"Stop", AccumulateOverflowMode::Stop}, {"Reset", AccumulateOverflowMode::Reset},
-                                            {"EMA", AccumulateOverflowMode::EMA}});
+    const py::object enumType = py::module_::import("enum").attr("Enum");
+    const std::pair<const char*, const char*> enums[] = {
+        {"ToneMapOp", "Linear Reinhard ReinhardModified HejiHableAlu HableUc2 Aces"},
+        {"ExposureMode", "AperturePriority ShutterPriority"},
+        {"AccumulatePrecision", "Double Single SingleCompensated"},
+        {"AccumulateOverflowMode", "Stop Reset EMA"},
+    };
+    for (const auto& [name, values] : enums) module.attr(name) = enumType(name, values, "module"_a = "falcor");
 }
 
 void bindRenderGraph(py::module_& module) {
