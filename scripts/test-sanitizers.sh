@@ -10,7 +10,9 @@
 # instrumented; Tests/CMakeLists.txt preloads the sanitizer runtimes into them) except
 # Python.soak_short: its criterion is resident-memory growth after warm-up, which under ASan
 # measures the quarantine of freed blocks (+625 MiB over 270 frames), not the program; the
-# leak check at exit stands in for it here.
+# leak check at exit stands in for it here. Python.test_falcor_rtxdi_agreement is statistical
+# (nine 64-frame runs compared across seeds) and runs once, in the release stage;
+# Python.test_falcor_rtxdi runs the same passes here.
 # Any report fails the test that produced it: UB aborts (-fno-sanitize-recover), ASan stops at
 # the first error, and LeakSanitizer fails the process at exit. Tests/Sanitizers/lsan.supp
 # suppresses leaks of third-party code only (Mesa, LLVM, Python, numpy, kiwisolver,
@@ -37,6 +39,6 @@ STATISTICAL_TESTS='^GPU\.(ReSTIRDIConvergence(Bias)?Test\.|Shipped/ReSTIRDIConfi
 "${CTEST[@]}" -E "$PYTHON_TESTS|$STATISTICAL_TESTS" "$@"
 # Then everything that runs in python3 (and the runners it starts): stacks 3 frames deep, so
 # that the suppressions for the interpreter's own leaks cannot hide ours (lsan.supp says why).
-ASAN_OPTIONS="$ASAN_OPTIONS:malloc_context_size=3" "${CTEST[@]}" -R "$PYTHON_TESTS" -E '^Python\.soak_short$' "$@"
+ASAN_OPTIONS="$ASAN_OPTIONS:malloc_context_size=3" "${CTEST[@]}" -R "$PYTHON_TESTS" -E '^Python\.(soak_short|test_falcor_rtxdi_agreement)$' "$@"
 end=$(date +%s)
 echo "test-sanitizers: build $((built - start))s, tests $((end - built))s, total $((end - start))s"

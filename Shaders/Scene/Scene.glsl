@@ -202,7 +202,8 @@ float traceOcclusionDistance(vec3 origin, vec3 dir, float tMax) {
     return rayQueryGetIntersectionTEXT(q, true);
 }
 
-SurfaceHit loadSurfaceHit(HitInfo hit, vec3 rayDir) {
+/// The surface at a hit as the mesh stores it: normals not yet turned toward any viewer.
+SurfaceHit loadSurfaceHitUnoriented(HitInfo hit) {
     InstanceData inst = gInstances[hit.instanceIndex];
     MeshData mesh = gMeshes[inst.meshIndex];
     uint base = mesh.firstIndex + 3u * hit.primitiveIndex;
@@ -230,15 +231,22 @@ SurfaceHit loadSurfaceHit(HitInfo hit, vec3 rayDir) {
     // A mirroring instance transform turns the frame's handedness.
     float handedness = (t.w < 0.0) != (determinant(mat3(inst.objectToWorld)) < 0.0) ? -1.0 : 1.0;
     s.tangentW = dot(tW, tW) > 0.0 && isFiniteVec(tW) ? vec4(normalize(tW), handedness) : vec4(0.0);
-    // Both normals face the viewer: the renderer treats every surface as two-sided.
-    if (dot(s.faceNormalW, rayDir) > 0.0) s.faceNormalW = -s.faceNormalW;
     s.normalSign = 1.0;
-    if (dot(s.normW, s.faceNormalW) < 0.0) {
-        s.normW = -s.normW;
-        s.normalSign = -1.0;
-    }
     s.materialIndex = inst.materialIndex;
     return s;
 }
+
+/// Turns both normals toward the side `rayDir` arrives from: the renderer treats every surface
+/// as two-sided.
+SurfaceHit orientTowardRay(SurfaceHit s, vec3 rayDir) {
+    if (dot(s.faceNormalW, rayDir) > 0.0) s.faceNormalW = -s.faceNormalW;
+    if (dot(s.normW, s.faceNormalW) < 0.0) {
+        s.normW = -s.normW;
+        s.normalSign = -s.normalSign;
+    }
+    return s;
+}
+
+SurfaceHit loadSurfaceHit(HitInfo hit, vec3 rayDir) { return orientTowardRay(loadSurfaceHitUnoriented(hit), rayDir); }
 
 #endif

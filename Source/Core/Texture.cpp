@@ -20,6 +20,7 @@ constexpr FormatInfo kFormats[] = {
     {ResourceFormat::RG32Float, "RG32Float", "rg32f", VK_FORMAT_R32G32_SFLOAT, 8, 2},
     {ResourceFormat::R32Float, "R32Float", "r32f", VK_FORMAT_R32_SFLOAT, 4, 1},
     {ResourceFormat::R32Uint, "R32Uint", "r32ui", VK_FORMAT_R32_UINT, 4, 1},
+    {ResourceFormat::RGBA32Uint, "RGBA32Uint", "rgba32ui", VK_FORMAT_R32G32B32A32_UINT, 16, 4},
     {ResourceFormat::RGBA8Unorm, "RGBA8Unorm", "rgba8", VK_FORMAT_R8G8B8A8_UNORM, 4, 4},
 };
 const FormatInfo& info(ResourceFormat f) {
@@ -51,11 +52,11 @@ uint32_t bytesPerPixel(ResourceFormat format) { return info(format).bytes; }
 uint32_t channelCount(ResourceFormat format) { return info(format).channels; }
 const char* toString(ResourceFormat format) { return info(format).name; }
 const char* glslImageFormat(ResourceFormat format) { return info(format).glsl; }
-bool isFloatFormat(ResourceFormat format) { return format != ResourceFormat::R32Uint; }
+bool isFloatFormat(ResourceFormat format) { return format != ResourceFormat::R32Uint && format != ResourceFormat::RGBA32Uint; }
 ResourceFormat parseResourceFormat(const std::string& name) {
     for (auto& i : kFormats)
         if (name == i.name) return i.format;
-    throwError("unknown resource format '", name, "' (expected RGBA32Float, RGBA16Float, RG32Float, R32Float, R32Uint or RGBA8Unorm)");
+    throwError("unknown resource format '", name, "' (expected RGBA32Float, RGBA16Float, RG32Float, R32Float, R32Uint, RGBA32Uint or RGBA8Unorm)");
 }
 
 void recordImageBarrier(VkCommandBuffer cmd, VkImage image, const VkImageSubresourceRange& range, const ImageTransition& t) {
@@ -156,9 +157,10 @@ std::vector<float> Texture::readRGBA() const {
             case ResourceFormat::RGBA32Float:
             case ResourceFormat::RG32Float:
             case ResourceFormat::R32Float: std::memcpy(&o[c], &bytes[(i * channels + c) * 4], 4); break;
-            case ResourceFormat::R32Uint: {
+            case ResourceFormat::R32Uint:
+            case ResourceFormat::RGBA32Uint: { // the integer's value (exact below 2^24)
                 uint32_t u;
-                std::memcpy(&u, &bytes[i * 4], 4);
+                std::memcpy(&u, &bytes[(i * channels + c) * 4], 4);
                 o[c] = float(u);
                 break;
             }

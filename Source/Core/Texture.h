@@ -7,7 +7,7 @@
 namespace viscache {
 
 /// The formats render-pass channels use (storage-image formats every Vulkan 1.3 device has).
-enum class ResourceFormat { RGBA32Float, RGBA16Float, RG32Float, R32Float, R32Uint, RGBA8Unorm };
+enum class ResourceFormat { RGBA32Float, RGBA16Float, RG32Float, R32Float, R32Uint, RGBA32Uint, RGBA8Unorm };
 
 VkFormat toVkFormat(ResourceFormat format);
 uint32_t bytesPerPixel(ResourceFormat format);

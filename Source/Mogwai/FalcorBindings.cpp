@@ -138,6 +138,12 @@ void bindOptionEnums(py::module_& module) {
         {"ExposureMode", "AperturePriority ShutterPriority"},
         {"AccumulatePrecision", "Double Single SingleCompensated"},
         {"AccumulateOverflowMode", "Stop Reset EMA"},
+        {"SamplePattern", "Center DirectX Halton Stratified Uniform"},
+        {"TexLODMode", "Mip0 RayCones RayDiffs"},
+        {"CullMode", "CullNone CullFront CullBack"},
+        {"IOSize", "Default Fixed Full Half Quarter Double"},
+        {"RTXDIMode", "NoResampling SpatialResampling TemporalResampling SpatiotemporalResampling"},
+        {"RTXDIBiasCorrection", "Off Basic Pairwise RayTraced"},
     };
     for (const auto& [name, values] : enums) module.attr(name) = enumType(name, values, "module"_a = "falcor");
 }
@@ -147,7 +153,12 @@ void bindRenderGraph(py::module_& module) {
     py::class_<RenderPass, std::shared_ptr<RenderPass>>(module, "RenderPass", "A pass of a render graph.")
         .def_property_readonly("name", &RenderPass::getName)
         .def_property_readonly("type", &RenderPass::getType)
-        .def_property_readonly("properties", [](const RenderPass& pass) { return jsonToPython(pass.getProperties().toJson()); })
+        .def_property(
+            "properties", [](const RenderPass& pass) { return jsonToPython(pass.getProperties().toJson()); },
+            [](RenderPass& pass, const py::object& dict) {
+                pass.setProperties(toProperties(dict, concat("pass '", pass.getName(), "' properties")));
+            },
+            "The pass's properties; setting them remakes the pass from the new ones in place (as updatePass does).")
         .def_property_readonly("statistics", &RenderPass::getStatistics)
         .def("getDictionary", [](const RenderPass& pass) { return jsonToPython(pass.getProperties().toJson()); },
              "The pass's properties, as Falcor's RenderPass.getDictionary() gives them.")
@@ -155,6 +166,10 @@ void bindRenderGraph(py::module_& module) {
             return concat("<falcor.RenderPass '", pass.getName(), "' of type '", pass.getType(), "'>");
         });
     // Falcor 5-7 scripts: pass = createPass(type, dict), then graph.addPass(pass, name).
+    // Falcor 5-6 scripts build RTXDIPass's options as RTXDIOptions(mode=..., ...); Falcor 7+
+    // scripts as a dict. Both are the same dict here.
+    module.def("RTXDIOptions", [](const py::kwargs& options) { return py::dict(options); },
+               "Falcor's RTXDI options as keyword arguments: the dict RTXDIPass's 'options' takes.");
     module.def("createPass", [](const std::string& type, const py::object& dict) {
         try {
             return PluginRegistry::instance().createPass(type, currentDevice(), toProperties(dict, concat("createPass('", type, "') properties")));

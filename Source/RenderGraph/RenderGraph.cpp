@@ -388,8 +388,14 @@ void RenderGraph::compile(RenderContext& ctx) {
 bool RenderGraph::needsCompile() {
     bool needed = !mCompiled;
     // Every request is consumed, not just the first, so none carries over to the next frame.
-    for (auto& [name, entry] : mPasses)
+    for (auto& [name, entry] : mPasses) {
         if (entry.pass->consumeRecompileRequest()) needed = true;
+        // A pass remade in place (setProperties) has no scene until it is given one again.
+        if (entry.pass->consumeSceneRequest()) {
+            if (mScene) mPassesAwaitingScene.insert(name);
+            needed = true;
+        }
+    }
     return needed;
 }
 

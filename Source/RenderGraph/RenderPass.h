@@ -69,12 +69,31 @@ public:
     virtual void endFrame(RenderContext& ctx) {}
     virtual PassStatistics getStatistics() const { return {}; }
 
+    /// Changes the properties in place (Python's `pass.properties = {...}`): the pass becomes
+    /// what its type makes from `props`, keeping its name and graph, and the graph gives it the
+    /// scene again and recompiles before the next frame. Invalid properties throw and change
+    /// nothing. A pass type that does not support it throws saying so.
+    virtual void setProperties(const Properties& props);
     /// Asks the graph to reflect and compile again before the next execute (I/O changed).
     void requestRecompile() { mRecompileRequested = true; }
     bool consumeRecompileRequest() { bool r = mRecompileRequested; mRecompileRequested = false; return r; }
+    /// Asks the graph to call setScene() again before the next execute (the pass was remade).
+    bool consumeSceneRequest() { bool r = mSceneRequested; mSceneRequested = false; return r; }
 
 protected:
     explicit RenderPass(std::shared_ptr<Device> device) : mDevice(std::move(device)) {}
+    /// setProperties() for a pass type `Pass` with a create(device, props): the fresh pass is
+    /// made first (so invalid properties leave this one as it was), then moved into this one.
+    template <typename Pass> void remakeFrom(const Properties& props) {
+        std::shared_ptr<Pass> fresh = Pass::create(mDevice, props);
+        const std::string type = mType, name = mName, owner = mOwnerGraph;
+        static_cast<Pass&>(*this) = std::move(*fresh);
+        mType = type;
+        mName = name;
+        mOwnerGraph = owner;
+        mSceneRequested = true;
+        mRecompileRequested = true;
+    }
     std::shared_ptr<Device> mDevice;
 
 private:
@@ -82,6 +101,7 @@ private:
     std::string mName;
     std::string mOwnerGraph;
     bool mRecompileRequested = false;
+    bool mSceneRequested = false;
 };
 
 } // namespace viscache

@@ -3,6 +3,7 @@
 // reflect() turns the table into fields. Shaders learn which optional inputs are connected
 // through is_valid_<shaderVariable> defines.
 #include "RenderGraph/RenderPass.h"
+#include <map>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,34 @@ inline void bindChannels(ComputeVars& vars, const ChannelList& channels, const R
         if (!vars.hasVariable(c.shaderVariable)) continue;
         auto tex = renderData[c.name];
         vars.setTexture(c.shaderVariable, tex ? tex : fallback);
+    }
+}
+
+/// Binds every channel to its shader variable, an unconnected one to a scratch image of its
+/// format kept in `scratch` (for shaders that write every output whether connected or not: a
+/// storage image's declared format must match the bound view's).
+inline void bindOutputsOrScratch(ComputeVars& vars, const ChannelList& channels, const RenderData& renderData,
+                                 std::map<ResourceFormat, std::shared_ptr<Texture>>& scratch, const std::shared_ptr<Device>& device) {
+    const uvec2 dims = renderData.getDefaultTextureDims();
+    for (const auto& c : channels) {
+        auto tex = renderData[c.name];
+        if (!tex) {
+            auto& s = scratch[c.format];
+            if (!s || s->width() != dims.x || s->height() != dims.y) s = Texture::create(device, dims.x, dims.y, c.format);
+            tex = s;
+        }
+        vars.setTexture(c.shaderVariable, tex);
+    }
+}
+
+/// Clears every connected channel to zero (Falcor's clearRenderPassChannels), integer formats
+/// with an integer clear.
+inline void clearRenderPassChannels(RenderContext& ctx, const ChannelList& channels, const RenderData& renderData) {
+    for (const auto& c : channels) {
+        auto tex = renderData[c.name];
+        if (!tex) continue;
+        if (isFloatFormat(tex->format())) ctx.clearTexture(*tex, vec4(0.0f));
+        else ctx.clearTextureUint(*tex, uvec4(0));
     }
 }
 

@@ -23,11 +23,12 @@ def mogwai_path():
     return path
 
 
-def run_mogwai(*args, timeout=600, env=None):
-    """Runs the runner with `args` (and extra environment variables `env`); returns the
-    CompletedProcess (text stdout/stderr)."""
+def run_mogwai(*args, timeout=600, env=None, cwd=None):
+    """Runs the runner with `args` (and extra environment variables `env`, in folder `cwd`);
+    returns the CompletedProcess (text stdout/stderr)."""
     environment = dict(os.environ, **(env or {}))
-    return subprocess.run([mogwai_path(), *args], capture_output=True, text=True, timeout=timeout, env=environment)
+    return subprocess.run([mogwai_path(), *args], capture_output=True, text=True, timeout=timeout, env=environment,
+                          cwd=cwd)
 
 
 def script(name):

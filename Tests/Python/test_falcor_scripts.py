@@ -68,7 +68,7 @@ class FalcorScriptingApi(unittest.TestCase):
                 make()
             message = str(caught.exception)
             self.assertIn("unknown render pass type", message)
-            for known in ["'AccumulatePass'", "'GBufferRT'", "'ReSTIRDI'", "'ToneMapper'", "'VisCache'"]:
+            for known in ["'AccumulatePass'", "'GBufferRT'", "'ReSTIRDI'", "'RTXDIPass'", "'ToneMapper'", "'VBufferRT'", "'VisCache'"]:
                 self.assertIn(known, message)
 
 

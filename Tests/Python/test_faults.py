@@ -245,7 +245,7 @@ class MissingPlugin(unittest.TestCase):
                             env={"VISCACHE_PLUGIN_PATH": "/nonexistent/first:/nonexistent/second"})
         self.assertEqual(result.returncode, 1, describe(result))
         self.assertIn("unknown render pass type 'NoSuchPassType'; the pass types are 'AccumulatePass', 'DirectLighting', "
-                      "'ErrorMeasure', 'GBufferRT', 'ReSTIRDI', 'ToneMapper', 'VisCache' (no plugin library "
+                      "'ErrorMeasure', 'GBufferRT', 'RTXDIPass', 'ReSTIRDI', 'ToneMapper', 'VBufferRT', 'VisCache' (no plugin library "
                       f"NoSuchPassType.so in /nonexistent/first, /nonexistent/second, {os.path.normpath(plugins)} (searched "
                       "VISCACHE_PLUGIN_PATH, addSearchPath() directories and the framework's plugins/ directory))",
                       result.stderr)

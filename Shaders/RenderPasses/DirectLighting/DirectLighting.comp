@@ -10,13 +10,8 @@
 #include "Scene/LightSampling.glsl"
 #include "Common/BRDF.glsl"
 #include "Common/Random.glsl"
+#include "Scene/ShadingInputs.glsl"
 
-#ifndef is_valid_gMtlParams
-#define is_valid_gMtlParams 0
-#endif
-#ifndef is_valid_gEmissive
-#define is_valid_gEmissive 0
-#endif
 #ifndef is_valid_gShadowRays
 #define is_valid_gShadowRays 0
 #endif
@@ -30,17 +25,6 @@ layout(std140) uniform DirectLightingParams {
     uint gSamplesPerPixel;
 };
 
-layout(rgba32f) uniform readonly image2D gPosW;
-layout(rgba32f) uniform readonly image2D gNormW;
-layout(rgba32f) uniform readonly image2D gFaceNormalW;
-layout(rgba32f) uniform readonly image2D gAlbedo;
-layout(rgba32f) uniform readonly image2D gViewW;
-#if is_valid_gMtlParams
-layout(rgba32f) uniform readonly image2D gMtlParams;
-#endif
-#if is_valid_gEmissive
-layout(rgba32f) uniform readonly image2D gEmissive;
-#endif
 layout(rgba32f) uniform writeonly image2D gColor;
 #if is_valid_gShadowRays
 layout(r32ui) uniform writeonly uimage2D gShadowRays;
@@ -54,23 +38,15 @@ void main() {
     ivec2 ip = ivec2(pixel);
     uint rays = 0u;
     vec3 L = vec3(0.0);
-    vec4 posW = inside ? imageLoad(gPosW, ip) : vec4(0.0);
-    if (inside && posW.w != 0.0) {
-        vec3 N = imageLoad(gNormW, ip).xyz;
-        vec3 Ng = imageLoad(gFaceNormalW, ip).xyz;
-        vec3 V = imageLoad(gViewW, ip).xyz;
+    PrimaryHit hit;
+    if (inside && loadShadingInputs(ip, gFrameDim, hit)) {
+        vec3 N = hit.N, Ng = hit.faceNormalW, V = hit.viewW;
+        vec4 posW = vec4(hit.posW, 1.0);
         SurfaceMaterial mtl;
-        mtl.baseColor = imageLoad(gAlbedo, ip).rgb;
-        mtl.metallic = 0.0;
-        mtl.roughness = 1.0;
-#if is_valid_gMtlParams
-        vec4 mp = imageLoad(gMtlParams, ip);
-        mtl.metallic = mp.x;
-        mtl.roughness = mp.y;
-#endif
-#if is_valid_gEmissive
-        L += imageLoad(gEmissive, ip).rgb;
-#endif
+        mtl.baseColor = hit.baseColor.rgb;
+        mtl.metallic = hit.metallic;
+        mtl.roughness = hit.roughness;
+        L += hit.emissive;
         uint lightCount = gSceneConstants.lightCount;
         if (lightCount > 0u) {
             SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, 0x4c44u);

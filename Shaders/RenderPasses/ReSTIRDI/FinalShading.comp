@@ -18,6 +18,12 @@ layout(std430) buffer ReservoirsIn { Reservoir gReservoirsIn[]; };
 layout(std430) readonly buffer ReservoirsIn { Reservoir gReservoirsIn[]; };
 #endif
 layout(rgba32f) uniform writeonly image2D gColor;
+#ifndef is_valid_gEmission
+#define is_valid_gEmission 0
+#endif
+#if is_valid_gEmission
+layout(rgba32f) uniform writeonly image2D gEmission;
+#endif
 #ifndef is_valid_gVisCacheDebug
 #define is_valid_gVisCacheDebug 0
 #endif
@@ -26,9 +32,6 @@ layout(rgba32f) uniform writeonly image2D gVisCacheDebug;
 #endif
 
 const uint kStreamFinal = 0x52490004u;
-#if is_valid_gEmissive
-layout(rgba32f) uniform readonly image2D gEmissive;
-#endif
 
 void main() {
     visCacheBeginInvocation();
@@ -39,11 +42,10 @@ void main() {
     vec3 L = vec3(0.0);
     Surface s;
     s.valid = false;
-    if (inside) s = loadSurface(ip);
+    vec3 emissive = vec3(0.0);
+    if (inside) s = loadSurfaceEmitting(ip, emissive);
     if (inside && s.valid) {
-#if is_valid_gEmissive
-        L += imageLoad(gEmissive, ip).rgb;
-#endif
+        L += emissive;
         uint index = pixel.y * gFrameDim.x + pixel.x;
         Reservoir r = gReservoirsIn[index];
         bool store = false;
@@ -109,6 +111,9 @@ void main() {
     if (inside) {
         if (!isFiniteVec(L)) L = vec3(0.0);
         imageStore(gColor, ip, vec4(L, 1.0));
+#if is_valid_gEmission
+        imageStore(gEmission, ip, vec4(emissive, 1.0));
+#endif
         storePrevSurface(ip, s);
 #if is_valid_gVisCacheDebug
         imageStore(gVisCacheDebug, ip, gVisCacheDebugValue);

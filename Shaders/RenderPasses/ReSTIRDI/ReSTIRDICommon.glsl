@@ -19,12 +19,6 @@
 #include "Common/Random.glsl"
 #include "RenderPasses/ReSTIRDI/Reservoir.glsl"
 
-#ifndef is_valid_gMtlParams
-#define is_valid_gMtlParams 0
-#endif
-#ifndef is_valid_gEmissive
-#define is_valid_gEmissive 0
-#endif
 #ifndef is_valid_gMotionVector
 #define is_valid_gMotionVector 0
 #endif
@@ -70,6 +64,7 @@ layout(std140) uniform ReSTIRDIParams {
     uint gHistoryValid;
     uint gFinalVisibilityMaxAge;       // visibility Reuse: frames a stored final visibility stays usable
     float gFinalVisibilityMaxDistance; // ... and pixels it may travel by spatial reuse
+    uint gSpatialIteration;            // which of the frame's spatial passes this is (spatialIterations)
     vec4 gNeeGridOrigin; // visibility NEE++: xyz the low corner of its voxel grid (the scene's bounds), w voxels per axis
     vec4 gNeeGridScale;  // ... xyz voxels per world unit along each axis
 };

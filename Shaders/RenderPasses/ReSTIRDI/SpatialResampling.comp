@@ -37,7 +37,8 @@ void main() {
     Reservoir result = emptyReservoir(0.0);
     if (inside && s.valid) {
         Reservoir current = gReservoirsIn[pixel.y * gFrameDim.x + pixel.x];
-        SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamSpatial);
+        // Each spatial pass of the frame draws its own neighbours (the first keeps kStreamSpatial).
+        SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamSpatial ^ (gSpatialIteration << 16));
         float uCurrent = hasSample(current) ? sampleNext1D(sg) : 0.0;
         // The inputs: neighbours with similar surfaces that hold confidence.
         float M = current.M;

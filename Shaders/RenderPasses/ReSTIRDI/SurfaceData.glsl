@@ -1,37 +1,31 @@
 #ifndef VISCACHE_RESTIRDI_SURFACE_DATA_GLSL
 #define VISCACHE_RESTIRDI_SURFACE_DATA_GLSL
-// The current frame's shading points (GBufferRT channels) and the previous frame's (history
-// images the pass keeps, written by FinalShading), both as Surface.
+// The current frame's shading points (GBufferRT's channels or VBufferRT's V-buffer, through
+// Scene/ShadingInputs.glsl) and the previous frame's (history images the pass keeps, written by
+// FinalShading), both as Surface.
 #include "RenderPasses/ReSTIRDI/ReSTIRDICommon.glsl"
+#include "Scene/ShadingInputs.glsl"
 
-layout(rgba32f) uniform readonly image2D gPosW;
-layout(rgba32f) uniform readonly image2D gNormW;
-layout(rgba32f) uniform readonly image2D gFaceNormalW;
-layout(rgba32f) uniform readonly image2D gAlbedo;
-layout(rgba32f) uniform readonly image2D gViewW;
-#if is_valid_gMtlParams
-layout(rgba32f) uniform readonly image2D gMtlParams;
-#endif
+/// This frame's surface at `pixel`, and its emitted radiance.
+Surface loadSurfaceEmitting(ivec2 pixel, out vec3 emissive) {
+    PrimaryHit hit;
+    Surface s;
+    s.valid = loadShadingInputs(pixel, gFrameDim, hit);
+    s.posW = hit.posW;
+    s.N = hit.N;
+    s.Ng = hit.faceNormalW;
+    s.V = hit.viewW;
+    s.mtl.baseColor = hit.baseColor.rgb;
+    s.mtl.metallic = hit.metallic;
+    s.mtl.roughness = hit.roughness;
+    s.linearZ = s.valid ? linearDepth(s.posW) : 0.0;
+    emissive = s.valid ? hit.emissive : vec3(0.0);
+    return s;
+}
 
 Surface loadSurface(ivec2 pixel) {
-    Surface s;
-    vec4 posW = imageLoad(gPosW, pixel);
-    s.valid = posW.w != 0.0;
-    s.posW = posW.xyz;
-    s.N = imageLoad(gNormW, pixel).xyz;
-    s.Ng = imageLoad(gFaceNormalW, pixel).xyz;
-    s.V = imageLoad(gViewW, pixel).xyz;
-    s.mtl.baseColor = imageLoad(gAlbedo, pixel).rgb;
-    // Without material parameters: a rough dielectric (as DirectLighting).
-    s.mtl.metallic = 0.0;
-    s.mtl.roughness = 1.0;
-#if is_valid_gMtlParams
-    vec4 mp = imageLoad(gMtlParams, pixel);
-    s.mtl.metallic = mp.x;
-    s.mtl.roughness = mp.y;
-#endif
-    s.linearZ = s.valid ? linearDepth(s.posW) : 0.0;
-    return s;
+    vec3 emissive;
+    return loadSurfaceEmitting(pixel, emissive);
 }
 
 #ifdef RESTIRDI_SURFACE_HISTORY

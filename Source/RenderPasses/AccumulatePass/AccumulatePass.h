@@ -33,6 +33,7 @@ public:
     static constexpr const char* kDesc = "Temporal accumulation: running mean of the input over frames";
 
     static std::shared_ptr<AccumulatePass> create(std::shared_ptr<Device> device, const Properties& props);
+    void setProperties(const Properties& props) override { remakeFrom<AccumulatePass>(props); }
 
     RenderPassReflection reflect(const CompileData& compileData) override;
     void execute(RenderContext& ctx, const RenderData& renderData) override;

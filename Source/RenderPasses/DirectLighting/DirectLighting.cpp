@@ -1,19 +1,11 @@
 #include "RenderPasses/DirectLighting/DirectLighting.h"
+#include "Scene/ShadingInputs.h"
 #include "RenderGraph/PluginRegistry.h"
 #include "Scene/Scene.h"
 
 namespace viscache {
 
 namespace {
-const ChannelList kInputChannels = {
-    {"posW", "gPosW", "World-space position (w = 1 on surfaces)"},
-    {"normW", "gNormW", "World-space shading normal"},
-    {"faceNormalW", "gFaceNormalW", "World-space geometric normal"},
-    {"albedo", "gAlbedo", "Base color"},
-    {"viewW", "gViewW", "Direction toward the camera"},
-    {"mtlParams", "gMtlParams", "Metallic, roughness (default: dielectric, roughness 1)", true},
-    {"emissive", "gEmissive", "Emitted radiance, added to the result", true},
-};
 const ChannelList kOutputChannels = {
     {"color", "gColor", "Direct illumination (emission + reflected light)"},
     {"shadowRays", "gShadowRays", "Shadow rays traced per pixel this frame", true, ResourceFormat::R32Uint},
@@ -48,9 +40,9 @@ Properties DirectLighting::getProperties() const {
     return p;
 }
 
-RenderPassReflection DirectLighting::reflect(const CompileData&) {
+RenderPassReflection DirectLighting::reflect(const CompileData& compileData) {
     RenderPassReflection r;
-    addRenderPassInputs(r, kInputChannels);
+    addShadingInputs(r, compileData, kType);
     addRenderPassOutputs(r, kOutputChannels);
     return r;
 }
@@ -70,7 +62,7 @@ void DirectLighting::execute(RenderContext& ctx, const RenderData& renderData) {
     // Specialize to the scene's light types and to which optional channels are connected.
     DefineList defines = mScene->getDefines();
     defines["LIGHT_SAMPLER_POWER"] = mLightSampler == LightSamplerType::Power ? "1" : "0";
-    for (auto& [k, v] : getValidResourceDefines(kInputChannels, renderData)) defines[k] = v;
+    for (auto& [k, v] : getValidResourceDefines(shadingInputChannels(), renderData)) defines[k] = v;
     for (auto& [k, v] : getValidResourceDefines(kOutputChannels, renderData)) defines[k] = v;
     if (!mPass || defines != mPassDefines) {
         mPass = ComputePass::create(mDevice, kShaderFile, defines);
@@ -80,7 +72,7 @@ void DirectLighting::execute(RenderContext& ctx, const RenderData& renderData) {
         mFallbackInput = Texture::create(mDevice, dims.x, dims.y, ResourceFormat::RGBA32Float);
     auto& vars = mPass->vars();
     mScene->bindShaderData(vars);
-    bindChannels(vars, kInputChannels, renderData, mFallbackInput);
+    bindChannels(vars, shadingInputChannels(), renderData, mFallbackInput);
     vars.setTexture("gColor", color);
     if (vars.hasVariable("gShadowRays")) vars.setTexture("gShadowRays", renderData["shadowRays"]);
     vars.setBuffer("DirectLightingCounters", mCounters);

@@ -22,6 +22,7 @@ public:
     static constexpr const char* kDesc = "Direct lighting by next-event estimation with shadow rays";
 
     static std::shared_ptr<DirectLighting> create(std::shared_ptr<Device> device, const Properties& props);
+    void setProperties(const Properties& props) override { remakeFrom<DirectLighting>(props); }
 
     RenderPassReflection reflect(const CompileData& compileData) override;
     void execute(RenderContext& ctx, const RenderData& renderData) override;

@@ -39,6 +39,7 @@ public:
     static constexpr const char* kDesc = "MSE, relative MSE, MAE and non-finite pixels against a reference; per-pixel bias over frames";
 
     static std::shared_ptr<ErrorMeasure> create(std::shared_ptr<Device> device, const Properties& props);
+    void setProperties(const Properties& props) override { remakeFrom<ErrorMeasure>(props); }
 
     RenderPassReflection reflect(const CompileData& compileData) override;
     void compile(RenderContext& ctx, const CompileData& compileData) override;

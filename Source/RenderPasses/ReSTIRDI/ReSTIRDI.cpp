@@ -2,24 +2,17 @@
 #include "Core/Log.h"
 #include "RenderGraph/PluginRegistry.h"
 #include "Scene/Scene.h"
+#include "Scene/ShadingInputs.h"
 #include <cmath>
 
 namespace viscache {
 
 namespace {
-const ChannelList kInputChannels = {
-    {"posW", "gPosW", "World-space position (w = 1 on surfaces)"},
-    {"normW", "gNormW", "World-space shading normal"},
-    {"faceNormalW", "gFaceNormalW", "World-space geometric normal"},
-    {"albedo", "gAlbedo", "Base color"},
-    {"viewW", "gViewW", "Direction toward the camera"},
-    {"mtlParams", "gMtlParams", "Metallic, roughness (default: dielectric, roughness 1)", true},
-    {"emissive", "gEmissive", "Emitted radiance, added to the result", true},
-    {"mvec", "gMotionVector", "Screen-space motion to the previous frame in pixels (default: none)", true,
-     ResourceFormat::RG32Float},
-};
+const ChannelDesc kMotionVectorChannel = {"mvec", "gMotionVector", "Screen-space motion to the previous frame in pixels (default: none)",
+                                         true, ResourceFormat::RG32Float};
 const ChannelList kOutputChannels = {
     {"color", "gColor", "Direct illumination (emission + reflected light)"},
+    {"emission", "gEmission", "Emitted radiance of the surface (the part of color no light sample gives)", true},
     {"shadowRays", "gShadowRays", "Shadow rays this pixel traced this frame, all stages", true, ResourceFormat::R32Uint},
     {"visCacheDebug", "gVisCacheDebug", "Final visibility: cache level used + 1 (0 = miss), µ, p, traced (1/0)", true},
 };
@@ -30,6 +23,7 @@ constexpr VkDeviceSize kReservoirBytes = 32;
 enum CounterSlot : uint32_t { kCandidates = 0, kTemporal, kSpatial, kFinal, kBrdfRays, kSameFrameSkips, kReusedVisibility, kCounterCount };
 constexpr uint32_t kNoLight = 0xffffffffu;
 constexpr uint32_t kMaxSpatialSamples = 32; // = kMaxSpatialSamples in SpatialResampling.comp
+constexpr uint32_t kMaxSpatialIterations = 16;
 
 enum StageIndex : size_t { kStageCandidates = 0, kStageTemporal, kStageSpatial, kStageFinal, kStageFinalTrace };
 constexpr const char* kFinalTraceStage = "finalTrace";
@@ -125,6 +119,7 @@ ReSTIRDI::ReSTIRDI(std::shared_ptr<Device> device, const Properties& props) : Re
                                   {BiasCorrection::Off, BiasCorrection::Basic, BiasCorrection::RayTraced, BiasCorrection::Pairwise});
     mMaxHistoryLength = parseRange<double>(props, "maxHistoryLength", 20.0, 0.0, 1.0e6);
     mSpatialSamples = uint32_t(parseRange<int64_t>(props, "spatialSamples", 1, 1, kMaxSpatialSamples));
+    mSpatialIterations = uint32_t(parseRange<int64_t>(props, "spatialIterations", 1, 1, kMaxSpatialIterations));
     mSpatialRadius = parseRange<double>(props, "spatialRadius", 30.0, 1.0, 1024.0);
     mDepthThreshold = parseRange<double>(props, "depthThreshold", 0.1, 0.0, 1.0e6);
     mNormalThreshold = parseRange<double>(props, "normalThreshold", 0.5, -1.0, 1.0);
@@ -163,6 +158,7 @@ Properties ReSTIRDI::getProperties() const {
     p.set("biasCorrection", std::string(toString(mBiasCorrection)));
     p.set("maxHistoryLength", mMaxHistoryLength);
     p.set("spatialSamples", mSpatialSamples);
+    p.set("spatialIterations", mSpatialIterations);
     p.set("spatialRadius", mSpatialRadius);
     p.set("depthThreshold", mDepthThreshold);
     p.set("normalThreshold", mNormalThreshold);
@@ -175,9 +171,10 @@ Properties ReSTIRDI::getProperties() const {
     return p;
 }
 
-RenderPassReflection ReSTIRDI::reflect(const CompileData&) {
+RenderPassReflection ReSTIRDI::reflect(const CompileData& compileData) {
     RenderPassReflection r;
-    addRenderPassInputs(r, kInputChannels);
+    addShadingInputs(r, compileData, kType);
+    addRenderPassInputs(r, {kMotionVectorChannel});
     addRenderPassOutputs(r, kOutputChannels);
     return r;
 }
@@ -225,9 +222,11 @@ void ReSTIRDI::allocateFrameResources(uvec2 dims) {
 void ReSTIRDI::bindStage(Stage& stage, const RenderData& renderData, uvec2 dims) {
     auto& vars = stage.pass->vars();
     mScene->bindShaderData(vars);
-    bindChannels(vars, kInputChannels, renderData, mFallbackInput);
+    bindChannels(vars, shadingInputChannels(), renderData, mFallbackInput);
+    bindChannels(vars, {kMotionVectorChannel}, renderData, mFallbackInput);
     if (vars.hasVariable("gShadowRays")) vars.setTexture("gShadowRays", renderData["shadowRays"]);
     if (vars.hasVariable("gColor")) vars.setTexture("gColor", renderData["color"]);
+    if (vars.hasVariable("gEmission")) vars.setTexture("gEmission", renderData["emission"]);
     if (vars.hasVariable("gVisCacheDebug")) vars.setTexture("gVisCacheDebug", renderData["visCacheDebug"]);
     if (mCacheTable) mCacheTable->bind(vars);
     const std::pair<const char*, std::shared_ptr<Texture>> history[] = {
@@ -284,7 +283,8 @@ void ReSTIRDI::execute(RenderContext& ctx, const RenderData& renderData) {
     DefineList defines = mScene->getDefines();
     defines["LIGHT_SAMPLER_POWER"] = mLightSampler == LightSamplerType::Power ? "1" : "0";
     defines["RESTIRDI_BRDF_CANDIDATES"] = mInitialBrdfSamples > 0 && mScene->emissiveTriangleCount() > 0 ? "1" : "0";
-    for (auto& [k, v] : getValidResourceDefines(kInputChannels, renderData)) defines[k] = v;
+    for (auto& [k, v] : getValidResourceDefines(shadingInputChannels(), renderData)) defines[k] = v;
+    for (auto& [k, v] : getValidResourceDefines({kMotionVectorChannel}, renderData)) defines[k] = v;
     for (auto& [k, v] : getValidResourceDefines(kOutputChannels, renderData)) defines[k] = v;
 
     // The cache is found through the graph's dictionary (the VisCache pass runs first, ordered
@@ -342,11 +342,21 @@ void ReSTIRDI::execute(RenderContext& ctx, const RenderData& renderData) {
         runStage(ctx, stage, dims);
     }
     if (spatial) {
+        // Spatial-only mode may resample several times (RTXDI's spatialIterations), each pass
+        // reading the last one's reservoirs; the initial and temporal buffers take turns.
+        const uint32_t iterations = temporal ? 1 : mSpatialIterations;
+        std::shared_ptr<Buffer> in = temporal ? mTemporalReservoirs : mInitialReservoirs;
         Stage& stage = mStages[kStageSpatial];
-        bindStage(stage, renderData, dims);
-        stage.pass->vars().setBuffer("ReservoirsIn", temporal ? mTemporalReservoirs : mInitialReservoirs);
-        stage.pass->vars().setBuffer("ReservoirsOut", finalReservoirs);
-        runStage(ctx, stage, dims);
+        for (uint32_t i = 0; i < iterations; ++i) {
+            const bool last = i + 1 == iterations;
+            std::shared_ptr<Buffer> out = last ? finalReservoirs : (in == mInitialReservoirs ? mTemporalReservoirs : mInitialReservoirs);
+            bindStage(stage, renderData, dims);
+            stage.pass->vars().setBuffer("ReservoirsIn", in);
+            stage.pass->vars().setBuffer("ReservoirsOut", out);
+            setIfUsed(stage.pass->vars(), "gSpatialIteration", i);
+            runStage(ctx, stage, dims);
+            in = out;
+        }
     }
     Stage& shading = mStages[kStageFinal];
     bindStage(shading, renderData, dims);

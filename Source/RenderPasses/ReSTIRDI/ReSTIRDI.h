@@ -29,6 +29,8 @@ namespace viscache {
 ///                        already traced the same ray (the pixel kept its own visible sample)
 ///   biasCorrection       "Off" | "Basic" (default) | "RayTraced"
 ///   maxHistoryLength     default 20;  spatialSamples 1..32, default 1;  spatialRadius px, default 30
+///   spatialIterations    1..16, default 1: spatial passes per frame, each resampling the last
+///                        one's result (mode "Spatial" only, as in RTXDI; Spatiotemporal runs one)
 ///   depthThreshold       default 0.1;  normalThreshold default 0.5;  seed default 0
 ///   visibility           "Full" (default: a shadow ray every time) | "Reuse" (RTXDI's
 ///                        final-visibility reuse: biased) | "VisCache" (the cache's unbiased
@@ -57,6 +59,7 @@ public:
     static constexpr uint32_t kNeePlusPlusGridSize = 16;
 
     static std::shared_ptr<ReSTIRDI> create(std::shared_ptr<Device> device, const Properties& props);
+    void setProperties(const Properties& props) override { remakeFrom<ReSTIRDI>(props); }
 
     RenderPassReflection reflect(const CompileData& compileData) override;
     void execute(RenderContext& ctx, const RenderData& renderData) override;
@@ -87,6 +90,7 @@ private:
     BiasCorrection mBiasCorrection = BiasCorrection::Basic;
     double mMaxHistoryLength = 20.0; ///< double: round-trips through the JSON properties exactly
     uint32_t mSpatialSamples = 1;
+    uint32_t mSpatialIterations = 1; ///< spatial passes per frame in mode Spatial (RTXDI's spatialIterations)
     double mSpatialRadius = 30.0; ///< double: round-trips through the JSON properties exactly
     double mDepthThreshold = 0.1; ///< double: round-trips through the JSON properties exactly
     double mNormalThreshold = 0.5; ///< double: round-trips through the JSON properties exactly

@@ -34,6 +34,7 @@ public:
     enum class Operator : uint32_t { Linear = 0, Aces = 1, Reinhard = 2 }; // values match ToneMapper.comp
 
     static std::shared_ptr<ToneMapper> create(std::shared_ptr<Device> device, const Properties& props);
+    void setProperties(const Properties& props) override { remakeFrom<ToneMapper>(props); }
 
     RenderPassReflection reflect(const CompileData& compileData) override;
     void execute(RenderContext& ctx, const RenderData& renderData) override;

@@ -27,6 +27,7 @@ public:
     static constexpr double kDefaultFallbackBoxCrossings = 10.0;
 
     static std::shared_ptr<VisCache> create(std::shared_ptr<Device> device, const Properties& props);
+    void setProperties(const Properties& props) override { remakeFrom<VisCache>(props); }
 
     RenderPassReflection reflect(const CompileData& compileData) override;
     void execute(RenderContext& ctx, const RenderData& renderData) override;

@@ -1,13 +1,12 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// Copies this frame's camera and instance transforms into GBufferHistory after the G-buffer
-// was written, so the next frame can project its surfaces into this frame (motion vectors).
-#include "Scene/Scene.glsl"
-#include "RenderPasses/GBufferRT/GBufferHistory.glsl"
+// Copies this frame's camera and instance transforms into SceneHistory after the primary-ray
+// pass used them, so the next frame can project its surfaces into this frame (motion vectors).
+#include "Scene/SceneHistory.glsl"
 
 layout(local_size_x = 64) in;
 
-layout(std140) uniform SaveHistoryParams {
+layout(std140) uniform SaveSceneHistoryParams {
     uint gInstanceCapacity; // instances the history buffer holds
 };
 

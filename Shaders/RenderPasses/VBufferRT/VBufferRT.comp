@@ -1,0 +1,32 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// One primary ray per pixel (alpha test included); writes which triangle it hit and where
+// (packVBuffer in Scene/PrimaryHit.glsl), motion, view vector and depth.
+#include "Scene/PrimaryHit.glsl"
+#include "Scene/SceneHistory.glsl"
+#include "Scene/PrimaryRay.glsl"
+
+layout(rgba32ui) uniform writeonly uimage2D gVBuffer;
+layout(rg32f) uniform writeonly image2D gMotionVector;
+layout(rgba32f) uniform writeonly image2D gViewW;
+layout(r32f) uniform writeonly image2D gDepth;
+
+void main() {
+    uvec2 pixel = gl_GlobalInvocationID.xy;
+    if (any(greaterThanEqual(pixel, gFrameDim))) return;
+    ivec2 ip = ivec2(pixel);
+    vec2 jitter = primaryRayJitter(pixel);
+    Ray ray = generatePrimaryRay(pixel, gFrameDim, jitter);
+    HitInfo hit;
+    imageStore(gViewW, ip, vec4(-ray.dir, 0.0));
+    if (!traceClosestHit(ray, hit)) {
+        imageStore(gVBuffer, ip, uvec4(0u));
+        imageStore(gMotionVector, ip, vec4(0.0));
+        imageStore(gDepth, ip, vec4(0.0));
+        return;
+    }
+    imageStore(gVBuffer, ip, packVBuffer(hit));
+    vec3 posW = loadSurfaceHitUnoriented(hit).posW;
+    imageStore(gMotionVector, ip, vec4(motionVector(hit, posW, vec2(pixel) + jitter, gFrameDim), 0.0, 0.0));
+    imageStore(gDepth, ip, vec4(hit.t * dot(ray.dir, gSceneConstants.camera.forwardW.xyz)));
+}

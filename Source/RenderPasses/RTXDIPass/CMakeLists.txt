@@ -1,0 +1,1 @@
+add_render_pass(RTXDIPass RTXDIPass.cpp)
