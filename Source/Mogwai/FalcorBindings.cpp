@@ -156,7 +156,12 @@ void bindRenderGraph(py::module_& module) {
         .def_property(
             "properties", [](const RenderPass& pass) { return jsonToPython(pass.getProperties().toJson()); },
             [](RenderPass& pass, const py::object& dict) {
-                pass.setProperties(toProperties(dict, concat("pass '", pass.getName(), "' properties")));
+                const Properties props = toProperties(dict, concat("pass '", pass.getName(), "' properties"));
+                try {
+                    pass.setProperties(props);
+                } catch (const Exception& e) {
+                    throwError("pass '", pass.getName(), "' of type '", pass.getType(), "': cannot set its properties: ", e.what());
+                }
             },
             "The pass's properties; setting them remakes the pass from the new ones in place (as updatePass does).")
         .def_property_readonly("statistics", &RenderPass::getStatistics)

@@ -4,8 +4,7 @@
 namespace viscache {
 
 void RenderPass::setProperties(const Properties&) {
-    throwError("pass '", mName, "' of type '", mType, "' cannot change its properties in place; use RenderGraph.updatePass('", mName,
-               "', {...})");
+    throwError("pass type '", mType, "' cannot change its properties in place; use RenderGraph.updatePass('", mName, "', {...})");
 }
 
 } // namespace viscache

@@ -319,15 +319,27 @@ protected:
         return out;
     }
 
+    /// The pass a pipeline's image comes from.
+    static std::string lightingPass(const std::string& pipeline) {
+        if (pipeline.rfind("DirectLighting", 0) == 0) return "DirectLighting";
+        return pipeline == "RTXDIPass" ? "RTXDIPass" : "ReSTIRDI";
+    }
+
+    /// Pipelines: "DirectLighting", "ReSTIRDI", "ReSTIRDI+VisCache" on GBufferRT's channels;
+    /// "DirectLighting+VBufferRT" and "RTXDIPass" (Falcor's defaults but for RayTraced bias
+    /// correction, which the closed form needs in shadow) on VBufferRT's V-buffer.
     std::shared_ptr<RenderGraph> makeGraph(const std::shared_ptr<Scene>& scene, const std::string& pipeline,
                                            const Properties::json& directLighting) {
         auto g = RenderGraph::create(device, "ClosedForm");
-        g->createPass("GBufferRT", "GBufferRT");
-        const std::string pass = pipeline == "DirectLighting" ? "DirectLighting" : "ReSTIRDI";
+        const bool vbuffer = pipeline == "DirectLighting+VBufferRT" || pipeline == "RTXDIPass";
+        g->createPass(vbuffer ? "VBufferRT" : "GBufferRT", vbuffer ? "VBufferRT" : "GBufferRT");
+        const std::string pass = lightingPass(pipeline);
         if (pass == "DirectLighting") {
             Properties::json props{{"seed", 3}, {"samplesPerPixel", 16}};
             props.update(directLighting);
             g->createPass(pass, pass, Properties(props));
+        } else if (pass == "RTXDIPass") {
+            g->createPass(pass, pass, Properties(Properties::json{{"options", {{"biasCorrection", "RayTraced"}, {"seed", 9}}}}));
         } else {
             const bool cached = pipeline == "ReSTIRDI+VisCache";
             if (cached)
@@ -339,7 +351,11 @@ protected:
                                                       {"cacheSelection", false}, {"seed", 9}}));
             if (cached) g->addEdge("VisCache", pass);
         }
-        connectGBuffer(*g, pass, pass == "ReSTIRDI");
+        if (!vbuffer) connectGBuffer(*g, pass, pass == "ReSTIRDI");
+        else {
+            g->addEdge("VBufferRT.vbuffer", pass + ".vbuffer");
+            if (pass != "DirectLighting") g->addEdge("VBufferRT.mvec", pass + ".mvec");
+        }
         g->markOutput(pass + ".color");
         g->onResize(kDims);
         g->setScene(*ctx, scene);
@@ -350,9 +366,9 @@ protected:
     /// the scene again discards the reservoirs and the cache), the last frame of each kept.
     Samples render(const std::shared_ptr<Scene>& scene, const std::string& pipeline, const Properties::json& directLighting) {
         auto g = makeGraph(scene, pipeline, directLighting);
-        const std::string output = pipeline == "DirectLighting" ? "DirectLighting.color" : "ReSTIRDI.color";
+        const std::string output = lightingPass(pipeline) + ".color";
         Samples s;
-        if (pipeline == "DirectLighting") {
+        if (lightingPass(pipeline) == "DirectLighting") {
             for (int i = 0; i < 64; ++i) {
                 renderFrame(*ctx, *g);
                 s.add(g->getOutput(output)->readRGBA());
@@ -372,7 +388,7 @@ protected:
         return s;
     }
 
-    void check(const LightCase& c) {
+    void check(const LightCase& c, std::vector<std::string> pipelines = {"DirectLighting", "ReSTIRDI", "ReSTIRDI+VisCache"}) {
         auto scene = Scene::create(device, c.data);
         const auto pixels = surfaces(scene);
         std::vector<double> reference(pixels.size(), std::nan(""));
@@ -383,7 +399,7 @@ protected:
             if (!std::isnan(reference[i])) ++compared;
         }
         ASSERT_GT(compared, reference.size() / 2) << c.name << ": too few pixels to compare";
-        for (const char* pipeline : {"DirectLighting", "ReSTIRDI", "ReSTIRDI+VisCache"}) {
+        for (const std::string& pipeline : pipelines) {
             SCOPED_TRACE(std::string(c.name) + " " + pipeline);
             const Samples s = render(scene, pipeline, c.directLighting);
             EXPECT_EQ(s.nonFinite, 0u);
@@ -421,7 +437,7 @@ protected:
             std::cout << "\n";
             EXPECT_GE(fraction, kMinAgreeingFraction);
             // The cache must be what is tested: by each run's last frame it skips most final rays.
-            if (pipeline == std::string("ReSTIRDI+VisCache")) EXPECT_GT(s.skipped, 0.3 * s.lookups);
+            if (pipeline == "ReSTIRDI+VisCache") EXPECT_GT(s.skipped, 0.3 * s.lookups);
             EXPECT_LE(std::abs(m - referenceMean), kAgreementSigmas * meanSE + 1e-3 * referenceMean);
         }
     }
@@ -447,7 +463,11 @@ TEST_F(ClosedFormLightTest, RectangleLight) { check(areaCase("RectangleLight", r
 TEST_F(ClosedFormLightTest, GrazingTriangle) { check(areaCase("GrazingTriangle", grazingEmitter())); }
 TEST_F(ClosedFormLightTest, SpotCone) { check(spotCase()); }
 TEST_F(ClosedFormLightTest, SunAndShadow) { check(sunCase()); }
-TEST_F(ClosedFormLightTest, AlphaMaskedShadow) { check(alphaMaskedSunCase()); }
+// The V-buffer's alpha test is the G-buffer's: the camera sees the ground through the mask's
+// clear texels in both, and the lighting passes rebuild the same surfaces from it.
+TEST_F(ClosedFormLightTest, AlphaMaskedShadow) {
+    check(alphaMaskedSunCase(), {"DirectLighting", "ReSTIRDI", "ReSTIRDI+VisCache", "DirectLighting+VBufferRT", "RTXDIPass"});
+}
 
 // ---- Hard cases (docs/ROBUSTNESS.md, "Numerical hard cases") --------------------------------------
 

@@ -370,6 +370,12 @@ TEST_F(GraphTest, PassAddedAfterSetSceneReceivesTheSceneAtCompile) {
     EXPECT_EQ(statistic("A", "sceneChanges"), 1);
 }
 
+TEST_F(GraphTest, PassTypeThatCannotChangePropertiesInPlaceSaysSoAndPointsToUpdatePass) {
+    channelPass("A", kSource);
+    const std::string message = errorOf([&] { graph->getPass("A")->setProperties(Properties()); });
+    EXPECT_TRUE(contains(message, "pass type 'ChannelPass' cannot change its properties in place; use RenderGraph.updatePass('A', {...})"));
+}
+
 TEST_F(GraphTest, UnknownPropertyWarningNamesTheKey) {
     ::testing::internal::CaptureStderr();
     channelPass("A", R"({"outputs": ["out"], "clearValu": 0.5})");

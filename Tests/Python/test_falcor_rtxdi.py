@@ -35,6 +35,16 @@ def graph_script(body):
     return path
 
 
+def run_graph(body, size=8):
+    """Runs the graph `body` for one frame on CornellBox; returns the CompletedProcess."""
+    path = graph_script(body)
+    try:
+        return run_mogwai("--headless", "-S", CORNELL_BOX, "-s", path, "--frames", "1", "--width", str(size), "--height",
+                          str(size))
+    finally:
+        os.unlink(path)
+
+
 def render(body, outputs, frames=4, size=32, extra=()):
     """Renders the graph `body` on CornellBox; returns {output: image} of the last frame."""
     path = graph_script(body)
@@ -107,23 +117,15 @@ class RTXDIPassOptions(unittest.TestCase):
             self.assertEqual(sum(key in w for w in warnings), 1, f"{key}: {warnings}")
 
     def test_unknown_option_is_warned_about(self):
-        path = graph_script("g.addPass(createPass('VBufferRT'), 'V')\n"
+        result = run_graph("g.addPass(createPass('VBufferRT'), 'V')\n"
                             "g.addPass(createPass('RTXDIPass', {'options': {'candidateCount': 3}}), 'R')\n"
                             "g.addEdge('V.vbuffer', 'R.vbuffer')\ng.markOutput('R.color')")
-        try:
-            result = run_mogwai("--headless", "-S", CORNELL_BOX, "-s", path, "--frames", "1", "--width", "8", "--height", "8")
-        finally:
-            os.unlink(path)
         self.assertEqual(result.returncode, 0, describe(result))
         self.assertIn("RTXDIPass: unknown option 'candidateCount' in 'options'", result.stderr)
 
     def test_rtxdipass_needs_the_vbuffer(self):
-        path = graph_script("g.addPass(createPass('GBufferRT'), 'G')\ng.addPass(createPass('RTXDIPass'), 'R')\n"
+        result = run_graph("g.addPass(createPass('GBufferRT'), 'G')\ng.addPass(createPass('RTXDIPass'), 'R')\n"
                             "g.addEdge('G.mvec', 'R.mvec')\ng.markOutput('R.color')")
-        try:
-            result = run_mogwai("--headless", "-S", CORNELL_BOX, "-s", path, "--frames", "1", "--width", "8", "--height", "8")
-        finally:
-            os.unlink(path)
         self.assertNotEqual(result.returncode, 0, describe(result))
         self.assertIn("vbuffer", result.stderr)
         self.assertNotIn("posW", result.stderr, "Falcor's pass has no G-buffer inputs to ask for")
@@ -131,12 +133,8 @@ class RTXDIPassOptions(unittest.TestCase):
 
 class RTXDIPassChannels(unittest.TestCase):
     def test_falcors_demodulated_outputs_are_not_there_and_say_so(self):
-        path = graph_script("g.addPass(createPass('VBufferRT'), 'V')\ng.addPass(createPass('RTXDIPass'), 'R')\n"
+        result = run_graph("g.addPass(createPass('VBufferRT'), 'V')\ng.addPass(createPass('RTXDIPass'), 'R')\n"
                             "g.addEdge('V.vbuffer', 'R.vbuffer')\ng.markOutput('R.diffuseIllumination')")
-        try:
-            result = run_mogwai("--headless", "-S", CORNELL_BOX, "-s", path, "--frames", "1", "--width", "8", "--height", "8")
-        finally:
-            os.unlink(path)
         self.assertNotEqual(result.returncode, 0, describe(result))
         self.assertIn("diffuseIllumination", result.stderr)
         self.assertIn("emission", result.stderr, "the error lists the outputs there are")
@@ -209,13 +207,9 @@ class VBufferAsTheGBuffersAlternative(unittest.TestCase):
         self.compare("ReSTIRDI", 4)
 
     def test_both_kinds_connected_is_refused(self):
-        path = graph_script("g.addPass(createPass('VBufferRT'), 'V')\ng.addPass(createPass('GBufferRT'), 'G')\n"
+        result = run_graph("g.addPass(createPass('VBufferRT'), 'V')\ng.addPass(createPass('GBufferRT'), 'G')\n"
                             "g.addPass(createPass('DirectLighting'), 'L')\n" + GBUFFER_EDGES.replace("'L.", "'L.")
                             .replace("GBufferRT.", "G.") + "\ng.addEdge('V.vbuffer', 'L.vbuffer')\ng.markOutput('L.color')")
-        try:
-            result = run_mogwai("--headless", "-S", CORNELL_BOX, "-s", path, "--frames", "1", "--width", "8", "--height", "8")
-        finally:
-            os.unlink(path)
         self.assertNotEqual(result.returncode, 0, describe(result))
         self.assertIn("input 'posW' and input 'vbuffer' are both connected", result.stderr)
 
