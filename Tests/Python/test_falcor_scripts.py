@@ -105,10 +105,18 @@ class FalcorStyleScriptRendersLikeOurs(unittest.TestCase):
     def test_same_capture_as_the_graph_written_with_our_api(self):
         """8 frames of CornellBox at 32² through mogwai: the Falcor-style script (createPass,
         addPass, updatePass, addFrames) and scripts/graphs/ReSTIRDI.py give the same pixels."""
+        self.check_same_capture("falcor_style_restir.py", "ReSTIRDI.py")
+
+    def test_same_capture_with_an_execution_edge_and_enums(self):
+        """The shipped default graph: Falcor-style (execution edge, enums, addFrames) against
+        scripts/graphs/ReSTIRDI_VisCache.py, the same pixels."""
+        self.check_same_capture("falcor_style_viscache.py", "ReSTIRDI_VisCache.py")
+
+    def check_same_capture(self, falcor_script, our_script):
         images = {}
         with tempfile.TemporaryDirectory() as out:
-            for name, path in [("falcor", script("falcor_style_restir.py")),
-                               ("ours", os.path.join(SOURCE_DIR, "scripts", "graphs", "ReSTIRDI.py"))]:
+            for name, path in [("falcor", script(falcor_script)),
+                               ("ours", os.path.join(SOURCE_DIR, "scripts", "graphs", our_script))]:
                 folder = os.path.join(out, name)
                 result = run_mogwai("--headless", "-S", CORNELL_BOX, "-s", path, "--frames", "8", "--width", "32",
                                     "--height", "32", "--output-dir", folder, "--validation")
