@@ -154,6 +154,18 @@ TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalRayTracedMatchesTheReferenceOnPill
     std::cout << "  " << secondsSince(t0) << " s\n";
 }
 
+/// RTXDI's spatial-only mode resamples several times a frame (spatialIterations; RTXDIPass's
+/// default is 5): each pass reuses the last one's reservoirs with neighbours of its own, and with
+/// ray-traced MIS the chain stays unbiased.
+TEST_F(ReSTIRDIConvergenceTest, SpatialFiveIterationsRayTracedMatchesTheReferenceOnPillars) {
+    auto t0 = std::chrono::steady_clock::now();
+    auto scene = load("Pillars");
+    Moments ref = reference(scene);
+    const json props{{"mode", "Spatial"}, {"spatialIterations", 5}, {"biasCorrection", "RayTraced"}, {"seed", 11}};
+    expectUnbiased("Pillars", "Spatial x5 RayTraced (64 runs x 4 frames)", independentRuns(scene, props, kRuns, kFramesPerRun), ref);
+    std::cout << "  " << secondsSince(t0) << " s\n";
+}
+
 /// A scene where every light sees every shading point: a glossy ground under six emissive quads
 /// of different sizes and colours, all at one height (a shadow ray to one ends before the plane
 /// of the others), and four point lights. Visibility is 1 everywhere, so the pairwise MIS weights

@@ -424,6 +424,7 @@ TEST_F(ReSTIRDITest, PropertiesRoundTrip) {
                            {"biasCorrection", "RayTraced"},
                            {"maxHistoryLength", 10.0},
                            {"spatialSamples", 3},
+                           {"spatialIterations", 4},
                            {"spatialRadius", 12.0},
                            {"depthThreshold", 0.05},
                            {"normalThreshold", 0.9},
@@ -445,7 +446,7 @@ TEST_F(ReSTIRDITest, PropertiesRoundTrip) {
     for (auto it = defaultJson.begin(); it != defaultJson.end(); ++it) keys.push_back(it.key());
     EXPECT_EQ(keys, (std::vector<std::string>{"mode", "lightSampler", "initialLightSamples", "initialBrdfSamples",
                                               "candidateVisibility", "cachedCandidateVisibility", "sameFrameSkip", "biasCorrection", "maxHistoryLength", "spatialSamples",
-                                              "spatialRadius", "depthThreshold", "normalThreshold", "seed",
+                                              "spatialIterations", "spatialRadius", "depthThreshold", "normalThreshold", "seed",
                                               "visibility", "finalVisibilityMaxAge", "finalVisibilityMaxDistance",
                                               "discardInvisibleSamples", "cacheSelection"}));
     EXPECT_EQ(defaultJson["mode"], "Spatiotemporal");
