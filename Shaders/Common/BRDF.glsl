@@ -27,7 +27,9 @@ vec3 evalBrdfCosine(SurfaceMaterial m, vec3 N, vec3 V, vec3 L) {
     float NdotL = dot(N, L), NdotV = dot(N, V);
     if (NdotL <= 0.0 || NdotV <= 0.0) return vec3(0.0);
     vec3 H = normalize(V + L);
-    float NdotH = max(dot(N, H), 0.0), VdotH = max(dot(V, H), 0.0);
+    // Clamped to [0, 1]: rounding can put V·H a little above 1, and pow() of the negative
+    // 1 - V·H is undefined in GLSL (NaN on lavapipe), which a Schlick term must never see.
+    float NdotH = max(dot(N, H), 0.0), VdotH = clamp(dot(V, H), 0.0, 1.0);
     float roughness = clamp(m.roughness, 0.02, 1.0); // below ~0.02 GGX is a delta the lights cannot hit
     float alpha2 = roughness * roughness * roughness * roughness;
     vec3 f0 = mix(vec3(0.04), m.baseColor, m.metallic);

@@ -64,3 +64,14 @@ private:
 
 /// Declares the plugin entry point of a pass library.
 #define VISCACHE_PLUGIN_EXPORT extern "C" __attribute__((visibility("default")))
+
+/// The whole entry point of a plugin library that holds one pass type, `PassClass` (with kType,
+/// kDesc and create(device, props)): write `VISCACHE_REGISTER_PASS(viscache::MyPass)` once, after
+/// the class's namespace, in the pass's .cpp.
+#define VISCACHE_REGISTER_PASS(PassClass)                                                                          \
+    VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry& registry) {                               \
+        registry.registerPass(PassClass::kType, PassClass::kDesc,                                                  \
+                              [](std::shared_ptr<viscache::Device> d, const viscache::Properties& p) {            \
+                                  return PassClass::create(std::move(d), p);                                      \
+                              });                                                                                  \
+    }

@@ -5,9 +5,11 @@
 #include "Core/Log.h"
 #include "RenderGraph/RenderGraph.h"
 #include "Scene/Scene.h"
+#include "Support/Convergence.h"
 #include "Support/GpuTest.h"
 #include "Support/TestScenes.h"
 #include <cmath>
+#include <iostream>
 
 namespace viscache::test {
 namespace {
@@ -103,6 +105,7 @@ protected:
         graph.endFrame(*ctx);
         Frame f;
         f.stats = graph.getStatistics().at("ReSTIRDI");
+        EXPECT_EQ(f.stats.at("nonFiniteValues"), 0.0) << "NaN or Inf values met and written as zero";
         if (readImages) {
             f.color = graph.getOutput("ReSTIRDI.color")->readRGBA();
             std::vector<float> rays = graph.getOutput("ReSTIRDI.shadowRays")->readRGBA();
@@ -115,6 +118,13 @@ protected:
         double s = 0;
         for (float x : v) s += x;
         return s;
+    }
+    /// The sum of the red, green and blue channels of an RGBA image (alpha, 1 everywhere, left out).
+    static double sumRgb(const std::vector<float>& rgba) {
+        double total = 0;
+        for (size_t i = 0; i < rgba.size(); ++i)
+            if (i % 4 != 3) total += rgba[i];
+        return total;
     }
 
     /// Per-stage counts of the last frame after `frames` frames of `props` on the unoccluded
@@ -370,16 +380,19 @@ TEST_F(ReSTIRDITest, NoResamplingRisIsUnbiasedAgainstDirectLighting) {
 // ---- Finite output ------------------------------------------------------------------------------
 
 TEST_F(ReSTIRDITest, EveryModeAndBiasCorrectionWritesFiniteColor) {
+    // Finite, and not finite by being black: every combination lights the scene, and meets no
+    // NaN or Inf on the way (renderFrame asserts nonFiniteValues 0, which the written image,
+    // sanitized by the shaders, cannot show).
     auto scene = Scene::create(device, makeSceneData({true, true}));
     for (const char* mode : {"NoResampling", "Temporal", "Spatial", "Spatiotemporal"}) {
-        for (const char* bias : {"Off", "Basic", "RayTraced"}) {
+        for (const char* bias : {"Off", "Basic", "Pairwise", "RayTraced"}) {
             SCOPED_TRACE(std::string(mode) + " / " + bias);
             auto graph = makeGraph(props({{"mode", mode}, {"biasCorrection", bias}, {"spatialSamples", 2}}), scene, uvec2(24, 20));
             double total = 0;
             for (int frame = 0; frame < 3; ++frame) {
                 Frame f = renderFrame(*graph);
                 for (float v : f.color) ASSERT_TRUE(std::isfinite(v));
-                total = sum(f.color);
+                total = sumRgb(f.color);
             }
             EXPECT_GT(total, 0.0);
         }
@@ -387,27 +400,29 @@ TEST_F(ReSTIRDITest, EveryModeAndBiasCorrectionWritesFiniteColor) {
 }
 
 TEST_F(ReSTIRDITest, ReuseConvergesToTheReferenceImageMean) {
-    // Temporal and spatial reuse with ray-traced MIS weights estimate the same integral; the
-    // image mean over frames (correlated over time, so only a loose bound) matches DirectLighting's.
+    // Temporal and spatial reuse with ray-traced MIS weights estimate the same integral as
+    // DirectLighting. Reuse correlates consecutive frames, so the samples are independent runs
+    // (setting the scene again discards every reservoir and the history; 4 frames each, the
+    // last kept), against independent 64-spp DirectLighting frames: the image means (luminance
+    // of RGB) must agree within 4.5 standard errors of their difference. One SE is 0.08-0.31 %
+    // here, so a bias of (4.5 + 1.3) SE, 0.5-1.8 %, is detected with 90 % power; Basic in the
+    // place of RayTraced measured -0.64 +- 0.17 % (Spatial) and -1.40 +- 0.29 % (Spatiotemporal,
+    // 4.8 SE: the test fails).
     auto scene = Scene::create(device, makeSceneData({true, false}));
-    auto direct = RenderGraph::create(device, "Reference");
-    direct->createPass("GBufferRT", "GBufferRT");
-    direct->createPass("DirectLighting", "DirectLighting", props({{"samplesPerPixel", 256}}));
-    for (const char* c : kGBufferChannels) direct->addEdge(std::string("GBufferRT.") + c, std::string("DirectLighting.") + c);
-    direct->markOutput("DirectLighting.color");
-    direct->onResize(kDims);
-    direct->setScene(*ctx, scene);
-    ctx->begin();
-    direct->execute(*ctx);
-    ctx->submit();
-    const double reference = sum(direct->getOutput("DirectLighting.color")->readRGBA());
+    const Moments reference = directLightingReference(device, *ctx, scene, kDims, 16);
     for (const char* mode : {"Temporal", "Spatial", "Spatiotemporal"}) {
         SCOPED_TRACE(mode);
         auto graph = makeGraph(props({{"mode", mode}, {"biasCorrection", "RayTraced"}}), scene, kDims);
-        double total = 0;
-        constexpr int kFrames = 24;
-        for (int i = 0; i < kFrames; ++i) total += sum(renderFrame(*graph).color) / kFrames;
-        EXPECT_NEAR(total / reference, 1.0, 0.03);
+        Moments estimate;
+        for (int run = 0; run < 64; ++run) {
+            graph->setScene(*ctx, scene);
+            Frame f;
+            for (int frame = 0; frame < 4; ++frame) f = renderFrame(*graph);
+            estimate.add(f.color);
+        }
+        const Agreement a = compare(estimate, reference);
+        std::cout << mode << ": " << a << "\n";
+        EXPECT_LE(std::abs(a.relativeBias), kAgreementSigmas * a.relativeSE) << a;
     }
 }
 

@@ -96,6 +96,14 @@ void renderFrame(RenderContext& ctx, RenderGraph& g) {
     }
     ctx.submit();
     g.endFrame(ctx);
+    expectNoNonFiniteValues(g);
+}
+
+void expectNoNonFiniteValues(const RenderGraph& g) {
+    for (const auto& [pass, stats] : g.getStatistics()) {
+        auto it = stats.find("nonFiniteValues");
+        if (it != stats.end()) EXPECT_EQ(it->second, 0.0) << g.getName() << "." << pass << " met NaN or Inf values and wrote them as zero";
+    }
 }
 
 Moments directLightingReference(const std::shared_ptr<Device>& device, RenderContext& ctx,

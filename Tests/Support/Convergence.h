@@ -69,6 +69,10 @@ Agreement expectUnbiased(const std::string& label, const Moments& estimate, cons
 void connectGBuffer(RenderGraph& g, const std::string& pass, bool motionVectors);
 /// Records, submits (waiting for the GPU) and ends one frame of `g`.
 void renderFrame(RenderContext& ctx, RenderGraph& g);
+/// Fails the test if a pass of `g` reports NaN or Inf values met in its last frame (statistic
+/// "nonFiniteValues"): the passes write such values as zero, so the image alone cannot show them.
+/// renderFrame() checks it after every frame.
+void expectNoNonFiniteValues(const RenderGraph& g);
 /// `frames` independent frames of kReferenceSpp-sample next-event estimation (DirectLighting,
 /// its own seed) at `dims`.
 Moments directLightingReference(const std::shared_ptr<Device>& device, RenderContext& ctx,

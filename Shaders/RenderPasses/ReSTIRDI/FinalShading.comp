@@ -34,10 +34,10 @@ layout(rgba32f) uniform writeonly image2D gVisCacheDebug;
 const uint kStreamFinal = 0x52490004u;
 
 void main() {
-    visCacheBeginInvocation();
-    uvec2 pixel = gl_GlobalInvocationID.xy;
-    bool inside = all(lessThan(pixel, gFrameDim));
-    ivec2 ip = ivec2(pixel);
+    uvec2 pixel;
+    ivec2 ip;
+    bool inside;
+    beginPixelStage(pixel, ip, inside);
     uint rays = 0u, skips = 0u, reused = 0u;
     vec3 L = vec3(0.0);
     Surface s;
@@ -51,8 +51,8 @@ void main() {
         bool store = false;
         if (hasSample(r)) {
             LightPoint lp = evalLightPoint(r.lightIndex, r.uv, s.posW);
-            vec3 contribution = unshadowedContribution(s, lp) * r.W;
-            if (isFiniteVec(contribution) && any(greaterThan(contribution, vec3(0.0)))) {
+            vec3 contribution = finiteOrZero(unshadowedContribution(s, lp) * r.W);
+            if (any(greaterThan(contribution, vec3(0.0)))) {
 #if RESTIRDI_SAME_FRAME_SKIP
                 if ((r.flags & kReservoirVisibleHere) != 0u) {
                     // This frame's candidate test traced this very ray and found it visible.
@@ -109,7 +109,7 @@ void main() {
 #endif
     }
     if (inside) {
-        if (!isFiniteVec(L)) L = vec3(0.0);
+        L = finiteOrZero(L); // never written non-finite; counted (nonFiniteValues) instead
         imageStore(gColor, ip, vec4(L, 1.0));
 #if is_valid_gEmission
         imageStore(gEmission, ip, vec4(emissive, 1.0));
@@ -123,5 +123,5 @@ void main() {
     countEvents(kCounterSameFrameSkips, skips);
     countEvents(kCounterReusedVisibility, reused);
     submitFinalTraceRequest(); // compacted tracing: the rays this stage decided to trace
-    visCacheEndInvocation();
+    endStage();
 }

@@ -31,8 +31,8 @@ void main() {
         visCacheRecord(q, visible, hitT, visCacheFrameJitter(), uintBitsToFloat(r.pixelU.y), gVisCacheParams, gVisCacheStats);
         float mu = r.posMu.w, p = r.normalP.w;
         vec3 L = imageLoad(gColor, ip).rgb + r.weight.rgb * (((visible ? 1.0 : 0.0) - mu) / p);
-        // As FinalShading: a non-finite pixel is written as black, never propagated.
-        imageStore(gColor, ip, vec4(isFiniteVec(L) ? L : vec3(0.0), 1.0));
+        // As FinalShading: a non-finite pixel is written as black and counted, never propagated.
+        imageStore(gColor, ip, vec4(finiteOrZero(L), 1.0));
 #if RESTIRDI_DISCARD_INVISIBLE
         // discardInvisibleSamples, as in FinalShading: the traced sample is occluded here.
         if (!visible) {
@@ -42,5 +42,5 @@ void main() {
 #endif
     }
     countRays(kCounterFinal, rays, ip, inside, false);
-    visCacheEndInvocation();
+    endStage();
 }

@@ -47,10 +47,10 @@ bool brdfRayLightSample(Surface s, vec3 dir, out uint lightIndex, out vec2 uv) {
 #endif
 
 void main() {
-    visCacheBeginInvocation();
-    uvec2 pixel = gl_GlobalInvocationID.xy;
-    bool inside = all(lessThan(pixel, gFrameDim));
-    ivec2 ip = ivec2(pixel);
+    uvec2 pixel;
+    ivec2 ip;
+    bool inside;
+    beginPixelStage(pixel, ip, inside);
     uint shadowRays = 0u, brdfRays = 0u;
     Surface s;
     s.valid = false;
@@ -107,5 +107,5 @@ void main() {
     if (inside) gReservoirsOut[pixel.y * gFrameDim.x + pixel.x] = result;
     countRays(kCounterCandidates, shadowRays, ip, inside, true);
     countRays(kCounterBrdfRays, brdfRays, ip, inside, false);
-    visCacheEndInvocation();
+    endStage();
 }

@@ -26,20 +26,7 @@
 #define is_valid_gShadowRays 0
 #endif
 
-// Values of gBiasCorrection (ReSTIRDI.h, BiasCorrection).
-const uint kBiasCorrectionOff = 0u;
-const uint kBiasCorrectionBasic = 1u;
-const uint kBiasCorrectionRayTraced = 2u;
-const uint kBiasCorrectionPairwise = 3u;
-
-// Slots of ReSTIRDICounters (ReSTIRDI.cpp, CounterSlot).
-const uint kCounterCandidates = 0u;
-const uint kCounterTemporal = 1u;
-const uint kCounterSpatial = 2u;
-const uint kCounterFinal = 3u;
-const uint kCounterBrdfRays = 4u;
-const uint kCounterSameFrameSkips = 5u;    // final evaluations answered by this frame's candidate test
-const uint kCounterReusedVisibility = 6u;  // final evaluations answered by a stored visibility (Reuse)
+#include "RenderPasses/ReSTIRDI/Constants.glsl" // bias corrections, counter slots
 
 // Random streams: each stage draws its own numbers.
 const uint kStreamInitial = 0x52490001u;
@@ -69,17 +56,35 @@ layout(std140) uniform ReSTIRDIParams {
     vec4 gNeeGridScale;  // ... xyz voxels per world unit along each axis
 };
 
-layout(std430) buffer ReSTIRDICounters { uint64_t gRayCounts[8]; };
+layout(std430) buffer ReSTIRDICounters { uint64_t gRayCounts[kCounterCount]; };
 
 #if is_valid_gShadowRays
 layout(r32ui) uniform uimage2D gShadowRays;
 #endif
 
-/// Adds `n` to counter `slot` with one atomic per subgroup (lavapipe's contended atomics are
-/// slow, LAVAPIPE.md). Call from uniform control flow.
+/// Adds `n` to counter `slot` with one atomic per subgroup (on lavapipe a contended atomic costs
+/// about as much as the work around it, so one per lane would show in the frame time). Call
+/// from uniform control flow.
 void countEvents(uint slot, uint n) {
     uint sum = subgroupAdd(n);
     if (subgroupElect() && sum > 0u) atomicAdd(gRayCounts[slot], uint64_t(sum));
+}
+
+/// NaN and Inf values this invocation met and replaced by zero. The stages never write a
+/// non-finite pixel, so a finite image proves nothing about them: this count (statistic
+/// "nonFiniteValues") is what a test asserts to be zero.
+uint gNonFiniteValues = 0u;
+
+/// `c` where it is finite, else zero, counted.
+vec3 finiteOrZero(vec3 c) {
+    if (isFiniteVec(c)) return c;
+    ++gNonFiniteValues;
+    return vec3(0.0);
+}
+float finiteOrZero(float x) {
+    if (!(isnan(x) || isinf(x))) return x;
+    ++gNonFiniteValues;
+    return 0.0;
 }
 
 /// Adds this lane's rays to the stage's counter and to the pixel's shadowRays texel. Call from
@@ -190,8 +195,7 @@ LightPoint evalLightPointPrev(uint lightIndex, vec2 uv, vec3 posW) {
 /// BRDF·cos·Le·G without visibility; zero below the geometric surface (as DirectLighting).
 vec3 unshadowedContribution(Surface s, LightPoint lp) {
     if (!s.valid || !lp.valid || dot(lp.dir, s.Ng) <= 0.0) return vec3(0.0);
-    vec3 c = evalBrdfCosine(s.mtl, s.N, s.V, lp.dir) * lp.radianceG;
-    return isFiniteVec(c) ? max(c, vec3(0.0)) : vec3(0.0);
+    return max(finiteOrZero(evalBrdfCosine(s.mtl, s.N, s.V, lp.dir) * lp.radianceG), vec3(0.0));
 }
 
 // ---- Shadow rays ------------------------------------------------------------------------------
@@ -216,10 +220,28 @@ bool traceShadowRayPrev(Surface s, LightPoint lp) {
 // ---- The visibility cache hooks (selection and final visibility) ------------------------------
 #include "RenderPasses/ReSTIRDI/VisCacheHooks.glsl"
 
+// ---- Stage prologue and epilogue ---------------------------------------------------------------
+
+/// How every per-pixel stage begins: the cache's per-invocation statistics reset, and this
+/// invocation's pixel (as unsigned and signed coordinates) and whether it lies in the frame.
+void beginPixelStage(out uvec2 pixel, out ivec2 ip, out bool inside) {
+    visCacheBeginInvocation();
+    pixel = gl_GlobalInvocationID.xy;
+    ip = ivec2(pixel);
+    inside = all(lessThan(pixel, gFrameDim));
+}
+
+/// How every stage ends, from uniform control flow: the non-finite values it met are counted
+/// and the cache's statistics flushed.
+void endStage() {
+    countEvents(kCounterNonFinite, gNonFiniteValues);
+    visCacheEndInvocation();
+}
+
 /// The RIS target p̂(y) at shading point s (Bitterli et al. 2020, §3: p̂ ∝ unshadowed f).
 float targetFunction(Surface s, LightPoint lp) {
-    float t = luminance(unshadowedContribution(s, lp)) * targetVisibilityFactor(s, lp);
-    return t > 0.0 && !isinf(t) ? t : 0.0;
+    float t = finiteOrZero(luminance(unshadowedContribution(s, lp)) * targetVisibilityFactor(s, lp));
+    return t > 0.0 ? t : 0.0;
 }
 
 

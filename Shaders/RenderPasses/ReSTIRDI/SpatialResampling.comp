@@ -26,10 +26,10 @@ bool neighbourPixel(ivec2 pixel, ivec2 offset, out ivec2 neighbour) {
 }
 
 void main() {
-    visCacheBeginInvocation();
-    uvec2 pixel = gl_GlobalInvocationID.xy;
-    bool inside = all(lessThan(pixel, gFrameDim));
-    ivec2 ip = ivec2(pixel);
+    uvec2 pixel;
+    ivec2 ip;
+    bool inside;
+    beginPixelStage(pixel, ip, inside);
     uint rays = 0u;
     Surface s;
     s.valid = false;
@@ -125,5 +125,5 @@ void main() {
     }
     if (inside) gReservoirsOut[pixel.y * gFrameDim.x + pixel.x] = result;
     countRays(kCounterSpatial, rays, ip, inside, false);
-    visCacheEndInvocation();
+    endStage();
 }

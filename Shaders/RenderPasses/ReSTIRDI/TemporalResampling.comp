@@ -30,10 +30,10 @@ layout(rg32f) uniform readonly image2D gMotionVector;
 #endif
 
 void main() {
-    visCacheBeginInvocation();
-    uvec2 pixel = gl_GlobalInvocationID.xy;
-    bool inside = all(lessThan(pixel, gFrameDim));
-    ivec2 ip = ivec2(pixel);
+    uvec2 pixel;
+    ivec2 ip;
+    bool inside;
+    beginPixelStage(pixel, ip, inside);
     uint rays = 0u;
     Surface s;
     s.valid = false;
@@ -106,5 +106,5 @@ void main() {
     }
     if (inside) gReservoirsOut[pixel.y * gFrameDim.x + pixel.x] = result;
     countRays(kCounterTemporal, rays, ip, inside, false);
-    visCacheEndInvocation();
+    endStage();
 }

@@ -10,12 +10,7 @@
 //    keys, µ = 0, p the pair's visible fraction below 0.025: Estimator.glsl neePlusPlusDecide).
 // Included by ReSTIRDICommon.glsl after Surface and LightPoint are defined.
 
-// Values of RESTIRDI_VISIBILITY (ReSTIRDI.h, Visibility).
-#define RESTIRDI_VISIBILITY_FULL 0
-#define RESTIRDI_VISIBILITY_VISCACHE 1
-#define RESTIRDI_VISIBILITY_NONE 2
-#define RESTIRDI_VISIBILITY_REUSE 3
-#define RESTIRDI_VISIBILITY_NEE_PLUS_PLUS 4
+// RESTIRDI_VISIBILITY takes the values RESTIRDI_VISIBILITY_* of Constants.glsl.
 #ifndef RESTIRDI_VISIBILITY
 #define RESTIRDI_VISIBILITY RESTIRDI_VISIBILITY_FULL
 #endif

@@ -134,7 +134,4 @@ void AccumulatePass::execute(RenderContext& ctx, const RenderData& renderData) {
 
 } // namespace viscache
 
-VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry& registry) {
-    registry.registerPass(viscache::AccumulatePass::kType, viscache::AccumulatePass::kDesc,
-                          viscache::AccumulatePass::create);
-}
+VISCACHE_REGISTER_PASS(viscache::AccumulatePass)

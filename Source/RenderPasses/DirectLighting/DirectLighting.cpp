@@ -95,7 +95,4 @@ PassStatistics DirectLighting::getStatistics() const { return {{"shadowRays", do
 
 } // namespace viscache
 
-VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry& registry) {
-    registry.registerPass(viscache::DirectLighting::kType, viscache::DirectLighting::kDesc,
-                          [](std::shared_ptr<viscache::Device> d, const viscache::Properties& p) { return viscache::DirectLighting::create(d, p); });
-}
+VISCACHE_REGISTER_PASS(viscache::DirectLighting)

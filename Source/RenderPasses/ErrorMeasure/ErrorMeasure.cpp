@@ -194,6 +194,4 @@ PassStatistics ErrorMeasure::getStatistics() const { return mStatistics; }
 
 } // namespace viscache
 
-VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry& registry) {
-    registry.registerPass(viscache::ErrorMeasure::kType, viscache::ErrorMeasure::kDesc, viscache::ErrorMeasure::create);
-}
+VISCACHE_REGISTER_PASS(viscache::ErrorMeasure)

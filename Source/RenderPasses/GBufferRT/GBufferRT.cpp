@@ -28,7 +28,4 @@ GBufferRT::GBufferRT(std::shared_ptr<Device> device, const Properties& props)
 
 } // namespace viscache
 
-VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry& registry) {
-    registry.registerPass(viscache::GBufferRT::kType, viscache::GBufferRT::kDesc,
-                          [](std::shared_ptr<viscache::Device> d, const viscache::Properties& p) { return viscache::GBufferRT::create(d, p); });
-}
+VISCACHE_REGISTER_PASS(viscache::GBufferRT)

@@ -1,6 +1,7 @@
 #include "RenderPasses/RTXDIPass/RTXDIPass.h"
 #include "Core/Log.h"
 #include "RenderGraph/PluginRegistry.h"
+#include "RenderPasses/ReSTIRDI/ReSTIRDIOptions.h"
 
 namespace viscache {
 
@@ -46,10 +47,17 @@ const UnmodelledOption kUnmodelledOptions[] = {
     {"enablePermutationSampling", false, "temporal reuse reads the reprojected pixel itself"},
 };
 
-/// Our ReSTIRDI options a script may add to Falcor's dict; they pass through unchanged.
-const char* const kOwnOptions[] = {"visibility", "seed", "lightSampler", "cacheSelection", "cachedCandidateVisibility",
-                                   "sameFrameSkip", "finalVisibilityMaxAge", "finalVisibilityMaxDistance",
-                                   "discardInvisibleSamples"};
+/// Our ReSTIRDI options a script may add to Falcor's dict; they pass through unchanged: every
+/// option of ReSTIRDI's table that no Falcor option maps to.
+std::vector<std::string> ownOptions() {
+    std::vector<std::string> own;
+    for (const std::string& name : reSTIRDIOptionTable().names()) {
+        bool mapped = false;
+        for (const MappedOption& o : kMappedOptions) mapped = mapped || name == o.ours;
+        if (!mapped) own.push_back(name);
+    }
+    return own;
+}
 
 /// Falcor's RTXDIMode names as ReSTIRDI's modes (ours are accepted too).
 std::string toReSTIRDIMode(const json& mode) {
@@ -74,7 +82,7 @@ Properties toReSTIRDIProperties(const json& options) {
         logWarning(RTXDIPass::kType, ": option 'brdfCandidateCount' = ", brdf.dump(), " is not modelled; one BRDF candidate is drawn");
         p.set("initialBrdfSamples", 1);
     }
-    for (const char* key : kOwnOptions)
+    for (const std::string& key : ownOptions())
         if (options.contains(key)) p.set(key, options.at(key));
     return p;
 }
@@ -99,7 +107,7 @@ RTXDIPass::RTXDIPass(std::shared_ptr<Device> device, const Properties& props) : 
     for (const UnmodelledOption& o : kUnmodelledOptions) givenOptions.noteUnmodelled(kType, o.falcor, o.falcorDefault, o.instead);
     givenOptions.get<bool>("useEmissiveTextures", false); // modelled as true: textures are always evaluated
     for (const MappedOption& o : kMappedOptions) givenOptions.get<json>(o.falcor, o.falcorDefault);
-    for (const char* key : kOwnOptions) givenOptions.get<json>(key, json());
+    for (const std::string& key : ownOptions()) givenOptions.get<json>(key, json());
     for (const std::string& key : givenOptions.unknownKeys())
         logWarning(kType, ": unknown option '", key, "' in 'options' (neither Falcor's RTXDI option nor ours; docs/USAGE.md \"RTXDIPass\")");
     for (const auto& item : given.items())
@@ -152,7 +160,4 @@ PassStatistics RTXDIPass::getStatistics() const { return mReSTIRDI->getStatistic
 
 } // namespace viscache
 
-VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry& registry) {
-    registry.registerPass(viscache::RTXDIPass::kType, viscache::RTXDIPass::kDesc,
-                          [](std::shared_ptr<viscache::Device> d, const viscache::Properties& p) { return viscache::RTXDIPass::create(d, p); });
-}
+VISCACHE_REGISTER_PASS(viscache::RTXDIPass)

@@ -1,6 +1,7 @@
 #pragma once
 #include "RenderGraph/RenderPassHelpers.h"
 #include "Scene/LightCollection.h"
+#include "RenderPasses/ReSTIRDI/ReSTIRDIOptions.h"
 #include "VisCache/VisCacheTable.h"
 #include <array>
 #include <memory>
@@ -17,43 +18,22 @@ namespace viscache {
 /// Reservoirs live in structured buffers, the final one double-buffered across frames; the
 /// previous frame's surfaces are kept in history images for reprojection and MIS weights.
 ///
-/// Properties (units and ranges in docs/USAGE.md, "ReSTIRDI"):
-///   mode                 "NoResampling" | "Temporal" | "Spatial" | "Spatiotemporal" (default)
-///   lightSampler         "Uniform" | "Power" (default)
-///   initialLightSamples  1..64, default 8;  initialBrdfSamples 0..1, default 1
-///   candidateVisibility  bool, default true
-///   cachedCandidateVisibility bool, default false: the cache gates the candidate test (traced
-///                        with the cache's probability and recorded; an untested sample stays);
-///                        needs candidateVisibility and visibility "VisCache"
-///   sameFrameSkip        bool, default true: no final ray where this frame's candidate test
-///                        already traced the same ray (the pixel kept its own visible sample)
-///   biasCorrection       "Off" | "Basic" (default) | "RayTraced"
-///   maxHistoryLength     default 20;  spatialSamples 1..32, default 1;  spatialRadius px, default 30
-///   spatialIterations    1..16, default 1: spatial passes per frame, each resampling the last
-///                        one's result (mode "Spatial" only, as in RTXDI; Spatiotemporal runs one)
-///   depthThreshold       default 0.1;  normalThreshold default 0.5;  seed default 0
-///   visibility           "Full" (default: a shadow ray every time) | "Reuse" (RTXDI's
-///                        final-visibility reuse: biased) | "VisCache" (the cache's unbiased
-///                        control-variate estimate; needs a VisCache pass) | "NEE++" (NEE++'s
-///                        rule on the same table: voxel-pair counts, traced with the visible
-///                        fraction below 0.025; needs a VisCache pass set up for it, docs/USAGE.md)
-///                        | "None" (no final ray: biased, a reference point)
-///   finalVisibilityMaxAge 1..255, default 4; finalVisibilityMaxDistance px, default 16 (Reuse)
-///   discardInvisibleSamples bool, default false: a traced final ray that finds the sample
-///                        occluded empties the reservoir (next frame's history)
-///   cacheSelection       bool, default false: RIS target p̂·max(µ, µmin) from the cache
+/// Properties: the members of ReSTIRDIOptions, declared with their names, ranges and docs in
+/// ReSTIRDIOptions.cpp and described in docs/USAGE.md, "ReSTIRDI".
 /// Statistics: "shadowRays" (all stages), "shadowRays.candidates", "shadowRays.temporal",
 /// "shadowRays.spatial", "shadowRays.final", "brdfRays" (closest-hit rays of the BRDF
 /// candidates, not shadow rays), "sameFrameSkips" (final evaluations the same-frame skip
-/// answered) and "reusedVisibility" (those a stored visibility answered, Reuse). GPU timers "ReSTIRDI.<stage>".
+/// answered), "reusedVisibility" (those a stored visibility answered, Reuse) and
+/// "nonFiniteValues" (NaN or Inf values the stages met and wrote as zero: a finite image proves
+/// nothing, this count does). GPU timers "ReSTIRDI.<stage>".
 class ReSTIRDI : public RenderPass {
 public:
     static constexpr const char* kType = "ReSTIRDI";
     static constexpr const char* kDesc = "Direct lighting by spatiotemporal reservoir resampling (ReSTIR DI)";
 
-    enum class Mode : uint32_t { NoResampling, Temporal, Spatial, Spatiotemporal };
-    enum class BiasCorrection : uint32_t { Off = 0, Basic = 1, RayTraced = 2, Pairwise = 3 }; // = kBiasCorrection* in the shaders
-    enum class Visibility : uint32_t { Full = 0, VisCache = 1, None = 2, Reuse = 3, NeePlusPlus = 4 }; // = RESTIRDI_VISIBILITY_* in VisCacheHooks.glsl
+    using Mode = ReSTIRDIOptions::Mode;
+    using BiasCorrection = ReSTIRDIOptions::BiasCorrection;
+    using Visibility = ReSTIRDIOptions::Visibility;
     /// NEE++'s voxel grid: voxels per axis over the scene's bounds, as its open implementation
     /// runs it (a constant: the competitor is measured as published, never tuned).
     static constexpr uint32_t kNeePlusPlusGridSize = 16;
@@ -79,27 +59,15 @@ private:
     void buildEmissiveInstanceMap();
     void bindStage(Stage& stage, const RenderData& renderData, uvec2 dims);
     void runStage(RenderContext& ctx, Stage& stage, uvec2 dims);
+    /// Compiles the stages for this frame's scene, channels and cache (when any of them
+    /// changed); returns whether the final rays are traced compacted (FinalTrace.comp).
+    bool specializeStages(const RenderData& renderData);
+    void runSpatialStages(RenderContext& ctx, const RenderData& renderData, uvec2 dims, uint32_t iterations, std::shared_ptr<Buffer> in,
+                          const std::shared_ptr<Buffer>& finalReservoirs);
+    void runFinalStages(RenderContext& ctx, const RenderData& renderData, uvec2 dims, const std::shared_ptr<Buffer>& finalReservoirs,
+                        bool compacted);
 
-    Mode mMode = Mode::Spatiotemporal;
-    LightSamplerType mLightSampler = LightSamplerType::Power;
-    uint32_t mInitialLightSamples = 8;
-    uint32_t mInitialBrdfSamples = 1;
-    bool mCandidateVisibility = true;
-    bool mCachedCandidateVisibility = false; ///< the cache gates the candidate test (needs visibility VisCache)
-    bool mSameFrameSkip = true;
-    BiasCorrection mBiasCorrection = BiasCorrection::Basic;
-    double mMaxHistoryLength = 20.0; ///< double: round-trips through the JSON properties exactly
-    uint32_t mSpatialSamples = 1;
-    uint32_t mSpatialIterations = 1; ///< spatial passes per frame in mode Spatial (RTXDI's spatialIterations)
-    double mSpatialRadius = 30.0; ///< double: round-trips through the JSON properties exactly
-    double mDepthThreshold = 0.1; ///< double: round-trips through the JSON properties exactly
-    double mNormalThreshold = 0.5; ///< double: round-trips through the JSON properties exactly
-    uint32_t mSeed = 0;
-    Visibility mVisibility = Visibility::Full;
-    bool mCacheSelection = false;
-    uint32_t mFinalVisibilityMaxAge = 4;
-    double mFinalVisibilityMaxDistance = 16.0; ///< double: round-trips through the JSON properties exactly
-    bool mDiscardInvisibleSamples = false;
+    ReSTIRDIOptions mOptions;
     bool mWarnedNoCache = false;
     bool mFallback = false; ///< the VisCache pass fell back to tracing (reported as statistic cacheFallback)
     std::shared_ptr<VisCacheTable> mCacheTable; ///< this frame's, when the cache is in use
@@ -120,7 +88,7 @@ private:
     std::shared_ptr<ComputePass> mFinalTraceArgsPass; ///< turns the count into the dispatch arguments
     uint32_t mFrameCount = 0;      ///< executions since the history was last invalidated
     bool mExecuted = false;
-    std::array<uint64_t, 7> mLastCounts{};
+    std::array<uint64_t, shader::kCounterCount> mLastCounts{};
 };
 
 } // namespace viscache

@@ -165,6 +165,4 @@ void ToneMapper::execute(RenderContext& ctx, const RenderData& renderData) {
 
 } // namespace viscache
 
-VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry& registry) {
-    registry.registerPass(viscache::ToneMapper::kType, viscache::ToneMapper::kDesc, viscache::ToneMapper::create);
-}
+VISCACHE_REGISTER_PASS(viscache::ToneMapper)

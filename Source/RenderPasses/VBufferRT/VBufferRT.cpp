@@ -24,7 +24,4 @@ VBufferRT::VBufferRT(std::shared_ptr<Device> device, const Properties& props)
 
 } // namespace viscache
 
-VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry& registry) {
-    registry.registerPass(viscache::VBufferRT::kType, viscache::VBufferRT::kDesc,
-                          [](std::shared_ptr<viscache::Device> d, const viscache::Properties& p) { return viscache::VBufferRT::create(d, p); });
-}
+VISCACHE_REGISTER_PASS(viscache::VBufferRT)

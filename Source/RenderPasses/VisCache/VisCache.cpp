@@ -220,7 +220,4 @@ PassStatistics VisCache::getStatistics() const {
 
 } // namespace viscache
 
-VISCACHE_PLUGIN_EXPORT void registerPlugin(viscache::PluginRegistry& registry) {
-    registry.registerPass(viscache::VisCache::kType, viscache::VisCache::kDesc,
-                          [](std::shared_ptr<viscache::Device> d, const viscache::Properties& p) { return viscache::VisCache::create(d, p); });
-}
+VISCACHE_REGISTER_PASS(viscache::VisCache)
