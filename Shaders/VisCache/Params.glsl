@@ -1,5 +1,6 @@
 // The cache's parameters, one struct for the GPU (a std430 buffer) and the C++ side. Only
-// scalars and vec4s, so std430 and C++ agree on the layout (asserted in VisCacheParams.h).
+// scalars and vec4s, so std430 and C++ agree on the layout (asserted in
+// Source/VisCache/VisCacheShared.h).
 #ifndef VISCACHE_PARAMS_GLSL
 #define VISCACHE_PARAMS_GLSL
 #include "VisCache/Portable.glsl"

@@ -103,7 +103,7 @@ struct VisCacheTableView {
 #define VC_OUT(T) out T
 #define VC_TABLE_PARAM
 #define VC_TABLE_ARG
-// The table and counter buffers are declared by VisCache/TableBuffers.glsl.
+// The table and counter buffers are declared by VisCache/VisCacheGpu.glsl.
 #define VC_TABLE_LOAD(index) gVisCacheEntries[index]
 #define VC_TABLE_CAS(index, expected, desired) atomicCompSwap(gVisCacheEntries[index], expected, desired)
 #define VC_COUNTER_ADD(counter, n) atomicAdd(gVisCacheCounters[counter], uint64_t(n))

@@ -1,6 +1,6 @@
 #pragma once
 // The host-side content of a scene, as the glTF importer produces it and before anything is
-// uploaded. Only what the shaders model is kept (see docs/DESIGN.md, "What the shaders model").
+// uploaded. Only what the shaders model is kept (see docs/DESIGN.md, "Scenes and shading").
 #include "Core/Math.h"
 #include <algorithm>
 #include <string>

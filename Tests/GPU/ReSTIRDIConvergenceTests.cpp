@@ -107,12 +107,12 @@ protected:
     static constexpr uint32_t kRisFrames = 128, kRuns = 64, kFramesPerRun = 4;
 
     static json noResampling() { return json{{"mode", "NoResampling"}, {"seed", 7}}; }
-    /// The default initialBrdfSamples 1 is kept on purpose: the pass documents a small bias of
-    /// BRDF candidates under reuse (their MIS weight assumes the light is visible, so a
-    /// reservoir reused elsewhere carries a slightly low W; docs/USAGE.md, "Known limitations"),
-    /// and on these scenes it stays within the test's resolution (with 0 the numbers are within
-    /// a fraction of a standard error of these). Should it ever fail here, that bias is the
-    /// first suspect: compare with initialBrdfSamples 0 before anything else.
+    /// The default initialBrdfSamples 1 is kept on purpose: the pass documents a small bias of BRDF
+    /// candidates under reuse (their MIS weight assumes the light is visible, so a reservoir reused
+    /// elsewhere carries a slightly low W; docs/USAGE.md, "ReSTIRDI": Known limitations), and on
+    /// these scenes it stays within the test's resolution (with 0 the numbers are within a fraction
+    /// of a standard error of these). Should it ever fail here, that bias is the first suspect:
+    /// compare with initialBrdfSamples 0 before anything else.
     static json spatiotemporal(const char* biasCorrection) {
         return json{{"mode", "Spatiotemporal"}, {"biasCorrection", biasCorrection}, {"initialBrdfSamples", 1}, {"seed", 9}};
     }

@@ -1,7 +1,7 @@
 // 16M concurrent inserts into 1, 8 and 4,096 keys on the device, with and without subgroup
 // combining: every entry update is one 64-bit CAS on the whole word, so no sample may be lost
 // unaccounted, no entry may tear or appear twice, and where no count saturates the counts
-// must come out exact (ARCHITECTURE.md, "The cache": Entry, Updates).
+// must come out exact (docs/DESIGN.md, "The VisCache core" and "Concurrency and pressure").
 //
 // Each case also proves that it raced, from its CAS retry count. Two kinds of conflict make a
 // CAS fail: lanes of ONE subgroup updating one word (they conflict in lockstep, on one thread,

@@ -1,7 +1,7 @@
 // Decay on the device: VisCacheTable::decay sweeps one slice of the table per frame, so after a
 // full period every entry has aged once, exactly as the shared decayEntry does it on the CPU:
 // counts halve (visible rounded to nearest) and one-sample entries are cleared, after which
-// their keys miss (ARCHITECTURE.md, "The cache": Decay).
+// their keys miss (docs/DESIGN.md, "The VisCache core": Decay).
 #include "GPU/VisCacheKernels.h"
 #include "Support/GpuTest.h"
 #include <cstdio>

@@ -1,7 +1,8 @@
 // The table under pressure on the device: more distinct keys than entries. Probing is bounded
 // to one 64-byte bucket, a full bucket evicts its weakest entry (or drops the update), and all
 // of it is counted; strong entries survive a flood of one-sample newcomers, and the dispatch
-// terminates however full the table is (ARCHITECTURE.md, "The cache": Probing).
+// terminates however full the table is (docs/DESIGN.md, "The VisCache core": Buckets, and
+// "Concurrency and pressure").
 #include "GPU/VisCacheKernels.h"
 #include "Support/GpuTest.h"
 #include <cstdio>

@@ -140,7 +140,7 @@ class SceneFiles(unittest.TestCase):
 
     @staticmethod
     def write_scene(root, uri):
-        """A one-triangle glTF in root/scene/ whose buffer is `uri`, its bytes in root/outside.bin."""
+        """A one-triangle glTF in <root>/scene/ whose buffer is `uri`, its bytes in <root>/outside.bin."""
         import json
         import struct
         data = struct.pack("<9f", 0, 0, 0, 1, 0, 0, 0, 1, 0)

@@ -6,7 +6,7 @@ scripts/bench/run.py; nothing in either is typed by hand: rerun both to change t
                                              [-o docs/RESULTS.md] [--images docs/images]
 
 Every number is a value or a stated mean of rows of the run's CSV files (summary.py holds the
-rules); the section "ReSTIR modes at 256x256" comes from the run.py --suite modes256 results when
+rules); the section "ReSTIR modes at 256×256" comes from the run.py --suite modes256 results when
 they exist, and the sections of scripts/bench/report_dynamic.py (debug views, Orbit recovery)
 follow when that file exists.
 """

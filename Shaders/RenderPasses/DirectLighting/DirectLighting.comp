@@ -72,7 +72,8 @@ void main() {
         imageStore(gShadowRays, ip, uvec4(rays));
 #endif
     }
-    // One atomic per subgroup: lavapipe's contended atomics are slow (LAVAPIPE.md).
+    // One atomic per subgroup: lavapipe's contended atomics on one word are slow (docs/DESIGN.md,
+    // "Concurrency and pressure").
     uint subgroupRays = subgroupAdd(rays);
     if (subgroupElect() && subgroupRays > 0u) atomicAdd(gShadowRayCount, uint64_t(subgroupRays));
 }

@@ -75,8 +75,8 @@ layout(std430) buffer ReSTIRDICounters { uint64_t gRayCounts[8]; };
 layout(r32ui) uniform uimage2D gShadowRays;
 #endif
 
-/// Adds `n` to counter `slot` with one atomic per subgroup (lavapipe's contended atomics are
-/// slow, LAVAPIPE.md). Call from uniform control flow.
+/// Adds `n` to counter `slot` with one atomic per subgroup (lavapipe's contended atomics on one
+/// word are slow: docs/DESIGN.md, "Concurrency and pressure"). Call from uniform control flow.
 void countEvents(uint slot, uint n) {
     uint sum = subgroupAdd(n);
     if (subgroupElect() && sum > 0u) atomicAdd(gRayCounts[slot], uint64_t(sum));

@@ -1,6 +1,6 @@
 #ifndef VISCACHE_RESTIRDI_VISCACHE_HOOKS_GLSL
 #define VISCACHE_RESTIRDI_VISCACHE_HOOKS_GLSL
-// Where ReSTIR DI meets the visibility cache (ARCHITECTURE.md, "ReSTIR DI"):
+// Where ReSTIR DI meets the visibility cache (docs/DESIGN.md, "VisCache in ReSTIR DI"):
 //  - selection: the RIS target p̂ carries max(µ, µmin) from a coarse-level lookup, steering
 //    candidates toward lights the cache believes visible; µmin > 0 keeps p̂ > 0 wherever the
 //    integrand is, so resampling stays unbiased;

@@ -27,7 +27,7 @@ constexpr uint32_t kMaxSpatialIterations = 16;
 
 enum StageIndex : size_t { kStageCandidates = 0, kStageTemporal, kStageSpatial, kStageFinal, kStageFinalTrace };
 constexpr const char* kFinalTraceStage = "finalTrace";
-// FinalTraceRequest in Shaders/RenderPasses/ReSTIRDI/VisCacheHooks.glsl (std430: six 16-byte vectors).
+// FinalTraceRequest in Shaders/RenderPasses/ReSTIRDI/VisCacheHooks.glsl (std430: seven 16-byte vectors).
 constexpr VkDeviceSize kFinalTraceRequestBytes = 112; // FinalTraceRequest in VisCacheHooks.glsl
 
 const char* toString(ReSTIRDI::Mode mode) {

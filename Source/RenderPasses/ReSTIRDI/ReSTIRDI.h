@@ -27,7 +27,9 @@ namespace viscache {
 ///                        needs candidateVisibility and visibility "VisCache"
 ///   sameFrameSkip        bool, default true: no final ray where this frame's candidate test
 ///                        already traced the same ray (the pixel kept its own visible sample)
-///   biasCorrection       "Off" | "Basic" (default) | "RayTraced"
+///   biasCorrection       "Off" | "Basic" (default) | "Pairwise" (RTXDI's ray-free pairwise MIS:
+///                        the pixel's own input weighed against each reused input alone, with
+///                        unshadowed targets, so biased like Basic) | "RayTraced"
 ///   maxHistoryLength     default 20;  spatialSamples 1..32, default 1;  spatialRadius px, default 30
 ///   spatialIterations    1..16, default 1: spatial passes per frame, each resampling the last
 ///                        one's result (mode "Spatial" only, as in RTXDI; Spatiotemporal runs one)
