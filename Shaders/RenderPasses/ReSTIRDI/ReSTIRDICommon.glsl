@@ -62,9 +62,8 @@ layout(std430) buffer ReSTIRDICounters { uint64_t gRayCounts[kCounterCount]; };
 layout(r32ui) uniform uimage2D gShadowRays;
 #endif
 
-/// Adds `n` to counter `slot` with one atomic per subgroup (on lavapipe a contended atomic costs
-/// about as much as the work around it, so one per lane would show in the frame time). Call
-/// from uniform control flow.
+/// Adds `n` to counter `slot` with one atomic per subgroup (lavapipe's contended atomics on one
+/// word are slow: docs/DESIGN.md, "Concurrency and pressure"). Call from uniform control flow.
 void countEvents(uint slot, uint n) {
     uint sum = subgroupAdd(n);
     if (subgroupElect() && sum > 0u) atomicAdd(gRayCounts[slot], uint64_t(sum));
