@@ -38,6 +38,10 @@ function(add_test_suite SUITE)
 endfunction()
 
 add_test_suite(Unit)
+# ReSTIRDI's option table and visibility rules are plain C++ of its plugin: the unit tests
+# compile them too (ReSTIRDIOptionsTests.cpp checks docs/USAGE.md and the shaders against them).
+target_sources(UnitTests PRIVATE
+  ${CMAKE_SOURCE_DIR}/Source/RenderPasses/ReSTIRDI/VisibilityRules.cpp)
 add_test_suite(Graph)
 add_test_suite(GPU)
 # The contention cases again on ONE lavapipe thread: the control for the cases whose retries can

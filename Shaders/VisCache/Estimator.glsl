@@ -58,30 +58,6 @@ VC_FUNC VisCacheDecision visCacheDecide(uint visible, uint total, float contribu
     return d;
 }
 
-/// NEE++'s rule (Guo, Eisemann & Eisemann 2020, as its open implementation runs it), the
-/// competitor the cache is measured against: from the counts of a voxel pair, the visible
-/// fraction v; trace always where the pair has no samples or v >= kNeePlusPlusThreshold,
-/// otherwise trace with probability v and weight the traced V by 1/v; an untraced ray counts as
-/// occluded. It is the estimator above with µ = 0 and p = v, so the same traced path serves both
-/// (visCacheEstimate). Where every sample of a pair was occluded, v = 0: the pair is never traced
-/// again and its visible part is lost. The published rule is biased there, and this
-/// implementation keeps that: the benchmark measures the competitor as published.
-const float kNeePlusPlusThreshold = 0.025f;
-
-VC_FUNC VisCacheDecision neePlusPlusDecide(uint visible, uint total, float u) {
-    VisCacheDecision d;
-    d.trusted = total > 0u;
-    d.mu = 0.0f;
-    d.p = 1.0f;
-    if (d.trusted) {
-        float v = float(min(visible, total)) / float(total);
-        if (v < kNeePlusPlusThreshold) d.p = v;
-    }
-    d.trace = !isFiniteFloat(u) || u < d.p;
-    if (d.trace && !(d.p > 0.0f)) d.p = 1.0f; // a non-finite u traces as a miss does
-    return d;
-}
-
 /// The unbiased visibility estimate: µ + (V-µ)/p if traced, µ otherwise. Always finite.
 VC_FUNC float visCacheEstimate(VisCacheDecision d, float V) {
     if (!d.trace) return d.mu;

@@ -55,12 +55,16 @@ uint64_t fnv1a64(const std::string& text, uint64_t h = 1469598103934665603ull) {
 }
 
 /// Resolves `#include "X"` first relative to the including file, then against the shader root,
-/// and keeps every file's text so errors can quote the offending line.
+/// and keeps every file's text so errors can quote the offending line. An include whose name is
+/// one of the program's defines opens the file that define's value names (relative to the shader
+/// root): GLSL does not expand macros in #include, and this lets a pass choose a file, e.g. the
+/// visibility rule ReSTIRDI's final shading includes as "RESTIRDI_VISIBILITY_RULE_FILE".
 class FileIncluder : public glslang::TShader::Includer {
 public:
-    explicit FileIncluder(fs::path root) : mRoot(std::move(root)) {}
+    FileIncluder(fs::path root, const DefineList& defines) : mRoot(std::move(root)), mDefines(defines) {}
 
     IncludeResult* includeLocal(const char* headerName, const char* includerName, size_t depth) override {
+        if (auto named = mDefines.find(headerName); named != mDefines.end()) return tryOpen(fs::path(named->second).lexically_normal());
         fs::path includer = fs::path(includerName).parent_path();
         for (const fs::path& candidate : {includer / headerName, fs::path(headerName)}) {
             if (IncludeResult* r = tryOpen(candidate.lexically_normal())) return r;
@@ -89,6 +93,7 @@ private:
         return new IncludeResult(name, storage->data(), storage->size(), storage);
     }
     fs::path mRoot;
+    const DefineList& mDefines;
     std::map<std::string, std::string> mFiles;
 };
 
@@ -195,7 +200,7 @@ CompiledShader ShaderCompiler::compileComputeSource(const std::string& source, c
     std::string preamble = "#extension GL_GOOGLE_include_directive : enable\n";
     for (auto& [name, value] : defines) preamble += "#define " + name + " " + value + "\n";
 
-    FileIncluder includer(mShaderDir);
+    FileIncluder includer(mShaderDir, defines);
     includer.addFile(virtualName, source);
     const char* sources[] = {source.c_str()};
     const char* names[] = {virtualName.c_str()};

@@ -49,6 +49,7 @@ public:
         std::string name;
         std::string typeText; ///< the "type, unit, range" column of docs/USAGE.md
         std::string uniform;  ///< the shader uniform it sets; empty if the shaders never read it
+        std::string uniformType; ///< its GLSL type: uint (integers, bools, enums) or float
         std::string doc;
         Group group = Group::Main;
         std::function<void(Options&, const Properties&)> read; ///< throws naming the property
@@ -62,7 +63,7 @@ public:
         Entry& e = add(name, "bool", doc, uniform);
         e.read = [member, key = e.name](Options& o, const Properties& p) { o.*member = p.get<bool>(key, o.*member); };
         e.write = [member, key = e.name](const Options& o, Properties& p) { p.set(key, o.*member); };
-        e.bind = bindAs<uint32_t>(member, e.uniform);
+        bindAs<uint32_t>(e, member);
         return *this;
     }
 
@@ -80,7 +81,7 @@ public:
             o.*member = value;
         };
         e.write = [member, key = e.name](const Options& o, Properties& p) { p.set(key, o.*member); };
-        e.bind = bindAs<std::conditional_t<std::is_integral_v<T>, uint32_t, float>>(member, e.uniform);
+        bindAs<std::conditional_t<std::is_integral_v<T>, uint32_t, float>>(e, member);
         return *this;
     }
 
@@ -104,7 +105,7 @@ public:
             throwError(owner, ": property '", key, "' must be one of ", names, ", got \"", value, "\"");
         };
         e.write = [member, choices, key = e.name](const Options& o, Properties& p) { p.set(key, std::string(nameOf(choices, o.*member))); };
-        e.bind = bindAs<uint32_t>(member, e.uniform);
+        bindAs<uint32_t>(e, member);
         return *this;
     }
 
@@ -136,6 +137,15 @@ public:
         for (const Entry& e : mEntries) n.push_back(e.name);
         return n;
     }
+    /// The GLSL declarations of the options' uniforms ("uint gSeed; float gSpatialRadius; ..."),
+    /// for a pass to put in its uniform block through a define, so the block needs no edit when
+    /// an option is added.
+    std::string uniformDeclarations() const {
+        std::string text;
+        for (const Entry& e : mEntries)
+            if (!e.uniform.empty()) text += e.uniformType + " " + e.uniform + "; ";
+        return text;
+    }
     /// The first three cells of the entry's row in docs/USAGE.md's property table:
     /// "| `name` | type, unit, range | default |".
     std::string usageRowPrefix(const Entry& e) const {
@@ -148,7 +158,7 @@ private:
     Entry& add(const char* name, std::string typeText, const char* doc, const char* uniform) {
         for (const Entry& e : mEntries)
             if (e.name == name) throwError(mOwner, ": option '", name, "' is declared twice");
-        mEntries.push_back(Entry{name, std::move(typeText), uniform, doc, Group::Main, {}, {}, {}});
+        mEntries.push_back(Entry{name, std::move(typeText), uniform, "", doc, Group::Main, {}, {}, {}});
         return mEntries.back();
     }
     template <typename E> static const char* nameOf(const std::vector<OptionChoice<E>>& choices, E value) {
@@ -157,9 +167,13 @@ private:
         return "?";
     }
     /// Binds the member as the shader's type U (bool and enums as uint, double as float).
-    template <typename U, typename T> static std::function<void(const Options&, ComputeVars&)> bindAs(T Options::*member, const std::string& uniform) {
-        if (uniform.empty()) return [](const Options&, ComputeVars&) {};
-        return [member, uniform](const Options& o, ComputeVars& vars) {
+    template <typename U, typename T> static void bindAs(Entry& e, T Options::*member) {
+        e.uniformType = std::is_same_v<U, float> ? "float" : "uint";
+        if (e.uniform.empty()) {
+            e.bind = [](const Options&, ComputeVars&) {};
+            return;
+        }
+        e.bind = [member, uniform = e.uniform](const Options& o, ComputeVars& vars) {
             if (vars.hasVariable(uniform)) vars.set(uniform, U(o.*member));
         };
     }

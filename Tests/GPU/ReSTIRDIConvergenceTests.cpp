@@ -168,9 +168,10 @@ TEST_F(ReSTIRDIConvergenceTest, SpatialFiveIterationsRayTracedMatchesTheReferenc
 
 /// A scene where every light sees every shading point: a glossy ground under six emissive quads
 /// of different sizes and colours, all at one height (a shadow ray to one ends before the plane
-/// of the others), and four point lights. Visibility is 1 everywhere, so the pairwise MIS weights
-/// (unshadowed targets) are the exact targets' and Pairwise must be unbiased here: what remains
-/// to test is that its weights sum to 1 over the inputs at every sample.
+/// of the others), and four point lights below that plane. Visibility is 1 everywhere (the test
+/// checks it: with it, visibility "None" renders the very pixels "Full" does), so the pairwise
+/// MIS weights (unshadowed targets) are the exact targets' and Pairwise must be unbiased here:
+/// what remains to test is that its weights sum to 1 over the inputs at every sample.
 std::shared_ptr<Scene> unoccludedManyLightScene(const std::shared_ptr<Device>& device) {
     SceneData data;
     data.sourcePath = "unoccluded-many-lights";
@@ -193,7 +194,8 @@ std::shared_ptr<Scene> unoccludedManyLightScene(const std::shared_ptr<Device>& d
     for (uint32_t k = 0; k < 4; ++k) {
         PunctualLight light;
         light.type = LightType::Point;
-        light.position = vec3(k % 2 ? 2.5f : -2.5f, 1.0f + 0.5f * float(k), k < 2 ? 2.5f : -2.5f);
+        // Below the lamps' plane (y = 2), so no lamp can stand between a point light and the ground.
+        light.position = vec3(k % 2 ? 2.5f : -2.5f, 1.0f + 0.25f * float(k), k < 2 ? 2.5f : -2.5f);
         light.intensity = 1.0f + 2.0f * float(k);
         light.color = vec3(1.0f, 0.9f - 0.1f * float(k), 0.7f + 0.1f * float(k));
         data.lights.push_back(light);
@@ -208,11 +210,28 @@ std::shared_ptr<Scene> unoccludedManyLightScene(const std::shared_ptr<Device>& d
 
 // Pairwise where it must be unbiased (every light visible everywhere). The check has power
 // against weights that do not sum to 1: with p̂_c(y_c) standing in for p̂_i(y_c) in the spatial
-// canonical weight it measured -6.30% +- 0.19% and 15 pixels outside 4.5 SE, and without the
+// canonical weight it measured -6.72% +- 0.20% and 16 pixels outside 4.5 SE (with the point lights
+// below the lamps; -6.30% +- 0.19% when one lamp still shadowed a light), and without the
 // canonical input's defensive share M_c / M_sum -40.8%; both fail (docs/DESIGN.md, "Pairwise MIS").
 TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalPairwiseMatchesTheReferenceWhereEveryLightIsVisible) {
     auto t0 = std::chrono::steady_clock::now();
     auto scene = unoccludedManyLightScene(device);
+    {
+        // The premise: no light is occluded from any shading point. Without the candidate test
+        // every selected sample reaches the final ray, which then always returns V = 1, so
+        // visibility "None" (no final ray) gives the same bytes as "Full"; an occluded sample
+        // anywhere in these 4 frames of 1024 pixels would tell them apart.
+        json full = spatiotemporal("Pairwise"), none;
+        full["candidateVisibility"] = false;
+        none = full;
+        none["visibility"] = "None";
+        auto a = makeGraph("ReSTIRDI", full, scene), b = makeGraph("ReSTIRDI", none, scene);
+        for (int frame = 0; frame < 4; ++frame) {
+            render(*a), render(*b);
+            ASSERT_EQ(a->getOutput("ReSTIRDI.color")->readRGBA(), b->getOutput("ReSTIRDI.color")->readRGBA())
+                << "frame " << frame << ": some light is occluded somewhere, so Pairwise need not be unbiased here";
+        }
+    }
     Moments ref = reference(scene);
     json props = spatiotemporal("Pairwise");
     props["spatialSamples"] = 3; // three pairwise partners per pixel, not one

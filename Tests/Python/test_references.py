@@ -68,6 +68,9 @@ ALLOWED = {
                  "test folder (the name is made from its case name)",
     "Tests/Data/gltf/hostile/does_not_exist.bin": "the buffer missing_buffer_file.gltf names and "
                                                   "must not find",
+    # An include named by a define: the shader compiler opens the file the define's value names.
+    "RESTIRDI_VISIBILITY_RULE_FILE": "the define ReSTIRDI sets to its visibility rule's shader, "
+                                     "which Visibility/FinalVisibility.glsl includes",
 }
 # The benchmark's result files, written into --output-dir (under results/, not committed) and
 # named by the docs that describe them; the table names are not literals of the scripts.

@@ -5,14 +5,6 @@
 #define VISCACHE_RESTIRDI_CONSTANTS_GLSL
 #include "VisCache/Portable.glsl"
 
-// Final visibility rules: the value of the RESTIRDI_VISIBILITY define. Macros, not constants,
-// because the shaders choose code with `#if RESTIRDI_VISIBILITY == ...`.
-#define RESTIRDI_VISIBILITY_FULL 0
-#define RESTIRDI_VISIBILITY_VISCACHE 1
-#define RESTIRDI_VISIBILITY_NONE 2
-#define RESTIRDI_VISIBILITY_REUSE 3
-#define RESTIRDI_VISIBILITY_NEE_PLUS_PLUS 4
-
 VC_BEGIN_NAMESPACE
 
 // Normalizations of reused reservoirs: the value of gBiasCorrection.

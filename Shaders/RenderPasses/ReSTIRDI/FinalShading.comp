@@ -5,14 +5,15 @@
 // the surface history the next frame's temporal reuse compares against. With compacted cache
 // tracing the final rays it decides to trace are traced by FinalTrace.comp. Where this frame's
 // candidate test already traced the very same ray (the pixel kept its own visible candidate),
-// V = 1 is known and no final ray is traced or looked up (the same-frame skip, exact). With
-// visibility "Reuse" a recent final visibility stored in the reservoir may stand in for the ray.
+// V = 1 is known and no final ray is traced or looked up (the same-frame skip, exact). Elsewhere
+// V(y) is the pass's final visibility rule's (Visibility/FinalVisibility.glsl).
 #define RESTIRDI_SURFACE_HISTORY
 #include "RenderPasses/ReSTIRDI/SurfaceData.glsl"
 
 #if RESTIRDI_FINAL_WRITES_RESERVOIRS
-// Reuse stores each traced final visibility in the reservoir, and discardInvisibleSamples
-// empties a reservoir whose traced sample is occluded: this buffer is next frame's history.
+// A rule may store into the reservoir (Reuse: each traced final visibility), and
+// discardInvisibleSamples empties a reservoir whose traced sample is occluded: this buffer is
+// next frame's history.
 layout(std430) buffer ReservoirsIn { Reservoir gReservoirsIn[]; };
 #else
 layout(std430) readonly buffer ReservoirsIn { Reservoir gReservoirsIn[]; };
@@ -38,7 +39,7 @@ void main() {
     ivec2 ip;
     bool inside;
     beginPixelStage(pixel, ip, inside);
-    uint rays = 0u, skips = 0u, reused = 0u;
+    uint rays = 0u, skips = 0u;
     vec3 L = vec3(0.0);
     Surface s;
     s.valid = false;
@@ -48,7 +49,6 @@ void main() {
         L += emissive;
         uint index = pixel.y * gFrameDim.x + pixel.x;
         Reservoir r = gReservoirsIn[index];
-        bool store = false;
         if (hasSample(r)) {
             LightPoint lp = evalLightPoint(r.lightIndex, r.uv, s.posW);
             vec3 contribution = finiteOrZero(unshadowedContribution(s, lp) * r.W);
@@ -59,41 +59,13 @@ void main() {
                     L += contribution;
                     skips = 1u;
                     gVisCacheDebugValue = vec4(0.0, 1.0, 0.0, 0.0);
-#if RESTIRDI_VISIBILITY == RESTIRDI_VISIBILITY_REUSE
-                    storeFinalVisibility(r, true);
-                    store = true;
-#endif
+                    finalVisibilityKnown(r);
                 } else
 #endif
-#if RESTIRDI_VISIBILITY == RESTIRDI_VISIBILITY_REUSE
-                {
-                    // RTXDI's final-visibility reuse: a visibility traced 1..maxAge frames ago for
-                    // this sample, which spatial reuse has moved less than maxDistance pixels since,
-                    // stands in for the ray (biased wherever visibility changed meanwhile).
-                    bool visible;
-                    uint age = reservoirAge(r);
-                    if (age > 0u && age <= gFinalVisibilityMaxAge && length(r.spatialOffset) < gFinalVisibilityMaxDistance) {
-                        visible = (r.flags & kReservoirStoredVisible) != 0u;
-                        reused = 1u;
-                    } else {
-                        ++rays;
-                        visible = traceShadowRay(s, lp);
-                        storeFinalVisibility(r, visible);
-                        gFinalTracedInvisible = !visible;
-                        store = true;
-                    }
-                    gVisCacheDebugValue = vec4(0.0, visible ? 1.0 : 0.0, reused != 0u ? 0.0 : 1.0, reused != 0u ? 0.0 : 1.0);
-                    if (visible) L += contribution;
-                }
-#else
                 {
                     SampleGenerator sg = createSampleGenerator(pixel, gFrameIndex, gSeed, kStreamFinal);
-                    L += contribution * finalVisibilityEstimate(s, lp, contribution, sampleNext2D(sg), rays);
-#ifdef RESTIRDI_FINAL_TRACE_QUEUE
-                    gFinalTraceRequest.pixelU.x = pixel.x | (pixel.y << 16u);
-#endif
+                    L += contribution * finalVisibility(s, lp, r, contribution, sampleNext2D(sg), rays);
                 }
-#endif
             }
         }
 #if RESTIRDI_DISCARD_INVISIBLE
@@ -101,11 +73,11 @@ void main() {
         // confidence M stays), so reuse stops propagating it (RTXDI's discardInvisibleSamples).
         if (gFinalTracedInvisible) {
             r = emptyReservoir(r.M);
-            store = true;
+            gFinalStoreReservoir = true;
         }
 #endif
 #if RESTIRDI_FINAL_WRITES_RESERVOIRS
-        if (store) gReservoirsIn[index] = r;
+        if (gFinalStoreReservoir) gReservoirsIn[index] = r;
 #endif
     }
     if (inside) {
@@ -121,7 +93,7 @@ void main() {
     }
     countRays(kCounterFinal, rays, ip, inside, false);
     countEvents(kCounterSameFrameSkips, skips);
-    countEvents(kCounterReusedVisibility, reused);
+    countEvents(kCounterReusedVisibility, gFinalReusedVisibility);
     submitFinalTraceRequest(); // compacted tracing: the rays this stage decided to trace
     endStage();
 }

@@ -7,7 +7,7 @@
 #include "RenderPasses/ReSTIRDI/ReSTIRDICommon.glsl"
 
 #ifndef RESTIRDI_FINAL_TRACE_QUEUE
-#error FinalTrace.comp needs RESTIRDI_VISIBILITY VisCache with RESTIRDI_VISCACHE_TRACING Compacted
+#error FinalTrace.comp needs a table rule of final visibility (VisCache, NEE++) with RESTIRDI_VISCACHE_TRACING Compacted
 #endif
 
 layout(rgba32f) uniform image2D gColor;
@@ -27,7 +27,7 @@ void main() {
         float hitT = traceOcclusionDistance(r.originTMax.xyz, r.rayDir.xyz, r.originTMax.w);
         bool visible = hitT < 0.0;
         rays = 1u;
-        VisCacheQuery q = visCacheQueryOf(r.posMu.xyz, r.normalP.xyz, r.dirDistance.xyz, r.dirDistance.w);
+        VisCacheQuery q = tableRuleQuery(r.posMu.xyz, r.normalP.xyz, r.dirDistance.xyz, r.dirDistance.w);
         visCacheRecord(q, visible, hitT, visCacheFrameJitter(), uintBitsToFloat(r.pixelU.y), gVisCacheParams, gVisCacheStats);
         float mu = r.posMu.w, p = r.normalP.w;
         vec3 L = imageLoad(gColor, ip).rgb + r.weight.rgb * (((visible ? 1.0 : 0.0) - mu) / p);

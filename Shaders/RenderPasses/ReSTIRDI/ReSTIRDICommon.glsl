@@ -35,25 +35,20 @@ const uint kStreamSpatial = 0x52490003u;
 
 layout(local_size_x = 8, local_size_y = 8) in;
 
+#ifndef RESTIRDI_OPTION_UNIFORMS
+#error RESTIRDI_OPTION_UNIFORMS: the pass declares its options' uniforms (ReSTIRDIOptions.h)
+#endif
 layout(std140) uniform ReSTIRDIParams {
+    // Set by the pass each frame:
     uvec2 gFrameDim;
     uint gFrameIndex;
-    uint gSeed;
-    uint gInitialLightSamples;
-    uint gInitialBrdfSamples;
-    uint gCandidateVisibility;
-    uint gBiasCorrection;
-    float gMaxHistoryLength;
-    uint gSpatialSamples;
-    float gSpatialRadius;
-    float gDepthThreshold;
-    float gNormalThreshold;
     uint gHistoryValid;
-    uint gFinalVisibilityMaxAge;       // visibility Reuse: frames a stored final visibility stays usable
-    float gFinalVisibilityMaxDistance; // ... and pixels it may travel by spatial reuse
-    uint gSpatialIteration;            // which of the frame's spatial passes this is (spatialIterations)
-    vec4 gNeeGridOrigin; // visibility NEE++: xyz the low corner of its voxel grid (the scene's bounds), w voxels per axis
-    vec4 gNeeGridScale;  // ... xyz voxels per world unit along each axis
+    uint gSpatialIteration; // which of the frame's spatial passes this is (spatialIterations)
+    vec4 gNeeGridOrigin;    // visibility NEE++: xyz the low corner of its voxel grid (the scene's bounds), w voxels per axis
+    vec4 gNeeGridScale;     // ... xyz voxels per world unit along each axis
+    // The options' uniforms, g<Name> of each option ReSTIRDIOptions.h gives a uniform (gSeed,
+    // gInitialLightSamples, gBiasCorrection, gSpatialRadius, ...), declared by the pass:
+    RESTIRDI_OPTION_UNIFORMS
 };
 
 layout(std430) buffer ReSTIRDICounters { uint64_t gRayCounts[kCounterCount]; };
@@ -216,8 +211,10 @@ bool traceShadowRayPrev(Surface s, LightPoint lp) {
 }
 #endif
 
-// ---- The visibility cache hooks (selection and final visibility) ------------------------------
+// ---- The visibility cache, the final visibility rule, the cache in selection ------------------
 #include "RenderPasses/ReSTIRDI/VisCacheHooks.glsl"
+#include "RenderPasses/ReSTIRDI/Visibility/FinalVisibility.glsl"
+#include "RenderPasses/ReSTIRDI/CacheSelection.glsl"
 
 // ---- Stage prologue and epilogue ---------------------------------------------------------------
 
@@ -230,9 +227,11 @@ void beginPixelStage(out uvec2 pixel, out ivec2 ip, out bool inside) {
     inside = all(lessThan(pixel, gFrameDim));
 }
 
-/// How every stage ends, from uniform control flow: the non-finite values it met are counted
-/// and the cache's statistics flushed.
+/// How every stage ends, from uniform control flow: a record kept for after the subgroup's
+/// lookups is made, the non-finite values the stage met are counted and the cache's statistics
+/// flushed.
 void endStage() {
+    flushDeferredRecord();
     countEvents(kCounterNonFinite, gNonFiniteValues);
     visCacheEndInvocation();
 }

@@ -1,1 +1,1 @@
-add_render_pass(RTXDIPass RTXDIPass.cpp ../ReSTIRDI/ReSTIRDIOptions.cpp) # ReSTIRDI's options, which it forwards
+add_render_pass(RTXDIPass RTXDIPass.cpp ../ReSTIRDI/VisibilityRules.cpp) # ReSTIRDI's visibility rules name the choices of the options it forwards

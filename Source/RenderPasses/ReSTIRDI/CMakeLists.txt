@@ -1,1 +1,1 @@
-add_render_pass(ReSTIRDI ReSTIRDI.cpp ReSTIRDIOptions.cpp)
+add_render_pass(ReSTIRDI ReSTIRDI.cpp VisibilityRules.cpp)

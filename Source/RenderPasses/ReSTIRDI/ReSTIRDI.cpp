@@ -29,23 +29,6 @@ constexpr VkDeviceSize kFinalTraceRequestBytes = 112;
 /// The script's name of an enumerated option's current value (the table's), for messages.
 std::string optionText(const ReSTIRDIOptions& o, const char* key) { return reSTIRDIOptionTable().write(o).toJson().at(key).get<std::string>(); }
 
-/// NEE++'s rule reads voxel-pair counts: the VisCache pass must key position × position at one
-/// level, with fixed cells (no jitter, no distance LOD) and every count trusted. Anything else
-/// would be a different rule, so it stops here naming the property.
-void requireNeePlusPlusTable(const VisCacheBinding& binding) {
-    const shader::VisCacheParams& p = binding.params;
-    const char* wrong = binding.keyMode != shader::kModePosPos ? "keyMode \"PosPos\""
-                        : p.levelCount != 1                   ? "levels 1"
-                        : (p.flags & shader::kFlagJitter)      ? "jitter false"
-                        : (p.flags & shader::kFlagDistanceLod) ? "distanceLod false"
-                        : p.trustThreshold != 1                ? "trustThreshold 1"
-                        : p.maxHistory != 255                  ? "maxHistory 255 (NEE++'s 8-bit counters)"
-                                                               : nullptr;
-    if (wrong)
-        throwError(ReSTIRDI::kType, ": visibility \"NEE++\" keeps voxel-pair counts in the VisCache pass's table, which needs ", wrong,
-                   " (scripts/graphs/ReSTIRDI_VisCache.py sets them up for visibility \"NEE++\")");
-}
-
 template <typename T> void setIfUsed(ComputeVars& vars, const char* name, const T& value) {
     if (vars.hasVariable(name)) vars.set(name, value);
 }
@@ -59,7 +42,7 @@ ReSTIRDI::ReSTIRDI(std::shared_ptr<Device> device, const Properties& props)
     : RenderPass(std::move(device)), mOptions(reSTIRDIOptionTable().parse(props)) {
     // The gated test keeps untested samples, which only the cache's final estimate (or a full
     // ray) may shade; the cache learns from both stages' rays.
-    if (mOptions.cachedCandidateVisibility && !(mOptions.candidateVisibility && mOptions.visibility == Visibility::VisCache))
+    if (mOptions.cachedCandidateVisibility && !(mOptions.candidateVisibility && visibilityRules()[mOptions.visibility].cacheEstimator))
         throwError(kType, ": property 'cachedCandidateVisibility' gates the candidate test with the cache: it needs "
                           "'candidateVisibility' true and 'visibility' \"VisCache\" (got candidateVisibility ",
                    mOptions.candidateVisibility ? "true" : "false", ", visibility \"", optionText(mOptions, "visibility"), "\")");
@@ -143,15 +126,7 @@ void ReSTIRDI::bindStage(Stage& stage, const RenderData& renderData, uvec2 dims)
     setIfUsed(vars, "gFrameIndex", uint32_t(renderData.getFrameIndex()));
     reSTIRDIOptionTable().bind(mOptions, vars);
     setIfUsed(vars, "gHistoryValid", uint32_t(mFrameCount > 0 ? 1 : 0));
-    if (vars.hasVariable("gNeeGridOrigin")) {
-        // NEE++'s grid: kNeePlusPlusGridSize voxels along each axis of the scene's bounds (a flat
-        // axis gets voxels of the longest axis's size, so it is never divided by zero).
-        vec3 lo = mScene->boundsMin(), extent = mScene->boundsMax() - lo;
-        float floorExtent = std::max(std::max(extent.x, std::max(extent.y, extent.z)), 1e-30f);
-        vec3 scale = float(kNeePlusPlusGridSize) / glm::max(extent, vec3(floorExtent / float(kNeePlusPlusGridSize)));
-        vars.set("gNeeGridOrigin", vec4(lo, float(kNeePlusPlusGridSize)));
-        vars.set("gNeeGridScale", vec4(scale, 0.0f));
-    }
+    if (mRule && mRule->bind) mRule->bind(vars, *mScene);
 }
 
 void ReSTIRDI::runStage(RenderContext& ctx, Stage& stage, uvec2 dims) {
@@ -165,6 +140,7 @@ bool ReSTIRDI::specializeStages(const RenderData& renderData) {
     // Specialize to the scene's lights, the light sampler and the connected channels.
     DefineList defines = mScene->getDefines();
     defines["LIGHT_SAMPLER_POWER"] = mOptions.lightSampler == LightSamplerType::Power ? "1" : "0";
+    defines["RESTIRDI_OPTION_UNIFORMS"] = reSTIRDIOptionTable().uniformDeclarations(); // in ReSTIRDIParams
     defines["RESTIRDI_BRDF_CANDIDATES"] = mOptions.initialBrdfSamples > 0 && mScene->emissiveTriangleCount() > 0 ? "1" : "0";
     for (auto& [k, v] : getValidResourceDefines(shadingInputChannels(), renderData)) defines[k] = v;
     for (auto& [k, v] : getValidResourceDefines({kMotionVectorChannel}, renderData)) defines[k] = v;
@@ -172,31 +148,31 @@ bool ReSTIRDI::specializeStages(const RenderData& renderData) {
 
     // The cache is found through the graph's dictionary (the VisCache pass runs first, ordered
     // by an execution edge). Without it, visibility falls back to full shadow rays, said once.
-    const bool tableVisibility = mOptions.visibility == Visibility::VisCache || mOptions.visibility == Visibility::NeePlusPlus;
-    const bool wantsCache = tableVisibility || mOptions.cacheSelection;
+    const VisibilityRule& chosen = visibilityRules()[mOptions.visibility];
+    const bool wantsCache = chosen.readsTable || mOptions.cacheSelection;
     VisCacheBinding binding = renderData.getDictionary().getOr<VisCacheBinding>(kVisCacheDictionaryKey, VisCacheBinding{});
     if (wantsCache && !binding.table && !binding.fallback && !mWarnedNoCache) {
-        logWarning(kType, " '", getName(), "': visibility '", optionText(mOptions, "visibility"), "'",
-                   mOptions.cacheSelection ? " with cacheSelection" : "",
+        logWarning(kType, " '", getName(), "': visibility '", chosen.name, "'", mOptions.cacheSelection ? " with cacheSelection" : "",
                    " needs a VisCache pass in the graph (ordered before this pass by an execution edge); using full shadow rays");
         mWarnedNoCache = true;
     }
     // Where the VisCache pass fell back (a scene too small for the cache to pay), trace as Full.
     mCacheTable = wantsCache && !binding.fallback ? binding.table : nullptr;
-    Visibility visibility = tableVisibility && !mCacheTable ? Visibility::Full : mOptions.visibility;
-    if (visibility == Visibility::NeePlusPlus) requireNeePlusPlusTable(binding);
+    mRule = chosen.readsTable && !mCacheTable ? &visibilityRules().front() : &chosen;
+    if (mRule->checkTable) mRule->checkTable(binding);
     mFallback = wantsCache && binding.fallback;
-    defines["RESTIRDI_VISIBILITY"] = std::to_string(uint32_t(visibility));
+    defines["RESTIRDI_VISIBILITY_RULE_FILE"] = mRule->shaderFile; // FinalVisibility.glsl includes it
+    defines["RESTIRDI_TABLE_FINAL_VISIBILITY"] = mRule->readsTable ? "1" : "0";
     // Without candidate visibility no reservoir is marked, so there is nothing to skip.
     defines["RESTIRDI_SAME_FRAME_SKIP"] = mOptions.sameFrameSkip && mOptions.candidateVisibility ? "1" : "0";
     defines["RESTIRDI_DISCARD_INVISIBLE"] = mOptions.discardInvisibleSamples ? "1" : "0";
-    defines["RESTIRDI_FINAL_WRITES_RESERVOIRS"] = mOptions.discardInvisibleSamples || visibility == Visibility::Reuse ? "1" : "0";
+    defines["RESTIRDI_FINAL_WRITES_RESERVOIRS"] = mOptions.discardInvisibleSamples || mRule->writesReservoirs ? "1" : "0";
     defines["RESTIRDI_CACHE_SELECTION"] = mOptions.cacheSelection && mCacheTable ? "1" : "0";
-    defines["RESTIRDI_CACHED_CANDIDATES"] = mOptions.cachedCandidateVisibility && visibility == Visibility::VisCache ? "1" : "0";
+    defines["RESTIRDI_CACHED_CANDIDATES"] = mOptions.cachedCandidateVisibility && mRule->cacheEstimator ? "1" : "0";
     defines["RESTIRDI_VISCACHE_KEY_MODE"] = std::to_string(binding.keyMode);
     defines["VISCACHE_STATISTICS"] = binding.statistics ? "1" : "0";
     defines["RESTIRDI_VISCACHE_TRACING"] = std::to_string(uint32_t(binding.tracing));
-    const bool compacted = tableVisibility && visibility != Visibility::Full && binding.tracing == VisCacheTracing::Compacted;
+    const bool compacted = mRule->readsTable && binding.tracing == VisCacheTracing::Compacted;
     if (defines != mStageDefines) {
         for (auto& stage : mStages)
             stage.pass = stage.name == kFinalTraceStage && !compacted ? nullptr : ComputePass::create(mDevice, stage.shaderFile, defines);

@@ -2,6 +2,7 @@
 #include "RenderGraph/RenderPassHelpers.h"
 #include "Scene/LightCollection.h"
 #include "RenderPasses/ReSTIRDI/ReSTIRDIOptions.h"
+#include "RenderPasses/ReSTIRDI/VisibilityRules.h"
 #include "VisCache/VisCacheTable.h"
 #include <array>
 #include <memory>
@@ -19,7 +20,8 @@ namespace viscache {
 /// previous frame's surfaces are kept in history images for reprojection and MIS weights.
 ///
 /// Properties: the members of ReSTIRDIOptions, declared with their names, ranges and docs in
-/// ReSTIRDIOptions.cpp and described in docs/USAGE.md, "ReSTIRDI".
+/// ReSTIRDIOptions.h and described in docs/USAGE.md, "ReSTIRDI"; the final visibility rules
+/// (property `visibility`) are VisibilityRules.cpp's.
 /// Statistics: "shadowRays" (all stages), "shadowRays.candidates", "shadowRays.temporal",
 /// "shadowRays.spatial", "shadowRays.final", "brdfRays" (closest-hit rays of the BRDF
 /// candidates, not shadow rays), "sameFrameSkips" (final evaluations the same-frame skip
@@ -33,10 +35,6 @@ public:
 
     using Mode = ReSTIRDIOptions::Mode;
     using BiasCorrection = ReSTIRDIOptions::BiasCorrection;
-    using Visibility = ReSTIRDIOptions::Visibility;
-    /// NEE++'s voxel grid: voxels per axis over the scene's bounds, as its open implementation
-    /// runs it (a constant: the competitor is measured as published, never tuned).
-    static constexpr uint32_t kNeePlusPlusGridSize = 16;
 
     static std::shared_ptr<ReSTIRDI> create(std::shared_ptr<Device> device, const Properties& props);
     void setProperties(const Properties& props) override { remakeFrom<ReSTIRDI>(props); }
@@ -68,6 +66,7 @@ private:
                         bool compacted);
 
     ReSTIRDIOptions mOptions;
+    const VisibilityRule* mRule = nullptr; ///< this frame's final visibility rule (Full where a table rule has no table)
     bool mWarnedNoCache = false;
     bool mFallback = false; ///< the VisCache pass fell back to tracing (reported as statistic cacheFallback)
     std::shared_ptr<VisCacheTable> mCacheTable; ///< this frame's, when the cache is in use

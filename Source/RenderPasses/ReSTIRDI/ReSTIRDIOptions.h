@@ -2,13 +2,15 @@
 #include "RenderGraph/OptionTable.h"
 #include "Scene/LightCollection.h"
 #include "RenderPasses/ReSTIRDI/Constants.glsl"
+#include "RenderPasses/ReSTIRDI/VisibilityRules.h"
+#include <limits>
 #include <cstdint>
 
 namespace viscache {
 
 /// ReSTIRDI's options, one member each; their property names, ranges, docs and uniforms are in
-/// reSTIRDIOptionTable() (ReSTIRDIOptions.cpp), their full description in docs/USAGE.md,
-/// "ReSTIRDI". The enums take their values from the shaders' Constants.glsl.
+/// the table below, their full description in docs/USAGE.md, "ReSTIRDI". The enums take their
+/// values from the shaders' Constants.glsl.
 struct ReSTIRDIOptions {
     enum class Mode : uint32_t { NoResampling, Temporal, Spatial, Spatiotemporal };
     enum class BiasCorrection : uint32_t {
@@ -16,13 +18,6 @@ struct ReSTIRDIOptions {
         Basic = shader::kBiasCorrectionBasic,
         RayTraced = shader::kBiasCorrectionRayTraced,
         Pairwise = shader::kBiasCorrectionPairwise,
-    };
-    enum class Visibility : uint32_t {
-        Full = RESTIRDI_VISIBILITY_FULL,
-        VisCache = RESTIRDI_VISIBILITY_VISCACHE,
-        None = RESTIRDI_VISIBILITY_NONE,
-        Reuse = RESTIRDI_VISIBILITY_REUSE,
-        NeePlusPlus = RESTIRDI_VISIBILITY_NEE_PLUS_PLUS,
     };
     static constexpr uint32_t kMaxSpatialSamples = 32; ///< = kMaxSpatialSamples in SpatialResampling.comp
     static constexpr uint32_t kMaxSpatialIterations = 16;
@@ -44,14 +39,71 @@ struct ReSTIRDIOptions {
     double depthThreshold = 0.1;
     double normalThreshold = 0.5;
     uint32_t seed = 0;
-    Visibility visibility = Visibility::Full;
+    uint32_t visibility = 0; ///< the final visibility rule: an index into visibilityRules()
     uint32_t finalVisibilityMaxAge = 4;
     double finalVisibilityMaxDistance = 16.0;
     bool discardInvisibleSamples = false;
     bool cacheSelection = false;
 };
 
-/// The table of ReSTIRDI's options (ReSTIRDIOptions.cpp); RTXDIPass forwards its names.
-const OptionTable<ReSTIRDIOptions>& reSTIRDIOptionTable();
+/// The table of ReSTIRDI's options: for each member above its property name, range or choices,
+/// doc and uniform (the shaders' g<Name>, declared in ReSTIRDIParams through the define
+/// RESTIRDI_OPTION_UNIFORMS). A new option is a member and an entry here, its use in a shader and
+/// its row in docs/USAGE.md (Tests/Unit/ReSTIRDIOptionsTests.cpp holds the row to the entry).
+inline OptionTable<ReSTIRDIOptions> makeReSTIRDIOptionTable() {
+    using O = ReSTIRDIOptions;
+    OptionTable<O> t("ReSTIRDI");
+    t.choice("mode", &O::mode,
+             {{O::Mode::NoResampling, "NoResampling"}, {O::Mode::Temporal, "Temporal"}, {O::Mode::Spatial, "Spatial"},
+              {O::Mode::Spatiotemporal, "Spatiotemporal"}},
+             "which reuse stages run");
+    t.choice("lightSampler", &O::lightSampler, {{LightSamplerType::Uniform, "Uniform"}, {LightSamplerType::Power, "Power"}},
+             "how light candidates pick a light: uniformly or in proportion to power");
+    t.range<uint32_t>("initialLightSamples", &O::initialLightSamples, 1, 64, "candidates", "light candidates per pixel per frame",
+                      "gInitialLightSamples");
+    t.range<uint32_t>("initialBrdfSamples", &O::initialBrdfSamples, 0, 1, "candidates",
+                      "BRDF candidates (one closest-hit ray each); they find only emissive triangles", "gInitialBrdfSamples");
+    t.flag("candidateVisibility", &O::candidateVisibility, "one shadow ray after the initial RIS; an occluded sample is dropped before reuse",
+           "gCandidateVisibility");
+    t.flag("cachedCandidateVisibility", &O::cachedCandidateVisibility,
+           "the cache gates the candidate test (needs candidateVisibility and visibility \"VisCache\")")
+        .ablation();
+    t.flag("sameFrameSkip", &O::sameFrameSkip, "no final ray where this frame's candidate test traced that very ray (exact)").ablation();
+    t.choice("biasCorrection", &O::biasCorrection,
+             {{O::BiasCorrection::Off, "Off"},
+              {O::BiasCorrection::Basic, "Basic"},
+              {O::BiasCorrection::Pairwise, "Pairwise"},
+              {O::BiasCorrection::RayTraced, "RayTraced"}},
+             "normalization of reused reservoirs", "gBiasCorrection");
+    t.range<double>("maxHistoryLength", &O::maxHistoryLength, 0.0, 1.0e6, "× current M",
+                    "cap on the history's confidence M relative to the current reservoir's", "gMaxHistoryLength");
+    t.range<uint32_t>("spatialSamples", &O::spatialSamples, 1, O::kMaxSpatialSamples, "neighbours", "neighbours per pixel in spatial reuse",
+                      "gSpatialSamples");
+    t.range<uint32_t>("spatialIterations", &O::spatialIterations, 1, O::kMaxSpatialIterations, "passes",
+                      "mode Spatial only: spatial passes per frame");
+    t.range<double>("spatialRadius", &O::spatialRadius, 1.0, 1024.0, "pixels", "radius of the disk neighbours are drawn from",
+                    "gSpatialRadius");
+    t.range<double>("depthThreshold", &O::depthThreshold, 0.0, 1.0e6, "relative",
+                    "a neighbour is reused only if its linear depth is within this fraction", "gDepthThreshold");
+    t.range<double>("normalThreshold", &O::normalThreshold, -1.0, 1.0, "cosine",
+                    "... and if the shading normals' dot product is at least this", "gNormalThreshold");
+    t.range<uint32_t>("seed", &O::seed, 0, std::numeric_limits<uint32_t>::max(), "", "separates independent runs", "gSeed");
+    std::vector<OptionChoice<uint32_t>> rules;
+    for (uint32_t i = 0; i < visibilityRules().size(); ++i) rules.push_back({i, visibilityRules()[i].name});
+    t.choice("visibility", &O::visibility, rules, "the final visibility rule (VisibilityRules.cpp)");
+    t.range<uint32_t>("finalVisibilityMaxAge", &O::finalVisibilityMaxAge, 1, 255, "frames",
+                      "Reuse: a stored final visibility answers while at most this old", "gFinalVisibilityMaxAge");
+    t.range<double>("finalVisibilityMaxDistance", &O::finalVisibilityMaxDistance, 0.0, 1.0e6, "pixels",
+                    "Reuse: ... and while spatial reuse moved its sample less than this", "gFinalVisibilityMaxDistance");
+    t.flag("discardInvisibleSamples", &O::discardInvisibleSamples, "a final ray that finds its sample occluded empties the reservoir");
+    t.flag("cacheSelection", &O::cacheSelection, "RIS target p̂·max(µ, µmin) from the cache (needs a VisCache pass)");
+    return t;
+}
+
+/// The one table, built on first use; RTXDIPass forwards its names.
+inline const OptionTable<ReSTIRDIOptions>& reSTIRDIOptionTable() {
+    static const OptionTable<ReSTIRDIOptions> table = makeReSTIRDIOptionTable();
+    return table;
+}
 
 } // namespace viscache
