@@ -107,6 +107,99 @@ void checkDisableableNames(const std::vector<std::string>& names, const char* so
     }
 }
 
+/// VISCACHE_DISABLE_FEATURES and DeviceDesc::disabledFeatures together, each checked for names
+/// that disable nothing (the description's list first, as its errors name it).
+std::set<std::string> disabledFeatureNames(const DeviceDesc& desc) {
+    const std::vector<std::string> disabledByEnvironment = splitList(std::getenv("VISCACHE_DISABLE_FEATURES"));
+    checkDisableableNames(desc.disabledFeatures, "DeviceDesc::disabledFeatures");
+    checkDisableableNames(disabledByEnvironment, "VISCACHE_DISABLE_FEATURES");
+    std::set<std::string> disabled(desc.disabledFeatures.begin(), desc.disabledFeatures.end());
+    disabled.insert(disabledByEnvironment.begin(), disabledByEnvironment.end());
+    return disabled;
+}
+
+/// What `pd` lacks of VisCache's requirements (those in `disabled` count as lacking), in the
+/// order the error report lists them; `features` receives what it offers.
+std::vector<std::string> missingRequirements(VkPhysicalDevice pd, const VkPhysicalDeviceProperties& props,
+                                             const std::set<std::string>& disabled, FeatureChain& features) {
+    std::vector<std::string> missing;
+    if (props.apiVersion < VK_API_VERSION_1_3) missing.push_back("Vulkan 1.3");
+    uint32_t extCount = 0;
+    vkEnumerateDeviceExtensionProperties(pd, nullptr, &extCount, nullptr);
+    std::vector<VkExtensionProperties> exts(extCount);
+    vkEnumerateDeviceExtensionProperties(pd, nullptr, &extCount, exts.data());
+    for (const char* e : kRequiredExtensions) {
+        bool found = std::any_of(exts.begin(), exts.end(), [&](auto& x) { return std::strcmp(x.extensionName, e) == 0; });
+        if (!found || disabled.count(e)) missing.push_back(e);
+    }
+    // The 1.2/1.3 feature structs may only be chained on a 1.3 device; an older one leaves them
+    // zero, so every feature counts as missing.
+    if (props.apiVersion >= VK_API_VERSION_1_3) vkGetPhysicalDeviceFeatures2(pd, &features.core);
+    for (const auto& req : kRequiredFeatures)
+        if (!req.present(features) || disabled.count(req.name)) missing.push_back(req.name);
+    return missing;
+}
+
+/// The first device that has everything, with what it offers in `offered`; otherwise throws,
+/// reporting what each device lacks.
+VkPhysicalDevice choosePhysicalDevice(VkInstance instance, const std::set<std::string>& disabled, FeatureChain& offered) {
+    uint32_t count = 0;
+    vkEnumeratePhysicalDevices(instance, &count, nullptr);
+    std::vector<VkPhysicalDevice> devices(count);
+    vkEnumeratePhysicalDevices(instance, &count, devices.data());
+    std::ostringstream report;
+    for (VkPhysicalDevice pd : devices) {
+        VkPhysicalDeviceProperties props;
+        vkGetPhysicalDeviceProperties(pd, &props);
+        FeatureChain features;
+        const std::vector<std::string> missing = missingRequirements(pd, props, disabled, features);
+        if (missing.empty()) {
+            offered = features;
+            return pd;
+        }
+        report << "\n  " << props.deviceName << ": missing";
+        for (auto& m : missing) report << " " << m;
+    }
+    if (devices.empty()) report << "\n  (no Vulkan devices found)";
+    throwError("no Vulkan device supports what VisCache needs (ray queries, acceleration structures, "
+               "buffer device address, 64-bit integers and buffer atomics, descriptor indexing of sampled images):", report.str());
+}
+
+/// A queue family that can compute and time its work (the GPU timers need timestamps).
+uint32_t findComputeQueueFamily(VkPhysicalDevice pd, const char* deviceName) {
+    uint32_t familyCount = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(pd, &familyCount, nullptr);
+    std::vector<VkQueueFamilyProperties> families(familyCount);
+    vkGetPhysicalDeviceQueueFamilyProperties(pd, &familyCount, families.data());
+    for (uint32_t i = 0; i < familyCount; ++i)
+        if ((families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) && families[i].timestampValidBits > 0) return i;
+    throwError(deviceName, ": no compute queue with timestamps");
+}
+
+/// Exactly what we use, plus what the device offers among the optional extras.
+FeatureChain featuresToEnable(const FeatureChain& offered) {
+    FeatureChain enable;
+    enable.core.features.shaderInt64 = VK_TRUE;
+    enable.core.features.shaderFloat64 = offered.core.features.shaderFloat64;
+    enable.core.features.shaderStorageImageWriteWithoutFormat = offered.core.features.shaderStorageImageWriteWithoutFormat;
+    enable.core.features.shaderStorageImageReadWithoutFormat = offered.core.features.shaderStorageImageReadWithoutFormat;
+    enable.v12.bufferDeviceAddress = VK_TRUE;
+    enable.v12.shaderBufferInt64Atomics = VK_TRUE;
+    enable.v12.shaderSharedInt64Atomics = offered.v12.shaderSharedInt64Atomics;
+    enable.v12.timelineSemaphore = VK_TRUE;
+    enable.v12.shaderSampledImageArrayNonUniformIndexing = VK_TRUE;
+    enable.v12.scalarBlockLayout = offered.v12.scalarBlockLayout;
+    enable.v12.shaderFloat16 = offered.v12.shaderFloat16;
+    enable.v12.storageBuffer8BitAccess = offered.v12.storageBuffer8BitAccess;
+    enable.v12.hostQueryReset = offered.v12.hostQueryReset;
+    enable.v13.synchronization2 = VK_TRUE;
+    enable.v13.maintenance4 = offered.v13.maintenance4;
+    enable.v13.subgroupSizeControl = offered.v13.subgroupSizeControl;
+    enable.accel.accelerationStructure = VK_TRUE;
+    enable.rayQuery.rayQuery = VK_TRUE;
+    return enable;
+}
+
 std::string defaultCacheDir() {
     if (const char* v = std::getenv("VISCACHE_SHADER_CACHE_DIR")) return v;
     if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/viscache/spirv";
@@ -148,20 +241,28 @@ void Device::clearValidationMessages() {
     mValidationCount = 0;
 }
 
+// Vulkan's order: the instance, a physical device chosen from it, the logical device and its
+// queue, then what hangs off the device (entry points, command pool, shader compiler).
 void Device::init(const DeviceDesc& desc) {
     mValidationEnabled = desc.enableValidation || envFlag("VISCACHE_VALIDATION");
     if (mValidationEnabled && !hasLayer(kValidationLayer))
         throwError("validation was requested but ", kValidationLayer,
                    " is not installed (Debian package vulkan-validationlayers)");
+    createInstance();
+    FeatureChain offered;
+    mPhysicalDevice = choosePhysicalDevice(mInstance, disabledFeatureNames(desc), offered);
+    queryPhysicalDeviceProperties();
+    mQueueFamily = findComputeQueueFamily(mPhysicalDevice, mProperties.deviceName);
+    const FeatureChain enable = featuresToEnable(offered);
+    createLogicalDevice(enable.core);
+    loadRayTracingFunctions();
+    createCommandPool();
+    createShaderCompiler(desc);
+    logInfo("Vulkan device: ", mProperties.deviceName, " (subgroup size ", mSubgroupSize,
+            mValidationEnabled ? ", validation on)" : ")");
+}
 
-    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
-    app.pApplicationName = "VisCache";
-    app.apiVersion = VK_API_VERSION_1_3;
-    std::vector<const char*> layers, extensions;
-    if (mValidationEnabled) {
-        layers.push_back(kValidationLayer);
-        extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
-    }
+VkDebugUtilsMessengerCreateInfoEXT Device::debugMessengerInfo() {
     VkDebugUtilsMessengerCreateInfoEXT messengerInfo{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
     messengerInfo.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
     // Validation and general messages only: performance hints (e.g. transfers in
@@ -170,6 +271,19 @@ void Device::init(const DeviceDesc& desc) {
     messengerInfo.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT;
     messengerInfo.pfnUserCallback = &Device::debugCallback;
     messengerInfo.pUserData = this;
+    return messengerInfo;
+}
+
+void Device::createInstance() {
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.pApplicationName = "VisCache";
+    app.apiVersion = VK_API_VERSION_1_3;
+    std::vector<const char*> layers, extensions;
+    if (mValidationEnabled) {
+        layers.push_back(kValidationLayer);
+        extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    }
+    const VkDebugUtilsMessengerCreateInfoEXT messengerInfo = debugMessengerInfo();
 
     VkInstanceCreateInfo ici{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
     ici.pApplicationInfo = &app;
@@ -188,50 +302,9 @@ void Device::init(const DeviceDesc& desc) {
             vkGetInstanceProcAddr(mInstance, "vkCreateDebugUtilsMessengerEXT"));
         checkVk(createMessenger(mInstance, &messengerInfo, nullptr, &mMessenger), "vkCreateDebugUtilsMessengerEXT");
     }
+}
 
-    // Pick the first device that has everything; otherwise report what each one lacks.
-    const std::vector<std::string> disabledByEnvironment = splitList(std::getenv("VISCACHE_DISABLE_FEATURES"));
-    checkDisableableNames(desc.disabledFeatures, "DeviceDesc::disabledFeatures");
-    checkDisableableNames(disabledByEnvironment, "VISCACHE_DISABLE_FEATURES");
-    std::set<std::string> disabled(desc.disabledFeatures.begin(), desc.disabledFeatures.end());
-    disabled.insert(disabledByEnvironment.begin(), disabledByEnvironment.end());
-    uint32_t count = 0;
-    vkEnumeratePhysicalDevices(mInstance, &count, nullptr);
-    std::vector<VkPhysicalDevice> devices(count);
-    vkEnumeratePhysicalDevices(mInstance, &count, devices.data());
-    std::ostringstream report;
-    FeatureChain chosen;
-    for (VkPhysicalDevice pd : devices) {
-        VkPhysicalDeviceProperties props;
-        vkGetPhysicalDeviceProperties(pd, &props);
-        std::vector<std::string> missing;
-        if (props.apiVersion < VK_API_VERSION_1_3) missing.push_back("Vulkan 1.3");
-        uint32_t extCount = 0;
-        vkEnumerateDeviceExtensionProperties(pd, nullptr, &extCount, nullptr);
-        std::vector<VkExtensionProperties> exts(extCount);
-        vkEnumerateDeviceExtensionProperties(pd, nullptr, &extCount, exts.data());
-        for (const char* e : kRequiredExtensions) {
-            bool found = std::any_of(exts.begin(), exts.end(), [&](auto& x) { return std::strcmp(x.extensionName, e) == 0; });
-            if (!found || disabled.count(e)) missing.push_back(e);
-        }
-        FeatureChain features;
-        if (props.apiVersion >= VK_API_VERSION_1_3) vkGetPhysicalDeviceFeatures2(pd, &features.core);
-        for (const auto& req : kRequiredFeatures)
-            if (!req.present(features) || disabled.count(req.name)) missing.push_back(req.name);
-        if (missing.empty()) {
-            mPhysicalDevice = pd;
-            chosen = features;
-            break;
-        }
-        report << "\n  " << props.deviceName << ": missing";
-        for (auto& m : missing) report << " " << m;
-    }
-    if (!mPhysicalDevice) {
-        if (devices.empty()) report << "\n  (no Vulkan devices found)";
-        throwError("no Vulkan device supports what VisCache needs (ray queries, acceleration structures, "
-                   "buffer device address, 64-bit integers and buffer atomics, descriptor indexing of sampled images):", report.str());
-    }
-
+void Device::queryPhysicalDeviceProperties() {
     vkGetPhysicalDeviceProperties(mPhysicalDevice, &mProperties);
     vkGetPhysicalDeviceMemoryProperties(mPhysicalDevice, &mMemoryProperties);
     for (uint32_t i = 0; i < mMemoryProperties.memoryHeapCount; ++i)
@@ -241,51 +314,25 @@ void Device::init(const DeviceDesc& desc) {
     props2.pNext = &subgroup;
     vkGetPhysicalDeviceProperties2(mPhysicalDevice, &props2);
     mSubgroupSize = subgroup.subgroupSize;
+}
 
-    uint32_t familyCount = 0;
-    vkGetPhysicalDeviceQueueFamilyProperties(mPhysicalDevice, &familyCount, nullptr);
-    std::vector<VkQueueFamilyProperties> families(familyCount);
-    vkGetPhysicalDeviceQueueFamilyProperties(mPhysicalDevice, &familyCount, families.data());
-    mQueueFamily = UINT32_MAX;
-    for (uint32_t i = 0; i < familyCount; ++i)
-        if ((families[i].queueFlags & VK_QUEUE_COMPUTE_BIT) && families[i].timestampValidBits > 0) { mQueueFamily = i; break; }
-    if (mQueueFamily == UINT32_MAX) throwError(mProperties.deviceName, ": no compute queue with timestamps");
-
-    // Enable exactly what we use (plus what the device offers among the optional extras).
-    FeatureChain enable;
-    enable.core.features.shaderInt64 = VK_TRUE;
-    enable.core.features.shaderFloat64 = chosen.core.features.shaderFloat64;
-    enable.core.features.shaderStorageImageWriteWithoutFormat = chosen.core.features.shaderStorageImageWriteWithoutFormat;
-    enable.core.features.shaderStorageImageReadWithoutFormat = chosen.core.features.shaderStorageImageReadWithoutFormat;
-    enable.v12.bufferDeviceAddress = VK_TRUE;
-    enable.v12.shaderBufferInt64Atomics = VK_TRUE;
-    enable.v12.shaderSharedInt64Atomics = chosen.v12.shaderSharedInt64Atomics;
-    enable.v12.timelineSemaphore = VK_TRUE;
-    enable.v12.shaderSampledImageArrayNonUniformIndexing = VK_TRUE;
-    enable.v12.scalarBlockLayout = chosen.v12.scalarBlockLayout;
-    enable.v12.shaderFloat16 = chosen.v12.shaderFloat16;
-    enable.v12.storageBuffer8BitAccess = chosen.v12.storageBuffer8BitAccess;
-    enable.v12.hostQueryReset = chosen.v12.hostQueryReset;
-    enable.v13.synchronization2 = VK_TRUE;
-    enable.v13.maintenance4 = chosen.v13.maintenance4;
-    enable.v13.subgroupSizeControl = chosen.v13.subgroupSizeControl;
-    enable.accel.accelerationStructure = VK_TRUE;
-    enable.rayQuery.rayQuery = VK_TRUE;
-
+void Device::createLogicalDevice(const VkPhysicalDeviceFeatures2& features) {
     float priority = 1.0f;
     VkDeviceQueueCreateInfo qci{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
     qci.queueFamilyIndex = mQueueFamily;
     qci.queueCount = 1;
     qci.pQueuePriorities = &priority;
     VkDeviceCreateInfo dci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
-    dci.pNext = &enable.core;
+    dci.pNext = &features;
     dci.queueCreateInfoCount = 1;
     dci.pQueueCreateInfos = &qci;
     dci.enabledExtensionCount = uint32_t(std::size(kRequiredExtensions));
     dci.ppEnabledExtensionNames = kRequiredExtensions;
     checkVk(vkCreateDevice(mPhysicalDevice, &dci, nullptr, &mDevice), "vkCreateDevice");
     vkGetDeviceQueue(mDevice, mQueueFamily, 0, &mQueue);
+}
 
+void Device::loadRayTracingFunctions() {
     auto load = [&](const char* name) {
         PFN_vkVoidFunction f = vkGetDeviceProcAddr(mDevice, name);
         if (!f) throwError(mProperties.deviceName, ": missing entry point ", name);
@@ -296,12 +343,16 @@ void Device::init(const DeviceDesc& desc) {
     mRt.getBuildSizes = reinterpret_cast<PFN_vkGetAccelerationStructureBuildSizesKHR>(load("vkGetAccelerationStructureBuildSizesKHR"));
     mRt.cmdBuild = reinterpret_cast<PFN_vkCmdBuildAccelerationStructuresKHR>(load("vkCmdBuildAccelerationStructuresKHR"));
     mRt.getDeviceAddress = reinterpret_cast<PFN_vkGetAccelerationStructureDeviceAddressKHR>(load("vkGetAccelerationStructureDeviceAddressKHR"));
+}
 
+void Device::createCommandPool() {
     VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     pci.queueFamilyIndex = mQueueFamily;
     checkVk(vkCreateCommandPool(mDevice, &pci, nullptr, &mCommandPool), "vkCreateCommandPool");
+}
 
+void Device::createShaderCompiler(const DeviceDesc& desc) {
     mShaderDir = desc.shaderDir;
     if (mShaderDir.empty()) {
         const char* env = std::getenv("VISCACHE_SHADER_DIR");
@@ -310,8 +361,6 @@ void Device::init(const DeviceDesc& desc) {
     std::string cacheDir = desc.shaderCacheDir.empty() ? defaultCacheDir() : desc.shaderCacheDir;
     if (cacheDir == "none") cacheDir.clear();
     mShaderCompiler = std::make_unique<ShaderCompiler>(mShaderDir, cacheDir);
-    logInfo("Vulkan device: ", mProperties.deviceName, " (subgroup size ", mSubgroupSize,
-            mValidationEnabled ? ", validation on)" : ")");
 }
 
 Device::~Device() {

@@ -87,6 +87,18 @@ public:
 private:
     Device() = default;
     void init(const DeviceDesc& desc);
+    // The steps of init() that set members, in its order (the others are Device.cpp's own).
+    /// The instance, with the validation layer and its messenger when validation is on.
+    void createInstance();
+    /// What the validation messenger reports (warnings and errors) and to whom (this device).
+    VkDebugUtilsMessengerCreateInfoEXT debugMessengerInfo();
+    /// Properties, memory heaps and subgroup size of the chosen physical device.
+    void queryPhysicalDeviceProperties();
+    /// The device (with `features`, a pNext chain, enabled) and its one queue.
+    void createLogicalDevice(const VkPhysicalDeviceFeatures2& features);
+    void loadRayTracingFunctions();
+    void createCommandPool();
+    void createShaderCompiler(const DeviceDesc& desc);
     static VKAPI_ATTR VkBool32 VKAPI_CALL debugCallback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
         VkDebugUtilsMessageTypeFlagsEXT types, const VkDebugUtilsMessengerCallbackDataEXT* data, void* user);
 
