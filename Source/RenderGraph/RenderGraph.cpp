@@ -225,13 +225,7 @@ std::vector<std::string> RenderGraph::getOutputs() const { return mOutputs; }
 void RenderGraph::setScene(RenderContext& ctx, const std::shared_ptr<Scene>& scene) {
     mScene = scene;
     mPassesAwaitingScene.clear();
-    for (const std::string& passName : mPassOrderOfCreation) {
-        try {
-            mPasses.at(passName).pass->setScene(ctx, scene);
-        } catch (const std::exception& e) {
-            fail("pass '", passName, "' rejected the scene: ", e.what());
-        }
-    }
+    for (const std::string& passName : mPassOrderOfCreation) setPassScene(ctx, passName);
     invalidate();
 }
 
@@ -250,19 +244,34 @@ void RenderGraph::compile(RenderContext& ctx) {
     mPassResources.clear();
 
     if (mOutputs.empty()) fail("no output is marked; call markOutput(\"Pass.field\") for what the graph produces");
+    giveSceneToAwaitingPasses(ctx);
+    std::vector<std::string> order = sortTopologically(passesFeedingOutputs());
+    std::map<std::string, CompileData> compileData = reflectWithConnections(order);
+    checkMarkedOutputs();
+    allocateResources(order);
+    compilePasses(ctx, order, compileData);
 
-    for (const std::string& passName : mPassOrderOfCreation) {
-        if (!mPassesAwaitingScene.count(passName)) continue;
-        try {
-            mPasses.at(passName).pass->setScene(ctx, mScene);
-        } catch (const std::exception& e) {
-            fail("pass '", passName, "' rejected the scene: ", e.what());
-        }
+    mExecutionOrder = std::move(order);
+    mCompiled = true;
+}
+
+void RenderGraph::setPassScene(RenderContext& ctx, const std::string& passName) {
+    try {
+        mPasses.at(passName).pass->setScene(ctx, mScene);
+    } catch (const std::exception& e) {
+        fail("pass '", passName, "' rejected the scene: ", e.what());
     }
-    mPassesAwaitingScene.clear();
+}
 
-    // Keep what the marked outputs depend on, walking data and execution edges backwards; the
-    // rest is culled (Falcor runs only passes that contribute to an output).
+void RenderGraph::giveSceneToAwaitingPasses(RenderContext& ctx) {
+    for (const std::string& passName : mPassOrderOfCreation)
+        if (mPassesAwaitingScene.count(passName)) setPassScene(ctx, passName);
+    mPassesAwaitingScene.clear();
+}
+
+std::set<std::string> RenderGraph::passesFeedingOutputs() const {
+    // Walks data and execution edges backwards from the marked outputs; the rest is culled
+    // (Falcor runs only passes that contribute to an output).
     std::set<std::string> kept;
     std::deque<std::string> pending;
     for (const std::string& output : mOutputs) pending.push_back(splitName(output, true).first);
@@ -272,7 +281,10 @@ void RenderGraph::compile(RenderContext& ctx) {
         if (!kept.insert(passName).second) continue;
         for (const std::string& pred : predecessors(passName)) pending.push_back(pred);
     }
+    return kept;
+}
 
+std::vector<std::string> RenderGraph::sortTopologically(const std::set<std::string>& kept) const {
     // Kahn's algorithm, always taking the earliest-created ready pass: ties resolve the same
     // way every run, so frame timings and logs are comparable between runs.
     std::vector<std::string> order;
@@ -292,51 +304,66 @@ void RenderGraph::compile(RenderContext& ctx) {
         // addEdge rejects cycles, so this only fires if that invariant were ever broken.
         if (!progressed) fail("the kept passes contain a cycle; no topological order exists");
     }
+    return order;
+}
 
+std::map<std::string, CompileData> RenderGraph::reflectWithConnections(const std::vector<std::string>& order) {
     // Re-reflect in order, now telling each pass the formats connected to its inputs (Falcor's
     // second reflect with connection info), then check every connection against the result.
+    // The order puts every source before the passes it feeds, so its reflection is this one's.
     std::map<std::string, CompileData> compileData;
     for (const std::string& passName : order) {
-        PassEntry& entry = mPasses.at(passName);
-        CompileData data;
-        data.defaultTextureDims = mFrameDims;
-        for (const DataEdge& edge : mDataEdges) {
-            if (edge.dstPass != passName) continue;
-            const auto* srcField = mPasses.at(edge.srcPass).reflection.findField(edge.srcField);
-            if (!srcField || !srcField->isOutput())
-                fail("edge '", edge.srcPass, ".", edge.srcField, "' -> '", edge.dstPass, ".", edge.dstField, "': pass '",
-                     edge.srcPass, "' no longer declares the output '", edge.srcField, "'");
-            data.connectedInputs[edge.dstField] = srcField->format;
-        }
-        try {
-            entry.reflection = entry.pass->reflect(data);
-        } catch (const std::exception& e) {
-            fail("pass '", passName, "': reflect failed: ", e.what());
-        }
-        for (const DataEdge& edge : mDataEdges) {
-            if (edge.dstPass != passName) continue;
-            const auto* dstField = entry.reflection.findField(edge.dstField);
-            const std::string edgeText =
-                concat("edge '", edge.srcPass, ".", edge.srcField, "' -> '", passName, ".", edge.dstField, "'");
-            if (!dstField || !dstField->isInput())
-                fail(edgeText, ": pass '", passName, "' no longer declares the input '", edge.dstField, "'");
-            const auto* srcField = mPasses.at(edge.srcPass).reflection.findField(edge.srcField);
-            // Every channel is a storage image whose shader format must match the texture's.
-            if (srcField->format != dstField->format)
-                fail(edgeText, ": the output is ", toString(srcField->format), " but the input expects ",
-                     toString(dstField->format));
-        }
-        for (const auto& field : entry.reflection.fields())
-            if (field.isInput() && !field.optional && !findIncomingEdge(passName, field.name))
-                fail("input '", passName, ".", field.name, "' is not connected (it is not optional; add an edge into it)");
+        CompileData data = connectionsInto(passName);
+        reflectPass(passName, data);
+        checkConnectionsInto(passName);
         compileData[passName] = std::move(data);
     }
+    return compileData;
+}
+
+CompileData RenderGraph::connectionsInto(const std::string& passName) const {
+    CompileData data;
+    data.defaultTextureDims = mFrameDims;
+    for (const DataEdge& edge : mDataEdges) {
+        if (edge.dstPass != passName) continue;
+        const auto* srcField = mPasses.at(edge.srcPass).reflection.findField(edge.srcField);
+        if (!srcField || !srcField->isOutput())
+            fail("edge '", edge.srcPass, ".", edge.srcField, "' -> '", edge.dstPass, ".", edge.dstField, "': pass '",
+                 edge.srcPass, "' no longer declares the output '", edge.srcField, "'");
+        data.connectedInputs[edge.dstField] = srcField->format;
+    }
+    return data;
+}
+
+void RenderGraph::checkConnectionsInto(const std::string& passName) const {
+    const RenderPassReflection& reflection = mPasses.at(passName).reflection;
+    for (const DataEdge& edge : mDataEdges) {
+        if (edge.dstPass != passName) continue;
+        const auto* dstField = reflection.findField(edge.dstField);
+        const std::string edgeText =
+            concat("edge '", edge.srcPass, ".", edge.srcField, "' -> '", passName, ".", edge.dstField, "'");
+        if (!dstField || !dstField->isInput())
+            fail(edgeText, ": pass '", passName, "' no longer declares the input '", edge.dstField, "'");
+        const auto* srcField = mPasses.at(edge.srcPass).reflection.findField(edge.srcField);
+        // Every channel is a storage image whose shader format must match the texture's.
+        if (srcField->format != dstField->format)
+            fail(edgeText, ": the output is ", toString(srcField->format), " but the input expects ",
+                 toString(dstField->format));
+    }
+    for (const auto& field : reflection.fields())
+        if (field.isInput() && !field.optional && !findIncomingEdge(passName, field.name))
+            fail("input '", passName, ".", field.name, "' is not connected (it is not optional; add an edge into it)");
+}
+
+void RenderGraph::checkMarkedOutputs() const {
     for (const std::string& output : mOutputs) {
         const auto [passName, fieldName] = splitName(output, true);
         const auto* field = mPasses.at(passName).reflection.findField(fieldName);
         if (!field || !field->isOutput()) fail("marked output '", output, "' is no longer an output of its pass");
     }
+}
 
+void RenderGraph::allocateResources(const std::vector<std::string>& order) {
     // One texture per output and internal field; an input/output field passes on the texture it
     // received, so in-place passes chain without copies.
     for (const std::string& passName : order) {
@@ -348,25 +375,30 @@ void RenderGraph::compile(RenderContext& ctx) {
                 if (const DataEdge* edge = findIncomingEdge(passName, field.name))
                     texture = mResources.at(edge->srcPass + "." + edge->srcField);
             }
-            if (!texture && field.kind != RenderPassReflection::Kind::Input) {
-                const uint32_t width = field.width ? field.width : mFrameDims.x;
-                const uint32_t height = field.height ? field.height : mFrameDims.y;
-                if (width == 0 || height == 0)
-                    fail("'", resourceName, "' takes the frame size, which is ", mFrameDims.x, "x", mFrameDims.y,
-                         "; call onResize() before compiling");
-                try {
-                    texture = Texture::create(mDevice, width, height, field.format);
-                } catch (const std::exception& e) {
-                    fail("allocating '", resourceName, "' (", width, "x", height, " ", toString(field.format),
-                         "): ", e.what());
-                }
-            }
+            if (!texture && field.kind != RenderPassReflection::Kind::Input) texture = createTexture(resourceName, field);
             if (!texture) continue; // an optional input left unconnected: renderData[name] is null
             bindings[field.name] = texture;
             if (field.isOutput()) mResources[resourceName] = texture;
         }
     }
+}
 
+std::shared_ptr<Texture> RenderGraph::createTexture(const std::string& resourceName,
+                                                    const RenderPassReflection::Field& field) const {
+    const uint32_t width = field.width ? field.width : mFrameDims.x;
+    const uint32_t height = field.height ? field.height : mFrameDims.y;
+    if (width == 0 || height == 0)
+        fail("'", resourceName, "' takes the frame size, which is ", mFrameDims.x, "x", mFrameDims.y,
+             "; call onResize() before compiling");
+    try {
+        return Texture::create(mDevice, width, height, field.format);
+    } catch (const std::exception& e) {
+        fail("allocating '", resourceName, "' (", width, "x", height, " ", toString(field.format), "): ", e.what());
+    }
+}
+
+void RenderGraph::compilePasses(RenderContext& ctx, const std::vector<std::string>& order,
+                                const std::map<std::string, CompileData>& compileData) {
     // Falcor semantics: the dictionary lives as long as one compilation.
     mDictionary.clear();
     for (const std::string& passName : order) {
@@ -380,9 +412,6 @@ void RenderGraph::compile(RenderContext& ctx) {
     }
     // Requests raised while compiling are already served by this compilation.
     for (auto& [name, entry] : mPasses) entry.pass->consumeRecompileRequest();
-
-    mExecutionOrder = std::move(order);
-    mCompiled = true;
 }
 
 bool RenderGraph::needsCompile() {
@@ -477,9 +506,13 @@ std::pair<std::string, std::string> RenderGraph::splitName(const std::string& te
 }
 
 const RenderPassReflection& RenderGraph::reflectForEditing(const std::string& passName) {
-    PassEntry& entry = mPasses.at(passName);
     CompileData data;
     data.defaultTextureDims = mFrameDims;
+    return reflectPass(passName, data);
+}
+
+const RenderPassReflection& RenderGraph::reflectPass(const std::string& passName, const CompileData& data) {
+    PassEntry& entry = mPasses.at(passName);
     try {
         entry.reflection = entry.pass->reflect(data);
     } catch (const std::exception& e) {

@@ -81,6 +81,29 @@ private:
     std::pair<std::string, std::string> splitName(const std::string& text, bool requireField) const;
     /// Reflects `passName` as an edge or output is added (Falcor: with the frame size only).
     const RenderPassReflection& reflectForEditing(const std::string& passName);
+    /// Stores and returns the pass's reflect(data); throws naming the pass if reflect does.
+    const RenderPassReflection& reflectPass(const std::string& passName, const CompileData& data);
+    /// Hands mScene to one pass; throws naming the pass if it rejects the scene.
+    void setPassScene(RenderContext& ctx, const std::string& passName);
+
+    // The steps of compile(), in the order it takes them.
+    void giveSceneToAwaitingPasses(RenderContext& ctx);
+    /// The passes the marked outputs depend on: the ones that are kept.
+    std::set<std::string> passesFeedingOutputs() const;
+    /// `kept` ordered so that every pass comes after its predecessors.
+    std::vector<std::string> sortTopologically(const std::set<std::string>& kept) const;
+    /// Reflects every pass of `order` with its connections; returns what each was told.
+    std::map<std::string, CompileData> reflectWithConnections(const std::vector<std::string>& order);
+    /// The frame size and the formats of the outputs connected to the pass's inputs.
+    CompileData connectionsInto(const std::string& passName) const;
+    /// Every edge into the pass still ends at an input of its format; every required input has one.
+    void checkConnectionsInto(const std::string& passName) const;
+    void checkMarkedOutputs() const;
+    /// Fills mResources and mPassResources for the passes of `order`.
+    void allocateResources(const std::vector<std::string>& order);
+    std::shared_ptr<Texture> createTexture(const std::string& resourceName, const RenderPassReflection::Field& field) const;
+    void compilePasses(RenderContext& ctx, const std::vector<std::string>& order,
+                       const std::map<std::string, CompileData>& compileData);
     /// The passes a pass depends on (data and execution edges combined).
     std::vector<std::string> predecessors(const std::string& passName) const;
     /// A path of edges from `from` to `to` (both included), empty if there is none.
