@@ -58,9 +58,6 @@ layout(rgba32f) uniform writeonly image2D gBiasStdErr;
 
 layout(std430) buffer ErrorPartials { ErrorPartial gPartials[]; };
 
-shared vec4 sFloatSums[ERROR_MEASURE_GROUP_SIZE];
-shared uvec4 sCountSums[ERROR_MEASURE_GROUP_SIZE];
-
 void main() {
     const uvec2 pixel = gl_GlobalInvocationID.xy;
     const bool inside = all(lessThan(pixel, gFrameDim));
@@ -68,7 +65,7 @@ void main() {
 
     vec4 floatSums = vec4(0.0);  // squared, relative squared, absolute error, bias
     uvec4 countSums = uvec4(0u); // finite, non-finite, bias-finite, within k sigma
-    // Threads outside the frame contribute zeros but still take part in every barrier below.
+    // Threads outside the frame contribute zeros but still take part in the reduction's barriers.
     if (inside) {
         const vec3 a = imageLoad(gSource, p).rgb;
         const vec3 b = imageLoad(gReference, p).rgb;
@@ -118,23 +115,9 @@ void main() {
         }
     }
 
-    // Tree reduction in shared memory: log2(256) = 8 rounding steps per workgroup sum, so the
-    // relative error of a sum stays near 8 * 2^-24 instead of growing with the pixel count.
-    const uint index = gl_LocalInvocationIndex;
-    sFloatSums[index] = floatSums;
-    sCountSums[index] = countSums;
-    barrier();
-    for (uint stride = ERROR_MEASURE_GROUP_SIZE / 2u; stride > 0u; stride >>= 1u) {
-        if (index < stride) {
-            sFloatSums[index] += sFloatSums[index + stride];
-            sCountSums[index] += sCountSums[index + stride];
-        }
-        barrier();
-    }
-    if (index == 0u) {
+    const ErrorPartial partial = reduceErrorPartial(floatSums, countSums);
+    if (gl_LocalInvocationIndex == 0u) {
         const uint group = gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x;
-        const vec4 f = sFloatSums[0];
-        const uvec4 c = sCountSums[0];
-        gPartials[group] = ErrorPartial(f.x, f.y, f.z, f.w, c.x, c.y, c.z, c.w);
+        gPartials[group] = partial;
     }
 }

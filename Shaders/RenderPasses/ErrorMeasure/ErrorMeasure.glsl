@@ -1,5 +1,6 @@
-// Shared by ErrorMeasure.comp and ErrorReduce.comp: the per-workgroup partial sums and the
-// layout of the final result the host reads back (ErrorMeasure.cpp's MeasureResult mirrors it).
+// Shared by ErrorMeasure.comp and ErrorReduce.comp: the per-workgroup partial sums, the
+// layout of the final result the host reads back (ErrorMeasure.cpp's MeasureResult mirrors it)
+// and the workgroup reduction both stages end with.
 #ifndef ERROR_MEASURE_GLSL
 #define ERROR_MEASURE_GLSL
 
@@ -22,5 +23,31 @@ struct ErrorPartial {
 // false, and a metric that silently skips a NaN is worse than no metric.
 bool isFiniteFloat(float x) { return (floatBitsToUint(x) & 0x7f800000u) != 0x7f800000u; }
 bool isFiniteRGB(vec3 v) { return isFiniteFloat(v.r) && isFiniteFloat(v.g) && isFiniteFloat(v.b); }
+
+// reduceErrorPartial's scratch: one slot per invocation of the workgroup.
+shared vec4 sFloatSums[ERROR_MEASURE_GROUP_SIZE];
+shared uvec4 sCountSums[ERROR_MEASURE_GROUP_SIZE];
+
+/// The sum over the workgroup of every invocation's `floatSums` (squared, relative squared,
+/// absolute error, bias) and `countSums` (finite, non-finite, bias-finite, within k sigma), as
+/// one ErrorPartial. Every invocation must call it (it holds barriers); the result is the same
+/// in all of them. A tree reduction in shared memory: log2(256) = 8 rounding steps per sum, so
+/// the relative error of a sum stays near 8 * 2^-24 instead of growing with the pixel count.
+ErrorPartial reduceErrorPartial(vec4 floatSums, uvec4 countSums) {
+    const uint index = gl_LocalInvocationIndex;
+    sFloatSums[index] = floatSums;
+    sCountSums[index] = countSums;
+    barrier();
+    for (uint stride = ERROR_MEASURE_GROUP_SIZE / 2u; stride > 0u; stride >>= 1u) {
+        if (index < stride) {
+            sFloatSums[index] += sFloatSums[index + stride];
+            sCountSums[index] += sCountSums[index + stride];
+        }
+        barrier();
+    }
+    const vec4 f = sFloatSums[0];
+    const uvec4 c = sCountSums[0];
+    return ErrorPartial(f.x, f.y, f.z, f.w, c.x, c.y, c.z, c.w);
+}
 
 #endif

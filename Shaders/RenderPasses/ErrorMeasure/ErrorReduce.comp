@@ -14,9 +14,6 @@ layout(std140) uniform ErrorReduceParams {
 layout(std430) readonly buffer ErrorPartials { ErrorPartial gPartials[]; };
 layout(std430) writeonly buffer ErrorResult { ErrorPartial gResult; };
 
-shared vec4 sFloatSums[ERROR_MEASURE_GROUP_SIZE];
-shared uvec4 sCountSums[ERROR_MEASURE_GROUP_SIZE];
-
 void main() {
     const uint index = gl_LocalInvocationIndex;
     vec4 floatSums = vec4(0.0);
@@ -27,19 +24,6 @@ void main() {
         countSums += uvec4(partial.finitePixels, partial.nonFinitePixels, partial.biasFinitePixels,
                            partial.biasWithinSigma);
     }
-    sFloatSums[index] = floatSums;
-    sCountSums[index] = countSums;
-    barrier();
-    for (uint stride = ERROR_MEASURE_GROUP_SIZE / 2u; stride > 0u; stride >>= 1u) {
-        if (index < stride) {
-            sFloatSums[index] += sFloatSums[index + stride];
-            sCountSums[index] += sCountSums[index + stride];
-        }
-        barrier();
-    }
-    if (index == 0u) {
-        const vec4 f = sFloatSums[0];
-        const uvec4 c = sCountSums[0];
-        gResult = ErrorPartial(f.x, f.y, f.z, f.w, c.x, c.y, c.z, c.w);
-    }
+    const ErrorPartial result = reduceErrorPartial(floatSums, countSums);
+    if (index == 0u) gResult = result;
 }
