@@ -8,6 +8,11 @@ function(add_render_pass NAME)
   add_dependencies(VisCachePlugins ${NAME})
 endfunction()
 
+# Common/ holds what several passes share (PrimaryRayPass, the base of GBufferRT and VBufferRT;
+# the shading inputs of DirectLighting and ReSTIRDI). It has no CMakeLists.txt, so it is no
+# plugin: a pass that uses one of its .cpp files lists it among its own sources.
+set(VISCACHE_RENDER_PASS_COMMON_DIR ${CMAKE_CURRENT_SOURCE_DIR}/Common)
+
 add_custom_target(VisCachePlugins)
 file(GLOB PASS_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${PASS_DIRS})

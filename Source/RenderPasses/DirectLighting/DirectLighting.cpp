@@ -1,5 +1,5 @@
 #include "RenderPasses/DirectLighting/DirectLighting.h"
-#include "Scene/ShadingInputs.h"
+#include "RenderPasses/Common/ShadingInputs.h"
 #include "RenderGraph/PluginRegistry.h"
 #include "Scene/Scene.h"
 

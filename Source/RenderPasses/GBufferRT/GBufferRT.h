@@ -1,5 +1,5 @@
 #pragma once
-#include "Scene/PrimaryRay.h"
+#include "RenderPasses/Common/PrimaryRayPass.h"
 #include <memory>
 
 namespace viscache {
@@ -9,8 +9,9 @@ namespace viscache {
 /// screen-space motion (pixels, previous-frame position - current sample position) from the
 /// camera and instance transforms of the previous frame, which the pass keeps on the GPU.
 ///
-/// Properties: those of PrimaryRayOptions (Scene/PrimaryRay.h): samplePattern "Center"
-/// (default) or "Uniform", seed, and Falcor's G-buffer options, warned about where not modelled.
+/// Properties: those of PrimaryRayOptions (RenderPasses/Common/PrimaryRayPass.h): samplePattern
+/// "Center" (default) or "Uniform", seed, and Falcor's G-buffer options, warned about where not
+/// modelled.
 class GBufferRT : public PrimaryRayPass {
 public:
     static constexpr const char* kType = "GBufferRT";

@@ -2,7 +2,7 @@
 #include "Core/Log.h"
 #include "RenderGraph/PluginRegistry.h"
 #include "Scene/Scene.h"
-#include "Scene/ShadingInputs.h"
+#include "RenderPasses/Common/ShadingInputs.h"
 #include <cmath>
 
 namespace viscache {

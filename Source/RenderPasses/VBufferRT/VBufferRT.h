@@ -1,5 +1,5 @@
 #pragma once
-#include "Scene/PrimaryRay.h"
+#include "RenderPasses/Common/PrimaryRayPass.h"
 #include <memory>
 
 namespace viscache {
@@ -16,7 +16,7 @@ namespace viscache {
 /// 0 where nothing was hit; Falcor writes NDC depth, which needs a near and far plane this
 /// camera does not have).
 ///
-/// Properties: those of PrimaryRayOptions (Scene/PrimaryRay.h), as GBufferRT.
+/// Properties: those of PrimaryRayOptions (RenderPasses/Common/PrimaryRayPass.h), as GBufferRT.
 class VBufferRT : public PrimaryRayPass {
 public:
     static constexpr const char* kType = "VBufferRT";

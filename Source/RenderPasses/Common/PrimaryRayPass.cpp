@@ -1,4 +1,4 @@
-#include "Scene/PrimaryRay.h"
+#include "RenderPasses/Common/PrimaryRayPass.h"
 #include "Core/Error.h"
 #include "Core/Log.h"
 #include "Scene/Scene.h"
