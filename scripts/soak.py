@@ -34,6 +34,12 @@ class SoakFailure(Exception):
     pass
 
 
+def occupied_entries(cache):
+    """Occupied table entries from the VisCache counters: a claim fills an empty slot, an eviction
+    reuses one, the decay sweep and a merge of a key's second copy empty them."""
+    return cache["total.claims"] - cache["total.decayCleared"] - cache.get("total.duplicatesMerged", 0)
+
+
 def memory_kib():
     """(VmRSS, VmHWM) of this process in KiB, from /proc/self/status."""
     values = {}
@@ -89,7 +95,7 @@ def check_frame(frame, passes, pixels):
     if traced != restir["shadowRays.final"]:
         raise SoakFailure(f"frame {frame}: VisCache traced {traced:.0f} but ReSTIRDI counted "
                           f"{restir['shadowRays.final']:.0f} final shadow rays")
-    occupied = cache["total.claims"] - cache["total.decayCleared"]
+    occupied = occupied_entries(cache)
     if not 0 <= occupied <= cache["tableEntries"]:
         raise SoakFailure(f"frame {frame}: VisCache counters imply {occupied:.0f} occupied entries in a table of "
                           f"{cache['tableEntries']:.0f}")
@@ -142,7 +148,7 @@ def main():
                 now = time.monotonic()
                 frames_since = (frame % args.report_every) + 1
                 print(f"frame {frame + 1:>6}: RSS {rss / 1024:7.1f} MiB  peak {peak / 1024:7.1f} MiB  "
-                      f"occupancy {occupancy:.4f} ({passes['VisCache']['total.claims'] - passes['VisCache']['total.decayCleared']:.0f}"
+                      f"occupancy {occupancy:.4f} ({occupied_entries(passes['VisCache']):.0f}"
                       f"/{passes['VisCache']['tableEntries']:.0f})  traced "
                       f"{passes['VisCache']['traced']:.0f}/{passes['VisCache']['traced'] + passes['VisCache']['skipped']:.0f} "
                       f"final queries  "

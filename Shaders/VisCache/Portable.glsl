@@ -4,6 +4,7 @@
 //   VC_INOUT(T)/VC_OUT(T) inout/out parameters (references in C++)
 //   VC_TABLE_PARAM/ARG    the table a function works on: a buffer in GLSL (global), a view in C++
 //   VC_TABLE_LOAD/CAS     a 64-bit load and compare-and-swap of one table entry
+//   VC_TABLE_FENCE        orders a thread's table CAS before its later table loads
 //   VC_STATS_*            statistics counters
 //   VC_PRECISE            `precise` in GLSL (no contraction or reassociation), nothing in C++
 // Bit-for-bit agreement between the two builds (Tests/GPU/VisCacheAgreementTests.cpp) rests on
@@ -67,8 +68,18 @@ inline float max(float a, float b) { return glm::max(a, b); }
 struct VisCacheTableView {
     uint64_t* entries = nullptr;
     uint64_t* counters = nullptr;   ///< statistics, may be null
-    uint64_t load(uint index) const { return __atomic_load_n(&entries[index], __ATOMIC_RELAXED); }
+    /// Called before every load and CAS of an entry where set. Some races need other threads'
+    /// whole updates to fall between two loads of one bucket scan: common on a GPU (thousands of
+    /// threads, each load hundreds of cycles), rare between CPU threads. The table tests run
+    /// those updates from it, at an exact access of the delayed one.
+    void (*beforeAccess)(void* context) = nullptr;
+    void* accessContext = nullptr;
+    uint64_t load(uint index) const {
+        if (beforeAccess) beforeAccess(accessContext);
+        return __atomic_load_n(&entries[index], __ATOMIC_RELAXED);
+    }
     uint64_t cas(uint index, uint64_t expected, uint64_t desired) const {
+        if (beforeAccess) beforeAccess(accessContext);
         __atomic_compare_exchange_n(&entries[index], &expected, desired, false, __ATOMIC_RELAXED, __ATOMIC_RELAXED);
         return expected; // on failure the builtin wrote the value found into `expected`
     }
@@ -86,6 +97,9 @@ struct VisCacheTableView {
 #define VC_TABLE_ARG table,
 #define VC_TABLE_LOAD(index) table.load(index)
 #define VC_TABLE_CAS(index, expected, desired) table.cas(index, expected, desired)
+// Two threads that each CAS one slot and then load the other's must not both miss the other's
+// CAS (Table.glsl's mergeDuplicate): relaxed atomics allow that, seq_cst fences between do not.
+#define VC_TABLE_FENCE() __atomic_thread_fence(__ATOMIC_SEQ_CST)
 #define VC_COUNTER_ADD(counter, n) table.addCounter(counter, uint64_t(n))
 // C++: the default x86-64 target has no FMA, so GCC has nothing to contract into; a build with
 // -mfma or -march=native needs -ffp-contract=off to keep the agreement.
@@ -106,6 +120,8 @@ struct VisCacheTableView {
 // The table and counter buffers are declared by VisCache/VisCacheGpu.glsl.
 #define VC_TABLE_LOAD(index) gVisCacheEntries[index]
 #define VC_TABLE_CAS(index, expected, desired) atomicCompSwap(gVisCacheEntries[index], expected, desired)
+// GLSL's strongest ordering of an invocation's buffer accesses (without the Vulkan memory model).
+#define VC_TABLE_FENCE() memoryBarrierBuffer()
 #define VC_COUNTER_ADD(counter, n) atomicAdd(gVisCacheCounters[counter], uint64_t(n))
 #define VC_PRECISE precise
 #define VC_BEGIN_NAMESPACE

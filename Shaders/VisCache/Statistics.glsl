@@ -33,7 +33,12 @@ const uint kStatDecayCleared = 14u;
 const uint kStatSamplesLanded = 15u;  ///< samples carried by successful CASes (combined lanes included)
 const uint kStatHitsLevel0 = 16u;     ///< + level: lookups answered by that level
 const uint kStatSamplesDropped = 24u; ///< samples of dropped updates
-const uint kStatCounterCount = 25u;
+/// Samples that left the table with an evicted entry (its total), and those of a merged duplicate
+/// whose merge could not land (Table.glsl's mergeDuplicate). Without saturation or decay,
+/// samplesLanded = the table's samples + samplesEvicted.
+const uint kStatSamplesEvicted = 25u;
+const uint kStatDuplicatesMerged = 26u; ///< second copies of a key found after a claim or eviction, emptied
+const uint kStatCounterCount = 27u;
 
 /// Per-thread counters, flushed to the statistics buffer once per thread (or per subgroup).
 struct VisCacheLocalStats {

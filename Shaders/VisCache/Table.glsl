@@ -6,6 +6,10 @@
 // Each of these is one 64-bit compare-and-swap; a CAS that loses a race to an update of the same
 // key retries from the word it found, one that loses to another key rescans the bucket; at most
 // maxCasRetries retries, after which the update is dropped and counted (never a hang).
+// A scan is no snapshot: a thread delayed between two loads of one scan can miss a copy of its
+// key that another thread put into a slot it had read already, and evict a slot of its later
+// loads for the same key. So every claim and eviction re-checks the bucket, and a second copy
+// is merged into the earlier one (mergeDuplicate).
 #ifndef VISCACHE_TABLE_GLSL
 #define VISCACHE_TABLE_GLSL
 #include "VisCache/Entry.glsl"
@@ -41,6 +45,67 @@ VC_FUNC uint64_t findEntry(VC_TABLE_PARAM VisCacheSlot s, VC_INOUT(VisCacheLocal
     }
     VC_STAT_ADD(stats, kStatProbeSlots, kBucketSize);
     return 0ul;
+}
+
+/// Called after a claim or eviction put a new entry for the slot's key at `placed` (word
+/// `placedWord`): if another slot of the bucket holds the key too, the copy in the later slot
+/// is emptied (one CAS, retried while updates land on it) and its counts are added to the
+/// earlier copy (one CAS, retried likewise). Of two racing placements of one key, the later
+/// one's re-check sees the earlier (VC_TABLE_FENCE), so no copy outlives both re-checks; whoever
+/// sees a pair merges it, and a second merger's CAS finds the slot emptied and stops. Drained
+/// counts whose earlier copy was evicted (or emptied) before they landed leave the table as if
+/// they had landed first, and are counted as evicted. Returns `before` unchanged, or, where this
+/// thread's own entry was the one merged, the counts the earlier copy held before the merge.
+VC_FUNC uvec2 mergeDuplicate(VC_TABLE_PARAM VisCacheSlot s, uint placed, uint64_t placedWord, uvec2 before, VisCacheParams p,
+                             VC_INOUT(VisCacheLocalStats) stats) {
+    uint base = s.bucket * kBucketSize;
+    VC_TABLE_FENCE();
+    int other = -1;
+    uint64_t otherWord = 0ul;
+    // Not counted as probe slots: the bucket's cache line was just read, and probe slots
+    // measure what finding a key costs.
+    for (uint i = 0u; i < kBucketSize; ++i) {
+        if (i == placed) continue;
+        uint64_t e = VC_TABLE_LOAD(base + i);
+        if (e != 0ul && entryFingerprint(e) == s.fingerprint) {
+            other = int(i);
+            otherWord = e;
+            break;
+        }
+    }
+    if (other < 0) return before;
+    uint earlier = min(placed, uint(other));
+    uint later = max(placed, uint(other));
+    uint64_t earlierWord = earlier == placed ? placedWord : otherWord;
+    uint64_t laterWord = later == placed ? placedWord : otherWord;
+    bool drained = false;
+    for (uint attempt = 0u; attempt <= p.maxCasRetries; ++attempt) {
+        uint64_t found = VC_TABLE_CAS(base + later, laterWord, 0ul);
+        if (found == laterWord) {
+            drained = true;
+            break;
+        }
+        // Emptied by another merger, or since evicted: nothing of this key left to move.
+        if (found == 0ul || entryFingerprint(found) != s.fingerprint) break;
+        VC_STAT_ADD(stats, kStatCasRetries, 1u);
+        laterWord = found; // an update landed on the later copy: move it with the rest
+    }
+    if (!drained) return before;
+    VC_STAT_ADD(stats, kStatDuplicatesMerged, 1u);
+    for (uint attempt = 0u; attempt <= p.maxCasRetries; ++attempt) {
+        if (earlierWord == 0ul || entryFingerprint(earlierWord) != s.fingerprint) break;
+        uvec2 counts = addToCounts(entryVisible(earlierWord), entryTotal(earlierWord), entryVisible(laterWord),
+                                   entryTotal(laterWord), p.maxHistory);
+        uint64_t found = VC_TABLE_CAS(base + earlier, earlierWord, packEntry(s.fingerprint, counts.x, counts.y));
+        if (found == earlierWord) {
+            if (later == placed) before = uvec2(entryVisible(earlierWord), entryTotal(earlierWord));
+            return before;
+        }
+        VC_STAT_ADD(stats, kStatCasRetries, 1u);
+        earlierWord = found;
+    }
+    VC_STAT_ADD(stats, kStatSamplesEvicted, entryTotal(laterWord));
+    return before;
 }
 
 /// Adds (addVisible, addTotal) samples to the slot's entry, creating it if needed.
@@ -118,7 +183,11 @@ VC_FUNC uvec2 insertSamples(VC_TABLE_PARAM VisCacheSlot s, uint addVisible, uint
             VC_STAT_ADD(stats, kStatInserts, 1u);
             VC_STAT_ADD(stats, kStatSamplesLanded, addTotal);
             if (match < 0 && firstEmpty >= 0) VC_STAT_ADD(stats, kStatClaims, 1u);
-            if (match < 0 && firstEmpty < 0) VC_STAT_ADD(stats, kStatEvictions, 1u);
+            if (match < 0 && firstEmpty < 0) {
+                VC_STAT_ADD(stats, kStatEvictions, 1u);
+                VC_STAT_ADD(stats, kStatSamplesEvicted, entryTotal(expected));
+            }
+            if (match < 0) before = mergeDuplicate(VC_TABLE_ARG s, target, desired, before, p, stats);
             return before;
         }
         VC_STAT_ADD(stats, kStatCasRetries, 1u);

@@ -11,7 +11,7 @@ const char* const kCounterNames[kStatCounterCount] = {
     "lookups", "traced", "skipped", "misses", "inserts", "casRetries", "droppedUpdates", "evictions", "claims",
     "probeSlots", "monotoneUpdates", "combinedLanes", "rejectedNonFinite", "decayed", "decayCleared", "samplesLanded",
     "hitsLevel0", "hitsLevel1", "hitsLevel2", "hitsLevel3", "hitsLevel4", "hitsLevel5", "hitsLevel6", "hitsLevel7",
-    "samplesDropped"};
+    "samplesDropped", "samplesEvicted", "duplicatesMerged"};
 } // namespace
 
 const char* visCacheCounterName(uint32_t counter) {

@@ -161,6 +161,51 @@ TEST_P(VisCacheContentionTest, ConcurrentInsertsLoseNoSampleAndTearNoEntry) {
                 worstMuError * kMaxHistory, perKey <= kMaxHistory ? (exactKeys == c.keys ? ", all counts exact" : ", COUNTS NOT EXACT") : "");
 }
 
+class VisCacheContentionWithEvictionTest : public GpuTest {};
+
+TEST_F(VisCacheContentionWithEvictionTest, RacingEvictionsKeepEachKeyInOneSlotAndAccountForEverySample) {
+    // The cases above never fill a bucket. Here 48 keys, drawn at random, share 4 buckets (32
+    // slots), so most inserts of a new key evict, with combining on (a combined batch makes a
+    // new entry that need not be its bucket's weakest, which the race that puts one key in two
+    // slots needs: docs/DESIGN.md, "Concurrency and pressure"). Every claim and eviction
+    // re-checks its bucket and merges a second copy (Table.glsl's mergeDuplicate), the step
+    // this run takes through the GPU build.
+    constexpr uint32_t kBuckets = 4, kKeys = 48;
+    // About 43,700 samples per key (random keys: a few hundred more at most), below maxHistory:
+    // no rescale forgets a sample, so the sample accounting below is exact.
+    constexpr uint64_t kInserts = 1ull << 21;
+    auto table = VisCacheTable::create(device, uint64_t(kBuckets) * kBucketSize);
+    VisCacheParams params = syntheticTableParams(kBuckets, kFlagEviction | kFlagSubgroupCombine, kMaxHistory);
+    table->setParams(params);
+    VisCacheKernels kernels(device);
+    SyntheticRun run;
+    run.threads = kInserts;
+    run.keyCount = kKeys;
+    run.randomKeys = true;
+    run.salt = 11;
+    ctx->begin();
+    kernels.recordInserts(*ctx, *table, run);
+    ctx->submit();
+
+    VisCacheCounters counters = table->readCounters();
+    VisCacheTableScan scan = scanTable(table->readEntries());
+    EXPECT_EQ(scan.torn, 0u);
+    EXPECT_EQ(scan.duplicates, 0u) << "a key in two slots of its bucket";
+    EXPECT_EQ(counters[kStatSamplesLanded] + counters[kStatSamplesDropped], kInserts);
+    EXPECT_EQ(counters[kStatInserts] + counters[kStatDroppedUpdates] + counters[kStatCombinedLanes], kInserts);
+    EXPECT_EQ(scan.occupied + counters[kStatDuplicatesMerged], counters[kStatClaims])
+        << "claims fill slots, evictions reuse them, merges empty them";
+    EXPECT_GT(counters[kStatEvictions], 0u);
+    EXPECT_EQ(scan.totalSamples + counters[kStatSamplesEvicted], counters[kStatSamplesLanded])
+        << "a landed sample is in the table or left it with an evicted entry";
+    std::printf("[ contention with eviction ] %llu inserts of %u keys into %u buckets: evictions %llu, claims %llu, "
+                "dropped %llu, CAS retries %llu, combined lanes %llu, duplicates merged %llu\n",
+                (unsigned long long)kInserts, kKeys, kBuckets, (unsigned long long)counters[kStatEvictions],
+                (unsigned long long)counters[kStatClaims], (unsigned long long)counters[kStatDroppedUpdates],
+                (unsigned long long)counters[kStatCasRetries], (unsigned long long)counters[kStatCombinedLanes],
+                (unsigned long long)counters[kStatDuplicatesMerged]);
+}
+
 INSTANTIATE_TEST_SUITE_P(VisCache, VisCacheContentionTest,
                          ::testing::Values(ContentionCase{1, false, Race::WithinSubgroup},
                                            ContentionCase{1, true, Race::AcrossThreads},

@@ -73,6 +73,11 @@ TEST_P(VisCachePressureTest, BoundedProbingCountedEvictionsAndStrongEntriesSurvi
     EXPECT_EQ(scan.occupied, uint64_t(kStrongKeys) + counters[kStatClaims]);
     EXPECT_EQ(scan.torn, 0u);
     EXPECT_EQ(scan.duplicates, 0u);
+    EXPECT_EQ(counters[kStatDuplicatesMerged], 0u) << "distinct keys: no two inserts place one key";
+    // No count reaches maxHistory (1024), so no rescale forgets a sample: the table holds the
+    // strong samples and the flood's landed ones, less what evictions took.
+    EXPECT_EQ(scan.totalSamples + counters[kStatSamplesEvicted],
+              uint64_t(kStrongKeys) * kStrongSamples + counters[kStatSamplesLanded]);
 
     // Probing reads at most one bucket (8 slots) per scan, and a scan repeats only after a
     // lost CAS: slots per insert stay <= 8 but for the rare retry.

@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <random>
 #include <thread>
 #include <vector>
@@ -208,6 +209,216 @@ TEST(VisCacheTable, ConcurrentInsertsWithOneRetryCountWhatTheyDrop) {
     std::printf("[ %u threads, 1 key, 1 retry ] %d round(s), dropped updates observed: %llu\n", threads, raced.rounds,
                 (unsigned long long)raced.evidence);
     EXPECT_GT(raced.evidence, 0u) << "no update was dropped in " << raced.rounds << " rounds: the threads never raced";
+}
+
+/// What one round of racing inserts with eviction on attempted, per key and in all.
+struct EvictionRaceRound {
+    uint64_t attempts = 0, samples = 0;
+    std::vector<uint64_t> visible, total; ///< per key
+};
+
+/// `threads` threads, started together, insert batches of 1..4 samples (as combined lanes do:
+/// with one sample each, a newly placed entry is the bucket's weakest, and the race that
+/// AKeyThatTwoRacingEvictionsPutInTwoSlots... plays needs it not to be) of keys drawn from the
+/// same `keyCount` keys, each with its own uEvict.
+EvictionRaceRound evictionRace(VisCacheCpuTable& t, const VisCacheParams& p, uint threads, uint perThread, uint keyCount,
+                               uint seed) {
+    EvictionRaceRound r;
+    r.visible.assign(keyCount, 0);
+    r.total.assign(keyCount, 0);
+    std::vector<VisCacheSlot> slots(keyCount);
+    for (uint k = 0; k < keyCount; ++k) slots[k] = slotNumber(k, p);
+    struct Update {
+        uint key, visible, total;
+        float uEvict;
+    };
+    auto update = [&](uint th, uint i) {
+        uint h = pcgHashVc(pcgHashVc(seed * 7919u + th) + i);
+        Update u;
+        u.key = h % keyCount;
+        u.total = 1u + (h >> 24) % 4u;
+        u.visible = ((h >> 16) & 255u) % (u.total + 1u);
+        u.uEvict = float(pcgHashVc(h) >> 8) * (1.0f / 16777216.0f);
+        return u;
+    };
+    for (uint th = 0; th < threads; ++th)
+        for (uint i = 0; i < perThread; ++i) {
+            Update u = update(th, i);
+            r.visible[u.key] += u.visible;
+            r.total[u.key] += u.total;
+            r.samples += u.total;
+        }
+    r.attempts = uint64_t(threads) * perThread;
+    std::atomic<uint> ready{0};
+    std::vector<std::thread> pool;
+    for (uint th = 0; th < threads; ++th)
+        pool.emplace_back([&, th] {
+            VisCacheTableView view = t.view();
+            VisCacheLocalStats stats = makeLocalStats();
+            ready.fetch_add(1);
+            while (ready.load() < threads) std::this_thread::yield(); // start together, so the evictions race
+            for (uint i = 0; i < perThread; ++i) {
+                Update u = update(th, i);
+                insertSamples(view, slots[u.key], u.visible, u.total, u.uEvict, p, stats);
+            }
+            flushVisCacheStats(view, stats);
+        });
+    for (std::thread& th : pool) th.join();
+    return r;
+}
+
+TEST(VisCacheTable, RacingInsertsWithEvictionKeepEachKeyInOneSlotAndAccountForEverySample) {
+    // Four threads insert into 2 buckets (16 slots) from the same 24 keys, so most inserts of a
+    // new key evict, and two threads often want one new key at once. A thread delayed inside its
+    // bucket scan can miss a copy of its key that another thread just put into a slot it had
+    // read already, and evict a later slot for the same key; every claim and eviction therefore
+    // re-checks the bucket and merges a second copy (Table.glsl's mergeDuplicate). Between CPU
+    // threads that gap is rare (docs/DESIGN.md, "Concurrency and pressure"), so the next two
+    // tests make it happen step by step; this one holds the invariants to real races of
+    // claims, updates, evictions and merges. After each round, with no thread running:
+    //  - no entry is torn, no key sits in two slots of its bucket;
+    //  - every attempt landed or was dropped, and so did every sample;
+    //  - every landed sample is in the table or left it with an evicted entry (maxHistory is
+    //    not reached, so no rescale forgets any);
+    //  - occupied slots = claims - merged copies (an eviction reuses a slot, a merge empties one);
+    //  - no key holds more samples, or more visible ones, than were inserted for it.
+    // Rounds repeat until CAS retries have been seen (up to 20 s): without a race the
+    // invariants were not tested under one.
+    const uint threads = 4, bucketCount = 2, keyCount = 24, perThread = 20000, minRounds = 16;
+    uint64_t merged = 0, evictions = 0;
+    int rounds = 0;
+    const auto start = std::chrono::steady_clock::now();
+    const RaceRounds raced = repeatUntilRaced([&]() -> uint64_t {
+        uint64_t retries = 0;
+        for (uint i = 0; i < minRounds; ++i, ++rounds) {
+            VisCacheCpuTable t(bucketCount);
+            VisCacheParams p = tableParams(bucketCount, kDefaultFlags, 65535u, 64u);
+            EXPECT_NE(p.flags & kFlagEviction, 0u);
+            EvictionRaceRound r = evictionRace(t, p, threads, perThread, keyCount, uint(rounds));
+            EXPECT_LT(*std::max_element(r.total.begin(), r.total.end()), uint64_t(p.maxHistory))
+                << "no key may reach maxHistory: a rescale forgets samples uncounted";
+            VisCacheTableScan scan = scanTable(t.entries());
+            EXPECT_EQ(scan.torn, 0u) << "round " << rounds;
+            EXPECT_EQ(scan.duplicates, 0u) << "round " << rounds << ": a key in two slots of its bucket";
+            EXPECT_EQ(counter(t, kStatInserts) + counter(t, kStatDroppedUpdates), r.attempts) << "round " << rounds;
+            EXPECT_EQ(counter(t, kStatSamplesLanded) + counter(t, kStatSamplesDropped), r.samples) << "round " << rounds;
+            EXPECT_EQ(scan.totalSamples + counter(t, kStatSamplesEvicted), counter(t, kStatSamplesLanded))
+                << "round " << rounds << ": landed samples must be in the table or evicted";
+            EXPECT_EQ(scan.occupied + counter(t, kStatDuplicatesMerged), counter(t, kStatClaims)) << "round " << rounds;
+            EXPECT_GT(counter(t, kStatEvictions), 0u) << "round " << rounds;
+            for (uint k = 0; k < keyCount; ++k) {
+                uint64_t e = find(t, slotNumber(k, p));
+                EXPECT_LE(entryTotal(e), r.total[k]) << "round " << rounds << ", key " << k;
+                EXPECT_LE(entryVisible(e), r.visible[k]) << "round " << rounds << ", key " << k;
+            }
+            merged += counter(t, kStatDuplicatesMerged);
+            evictions += counter(t, kStatEvictions);
+            retries += counter(t, kStatCasRetries);
+        }
+        return retries;
+    });
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::printf("[ %u threads, %u keys, %u buckets ] %d rounds in %.2f s: evictions %llu, CAS retries %llu, duplicates merged %llu\n",
+                threads, keyCount, bucketCount, rounds, seconds, (unsigned long long)evictions,
+                (unsigned long long)raced.evidence, (unsigned long long)merged);
+    EXPECT_GT(raced.evidence, 0u) << "no CAS retry in " << rounds
+                                  << " rounds: the threads never raced, so the invariants were not tested under a race";
+}
+
+/// A VisCacheTableView::beforeAccess hook that runs `interrupt` once, just before the insert's
+/// `at`-th table access (1: its first load): the interleaving of a thread delayed there while
+/// other threads update the bucket, made exact.
+struct Interruption {
+    uint at = 0;
+    std::function<void()> interrupt;
+    uint accesses = 0;
+};
+
+void interruptAt(void* context) {
+    Interruption& i = *static_cast<Interruption*>(context);
+    if (++i.accesses == i.at) i.interrupt();
+}
+
+/// Fills a one-bucket table with keys 100.. of the given totals (visible 1 each), in slot order.
+void fillBucket(VisCacheCpuTable& t, const VisCacheParams& p, const std::vector<uint>& totals) {
+    for (uint i = 0; i < totals.size(); ++i) insert(t, slotNumber(100 + i, p), 1, totals[i], 0.0f, p);
+    for (uint i = 0; i < totals.size(); ++i) ASSERT_EQ(entryFingerprint(t.entries()[i]), slotNumber(100 + i, p).fingerprint);
+}
+
+TEST(VisCacheTable, AKeyThatTwoRacingEvictionsPutInTwoSlotsEndsInOneWithAllItsSamples) {
+    // The race the concurrent test above waits for, step by step. Thread A inserts key K into a
+    // full bucket and has read slot 0 (total 2, the weakest) when it is delayed; meanwhile B
+    // inserts K too, evicting slot 0, and C inserts W, evicting the now weakest slot 7 (total 3)
+    // with a one-sample entry. A reads on: to A, slot 0 still holds the old key and slot 7 is
+    // the weakest, so A evicts W there for K - a second copy of K. A's re-check of the bucket
+    // finds B's copy in the earlier slot and merges its own into it.
+    VisCacheCpuTable t(1);
+    VisCacheParams p = tableParams(1);
+    fillBucket(t, p, {2, 10, 10, 10, 10, 10, 10, 3});
+    const VisCacheSlot k = slotNumber(200, p), w = slotNumber(201, p);
+    Interruption between;
+    between.at = 2; // A has loaded slot 0 only
+    between.interrupt = [&] {
+        EXPECT_EQ(insert(t, k, 3, 5, 0.0f, p), uvec2(0u, 0u)) << "B evicts slot 0 for K";
+        EXPECT_EQ(insert(t, w, 0, 1, 0.0f, p), uvec2(0u, 0u)) << "C evicts slot 7 for W";
+        ASSERT_EQ(entryFingerprint(t.entries()[0]), k.fingerprint);
+        ASSERT_EQ(entryFingerprint(t.entries()[7]), w.fingerprint);
+    };
+    VisCacheTableView a = t.view();
+    a.beforeAccess = interruptAt;
+    a.accessContext = &between;
+    VisCacheLocalStats stats = makeLocalStats();
+    const uvec2 before = insertSamples(a, k, 1, 2, 0.0f, p, stats);
+    flushVisCacheStats(t.view(), stats);
+    ASSERT_GT(between.accesses, 2u) << "the interruption happened";
+
+    VisCacheTableScan scan = scanTable(t.entries());
+    EXPECT_EQ(scan.duplicates, 0u) << "K sits in one slot";
+    EXPECT_EQ(t.entries()[0], packEntry(k.fingerprint, 4, 7)) << "the earlier copy holds all of K's samples (B's 3/5, A's 1/2)";
+    EXPECT_EQ(t.entries()[7], 0u) << "the later copy's slot is free again";
+    EXPECT_EQ(before, uvec2(3u, 5u)) << "A's samples joined B's entry, which held 3/5";
+    EXPECT_EQ(find(t, w), 0u) << "A's eviction of W stands";
+    EXPECT_EQ(counter(t, kStatDuplicatesMerged), 1u);
+    EXPECT_EQ(counter(t, kStatEvictions), 3u);
+    EXPECT_EQ(counter(t, kStatSamplesEvicted), 2u + 3u + 1u) << "slot 0's old key, slot 7's, then W";
+    EXPECT_EQ(scan.totalSamples + counter(t, kStatSamplesEvicted), counter(t, kStatSamplesLanded));
+    EXPECT_EQ(scan.occupied + counter(t, kStatDuplicatesMerged), counter(t, kStatClaims));
+}
+
+TEST(VisCacheTable, AnEvictionThatRacesAClaimOfItsKeyInALaterSlotMergesTheClaimedCopy) {
+    // The copy to merge need not be the re-checking thread's own. Thread A inserts K into a full
+    // bucket, has read all of it (slot 0, total 1, is the weakest) and is about to evict slot 0
+    // when slot 7 is emptied (by decay here; a merge empties slots too) and B claims it for K
+    // and re-checks, finding no other copy. Then A's eviction lands: K in slots 0 and 7. A's
+    // re-check finds B's copy in the later slot and merges it into its own.
+    VisCacheCpuTable t(1);
+    VisCacheParams p = tableParams(1);
+    fillBucket(t, p, {1, 10, 10, 10, 10, 10, 10, 1});
+    const VisCacheSlot k = slotNumber(200, p);
+    Interruption beforeCas;
+    beforeCas.at = kBucketSize + 1; // A has loaded every slot, its CAS is next
+    beforeCas.interrupt = [&] {
+        uint decayed = 0, cleared = 0;
+        decayEntry(t.view(), 7, p, decayed, cleared);
+        ASSERT_EQ(cleared, 1u);
+        EXPECT_EQ(insert(t, k, 1, 3, 0.0f, p), uvec2(0u, 0u)) << "B claims slot 7 for K";
+        ASSERT_EQ(entryFingerprint(t.entries()[7]), k.fingerprint);
+    };
+    VisCacheTableView a = t.view();
+    a.beforeAccess = interruptAt;
+    a.accessContext = &beforeCas;
+    VisCacheLocalStats stats = makeLocalStats();
+    EXPECT_EQ(insertSamples(a, k, 2, 2, 0.0f, p, stats), uvec2(0u, 0u)) << "A's own entry is new";
+    flushVisCacheStats(t.view(), stats);
+
+    VisCacheTableScan scan = scanTable(t.entries());
+    EXPECT_EQ(scan.duplicates, 0u) << "K sits in one slot";
+    EXPECT_EQ(t.entries()[0], packEntry(k.fingerprint, 3, 5)) << "A's 2/2 and B's 1/3";
+    EXPECT_EQ(t.entries()[7], 0u);
+    EXPECT_EQ(counter(t, kStatDuplicatesMerged), 1u);
+    EXPECT_EQ(counter(t, kStatSamplesEvicted), 1u) << "slot 0's old key";
+    EXPECT_EQ(scan.totalSamples + counter(t, kStatSamplesEvicted) + 1u, counter(t, kStatSamplesLanded))
+        << "and the one sample decay took";
 }
 
 TEST(VisCacheTable, AFullBucketWithEvictionOffDropsTheNewcomer) {

@@ -124,7 +124,8 @@ def measure_occupancy(falcor, graphs, scene, configs, args):
             continue
         frames = args.warmup + args.frames
         out[name] = {"entries": int(vc["tableEntries"]),
-                     "occupancy": (vc["total.claims"] - vc["total.decayCleared"]) / vc["tableEntries"],
+                     "occupancy": (vc["total.claims"] - vc["total.decayCleared"] - vc.get("total.duplicatesMerged", 0))
+                     / vc["tableEntries"],
                      "evictionsPerFrame": vc.get("total.evictions", 0.0) / frames,
                      "droppedPerFrame": vc.get("total.droppedUpdates", 0.0) / frames}
         del r

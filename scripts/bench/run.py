@@ -331,8 +331,10 @@ def row_from_stats(stats, pixels):
     vc = passes.get("VisCache")
     for s in VISCACHE_STATS:
         row["vc." + s] = vc.get(s, "") if vc else ""
-    # Live entries: claimed minus those the decay sweep emptied (an eviction replaces one).
-    row["vc.occupancy"] = ((vc["total.claims"] - vc["total.decayCleared"]) / vc["tableEntries"]
+    # Live entries: claimed minus those the decay sweep or a merge of a key's second copy emptied
+    # (an eviction replaces one).
+    row["vc.occupancy"] = ((vc["total.claims"] - vc["total.decayCleared"] - vc.get("total.duplicatesMerged", 0))
+                           / vc["tableEntries"]
                            if vc and vc.get("tableEntries") else "")
     row["vc.probeSlotsPerLookup"] = vc["probeSlots"] / vc["lookups"] if vc and vc.get("lookups") else ""
     err = passes.get("ErrorMeasure", {})
