@@ -108,6 +108,57 @@ public:
         return *this;
     }
 
+    /// A number read without a range check of its own, for options whose ranges the options
+    /// struct checks as a whole after parsing (with its own messages, and checks between
+    /// options); `unitAndRange` completes the "type, unit, range" column after "integer" or
+    /// "number". The member may be one of a base of `Options` (a struct the options extend).
+    template <typename T, typename Base>
+    OptionTable& value(const char* name, T Base::*member, const std::string& unitAndRange, const char* doc, const char* uniform = "") {
+        static_assert(std::is_base_of_v<Base, Options>, "the member must be one of Options or of a base of it");
+        static_assert(std::is_arithmetic_v<T> && !std::is_same_v<T, bool>, "value() takes numbers; flag() takes bools");
+        T Options::*m = member;
+        const std::string kind = std::is_integral_v<T> ? "integer" : "number";
+        Entry& e = add(name, unitAndRange.empty() ? kind : kind + ", " + unitAndRange, doc, uniform);
+        e.read = [m, key = e.name](Options& o, const Properties& p) { o.*m = p.get<T>(key, o.*m); };
+        e.write = [m, key = e.name](const Options& o, Properties& p) { p.set(key, o.*m); };
+        e.bind = bindAs<std::conditional_t<std::is_integral_v<T>, uint32_t, float>>(m, e.uniform);
+        return *this;
+    }
+
+    /// One bit of a flags word as a bool property (switches the shaders read from one word);
+    /// the default is the bit in a value-initialized `Options`. The word may be a base's member.
+    template <typename Base> OptionTable& flagBit(const char* name, uint32_t Base::*flags, uint32_t bit, const char* doc) {
+        static_assert(std::is_base_of_v<Base, Options>, "the member must be one of Options or of a base of it");
+        uint32_t Options::*m = flags;
+        Entry& e = add(name, "bool", doc, "");
+        e.read = [m, bit, key = e.name](Options& o, const Properties& p) {
+            o.*m = p.get<bool>(key, (o.*m & bit) != 0) ? o.*m | bit : o.*m & ~bit;
+        };
+        e.write = [m, bit, key = e.name](const Options& o, Properties& p) { p.set(key, (o.*m & bit) != 0); };
+        e.bind = [](const Options&, ComputeVars&) {};
+        return *this;
+    }
+
+    /// choice(), refusing an unknown name with the choices in prose, `must be "A", "B" or "C",
+    /// got "X"`, where scripts and tests already match that message.
+    template <typename E>
+    OptionTable& choiceInProse(const char* name, E Options::*member, std::vector<OptionChoice<E>> choices, const char* doc,
+                               const char* uniform = "") {
+        std::string prose;
+        for (size_t i = 0; i < choices.size(); ++i)
+            prose += std::string(i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + "\"" + choices[i].name + "\"";
+        choice(name, member, choices, doc, uniform);
+        Entry& e = mEntries.back();
+        e.read = [read = std::move(e.read), choices, prose, key = e.name, owner = mOwner](Options& o, const Properties& p) {
+            const std::string value = p.get<std::string>(key, "");
+            bool known = !p.has(key);
+            for (const auto& c : choices) known = known || value == c.name;
+            if (!known) throwError(owner, ": property '", key, "' must be ", prose, ", got \"", value, "\"");
+            read(o, p);
+        };
+        return *this;
+    }
+
     /// Marks the entry added last as an ablation or baseline (see Group).
     OptionTable& ablation() {
         mEntries.back().group = Group::Ablation;

@@ -96,6 +96,21 @@ TEST_F(VisCachePipelineTest, WithoutAVisCachePassReSTIRFallsBackToFullRaysAndSay
     EXPECT_EQ(err.find("needs a VisCache pass in the graph", first + 1), std::string::npos) << "warned more than once:\n" << err;
 }
 
+// The pass reports what its options table parsed (every entry kind: a config number, a flag
+// bit, a prose choice, a bool, the pass's own numbers), and a pass made from its report reports
+// the same; the table's own round trip of every property is VisCacheOptions.* in the Unit suite.
+TEST_F(VisCachePipelineTest, PropertiesRoundTrip) {
+    const Properties::json in{{"levels", 2},       {"pMin", 0.5},         {"distanceLod", false}, {"jitter", true},
+                              {"keyMode", "PosPos"}, {"statistics", true}, {"capacity", 4096},     {"fallbackBoxCrossings", 3.5}};
+    auto g = RenderGraph::create(device, "Props");
+    const Properties::json out = g->createPass("VisCache", "VisCache", Properties(in))->getProperties().toJson();
+    EXPECT_EQ(out, visCacheOptionTable().write(visCacheOptionTable().parse(Properties(in))).toJson());
+    for (auto it = in.begin(); it != in.end(); ++it) EXPECT_EQ(out.at(it.key()), it.value()) << it.key();
+    EXPECT_EQ(g->createPass("Again", "VisCache", Properties(out))->getProperties().toJson(), out);
+    EXPECT_EQ(g->createPass("Defaults", "VisCache", Properties())->getProperties().toJson(),
+              visCacheOptionTable().write(VisCacheOptions{}).toJson());
+}
+
 // Pillars has 770 triangles, below the default fallbackTriangles, and a random line crosses 2.4
 // of their boxes, below the default fallbackBoxCrossings: the shipped VisCache pass traces every
 // final ray (the same rays as Full, frame for frame) and says so; with either threshold below
