@@ -122,7 +122,7 @@ public:
         Entry& e = add(name, unitAndRange.empty() ? kind : kind + ", " + unitAndRange, doc, uniform);
         e.read = [m, key = e.name](Options& o, const Properties& p) { o.*m = p.get<T>(key, o.*m); };
         e.write = [m, key = e.name](const Options& o, Properties& p) { p.set(key, o.*m); };
-        e.bind = bindAs<std::conditional_t<std::is_integral_v<T>, uint32_t, float>>(m, e.uniform);
+        bindAs<std::conditional_t<std::is_integral_v<T>, uint32_t, float>>(e, m);
         return *this;
     }
 
