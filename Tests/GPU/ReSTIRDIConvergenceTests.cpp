@@ -401,7 +401,9 @@ INSTANTIATE_TEST_SUITE_P(
                     ConfigurationCase{"ReuseFinalVisibility", "Pillars", false, "RayTraced", false, false, false, "Compacted", "Reuse", true},
                     ConfigurationCase{"ReuseFinalVisibility", "Orbit", true, "RayTraced", false, false, false, "Compacted", "Reuse", true},
                     ConfigurationCase{"NeePlusPlus", "Pillars", false, "RayTraced", false, false, false, "Compacted", "NEE++"},
-                    ConfigurationCase{"NeePlusPlus", "Orbit", true, "RayTraced", false, false, false, "Compacted", "NEE++"}),
+                    ConfigurationCase{"NeePlusPlus", "Orbit", true, "RayTraced", false, false, false, "Compacted", "NEE++"},
+                    // Russian roulette of the final ray without a prediction: unbiased for any p.
+                    ConfigurationCase{"RussianRoulette", "Pillars", false, "RayTraced", false, false, true, "Compacted", "RussianRoulette"}),
     [](const testing::TestParamInfo<ConfigurationCase>& info) {
         return std::string(info.param.name) + "_" + info.param.scene + (info.param.animated ? "_InMotion" : "");
     });

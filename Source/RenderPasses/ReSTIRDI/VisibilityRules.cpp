@@ -46,7 +46,8 @@ std::vector<VisibilityRule> makeRules() {
             VisibilityRule{"VisCache", "RenderPasses/ReSTIRDI/Visibility/VisCache.glsl", true, true, false, {}, {}},
             VisibilityRule{"NEE++", "RenderPasses/ReSTIRDI/Visibility/NeePlusPlus.glsl", true, false, false, requireNeePlusPlusTable,
                            bindNeePlusPlusGrid},
-            VisibilityRule{"None", "RenderPasses/ReSTIRDI/Visibility/None.glsl", false, false, false, {}, {}}};
+            VisibilityRule{"None", "RenderPasses/ReSTIRDI/Visibility/None.glsl", false, false, false, {}, {}},
+            VisibilityRule{"RussianRoulette", "RenderPasses/ReSTIRDI/Visibility/RussianRoulette.glsl", false, false, false, {}, {}}};
 }
 
 } // namespace
