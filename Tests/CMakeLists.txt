@@ -3,7 +3,9 @@ include(GoogleTest)
 
 # Shared test helpers: the validation-checked GPU device, scene builders, the Embree oracle.
 file(GLOB SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/Support/*.cpp)
-add_library(VisCacheTestSupport STATIC ${SUPPORT_SOURCES})
+# ReSTIRDI's visibility rules (its option table's choices, in ReSTIRDIOptions.h) are plain C++ of
+# its plugin: the tests that read the option table compile them too.
+add_library(VisCacheTestSupport STATIC ${SUPPORT_SOURCES} ${CMAKE_SOURCE_DIR}/Source/RenderPasses/ReSTIRDI/VisibilityRules.cpp)
 target_include_directories(VisCacheTestSupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(embree 3 CONFIG REQUIRED) # the CPU ray-tracing oracle
 target_link_libraries(VisCacheTestSupport PUBLIC VisCacheFramework GTest::gtest embree)
@@ -38,10 +40,6 @@ function(add_test_suite SUITE)
 endfunction()
 
 add_test_suite(Unit)
-# ReSTIRDI's option table and visibility rules are plain C++ of its plugin: the unit tests
-# compile them too (ReSTIRDIOptionsTests.cpp checks docs/USAGE.md and the shaders against them).
-target_sources(UnitTests PRIVATE
-  ${CMAKE_SOURCE_DIR}/Source/RenderPasses/ReSTIRDI/VisibilityRules.cpp)
 add_test_suite(Graph)
 add_test_suite(GPU)
 # The contention cases again on ONE lavapipe thread: the control for the cases whose retries can

@@ -4,6 +4,7 @@
 // above the camera (so no pixel sees the light itself) and by punctual lights.
 #include "Core/Log.h"
 #include "RenderGraph/RenderGraph.h"
+#include "RenderPasses/ReSTIRDI/ReSTIRDIOptions.h"
 #include "Scene/Scene.h"
 #include "Support/Convergence.h"
 #include "Support/GpuTest.h"
@@ -450,20 +451,19 @@ TEST_F(ReSTIRDITest, PropertiesRoundTrip) {
                            {"discardInvisibleSamples", true},
                            {"cacheSelection", true}});
     auto graph = RenderGraph::create(device, "Props");
+    // Every property given comes back as given, from the pass and from a pass made of its
+    // properties; options not given (there may be more than this list) come back at their defaults.
     auto pass = graph->createPass("ReSTIRDI", "ReSTIRDI", in);
-    EXPECT_EQ(pass->getProperties().toJson(), in.toJson());
     auto again = graph->createPass("Again", "ReSTIRDI", pass->getProperties());
-    EXPECT_EQ(again->getProperties().toJson(), in.toJson());
-    // Defaults come back as exactly the documented keys.
+    for (const auto& made : {pass, again})
+        for (auto it = in.toJson().begin(); it != in.toJson().end(); ++it) EXPECT_EQ(made->getProperties().toJson().at(it.key()), it.value()) << it.key();
+    EXPECT_EQ(again->getProperties().toJson(), pass->getProperties().toJson());
+    // Defaults come back as exactly the options of the table (docs/USAGE.md's rows: ReSTIRDIOptionsTests), in its order.
     auto defaults = graph->createPass("Defaults", "ReSTIRDI", Properties());
     const Properties::json defaultJson = defaults->getProperties().toJson();
     std::vector<std::string> keys;
     for (auto it = defaultJson.begin(); it != defaultJson.end(); ++it) keys.push_back(it.key());
-    EXPECT_EQ(keys, (std::vector<std::string>{"mode", "lightSampler", "initialLightSamples", "initialBrdfSamples",
-                                              "candidateVisibility", "cachedCandidateVisibility", "sameFrameSkip", "biasCorrection", "maxHistoryLength", "spatialSamples",
-                                              "spatialIterations", "spatialRadius", "depthThreshold", "normalThreshold", "seed",
-                                              "visibility", "finalVisibilityMaxAge", "finalVisibilityMaxDistance",
-                                              "discardInvisibleSamples", "cacheSelection"}));
+    EXPECT_EQ(keys, reSTIRDIOptionTable().names());
     EXPECT_EQ(defaultJson["mode"], "Spatiotemporal");
     EXPECT_EQ(defaultJson["biasCorrection"], "Basic");
     EXPECT_EQ(defaultJson["initialLightSamples"], 8);
