@@ -44,6 +44,7 @@ struct ReSTIRDIOptions {
     double finalVisibilityMaxDistance = 16.0;
     bool discardInvisibleSamples = false;
     bool cacheSelection = false;
+    double finalVisibilityProbability = 0.5;
 };
 
 /// The table of ReSTIRDI's options: for each member above its property name, range or choices,
@@ -97,6 +98,8 @@ inline OptionTable<ReSTIRDIOptions> makeReSTIRDIOptionTable() {
                     "Reuse: ... and while spatial reuse moved its sample less than this", "gFinalVisibilityMaxDistance");
     t.flag("discardInvisibleSamples", &O::discardInvisibleSamples, "a final ray that finds its sample occluded empties the reservoir");
     t.flag("cacheSelection", &O::cacheSelection, "RIS target p̂·max(µ, µmin) from the cache (needs a VisCache pass)");
+    t.range<double>("finalVisibilityProbability", &O::finalVisibilityProbability, 0.01, 1.0, "probability",
+                    "RussianRoulette: the final ray's trace probability (its V is weighted by the inverse)", "gFinalVisibilityProbability");
     return t;
 }
 
