@@ -1,6 +1,7 @@
 // ReSTIR DI against a DirectLighting reference on the suite's many-light scenes: statistical
 // tests of unbiasedness that can fail (NoResampling RIS and Spatiotemporal with ray-traced bias
-// correction, and Pairwise where every light is visible), the measured (not asserted) bias of
+// correction, and Pairwise where every light is visible; under motion, also with emitters whose
+// animated scale changes their area), the measured (not asserted) bias of
 // the Off, Basic and Pairwise corrections, and finite output on every suite scene.
 //
 // Statistics (Support/Convergence.h, shared with the VisCache pipeline tests): per-pixel
@@ -235,6 +236,77 @@ TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalRayTracedMatchesTheReferenceUnderM
     Moments estimate = independentRunsInMotion(scene, spatiotemporal("RayTraced"), kRuns, times);
     Moments ref = reference(scene); // at the runs' last time
     expectUnbiased("Orbit", "Spatiotemporal RayTraced in motion (64 runs x 4 frames, 0.1 s apart)", estimate, ref);
+    std::cout << "  " << secondsSince(t0) << " s\n";
+}
+
+/// A glossy ground under an emissive quad whose node's animated scale stretches it non-uniformly
+/// (x 0.4 → 2.0 and z 0.4 → 1.2 over 0.4 s, LINEAR; with `shrinking` the other way), plus a
+/// point light. The runs render it at 0.0, 0.1, 0.2 and 0.3 s, where the growing quad's area is
+/// 0.16, 0.48, 0.96 and 1.6 (×3, ×2 and ×1.67 a frame) and the shrinking one's 2.4, 1.6, 0.96
+/// and 0.48 (×0.67, ×0.6, ×0.5), so a reused light sample's area-measure W belongs to a triangle
+/// of another area every frame. Nothing occludes a light anywhere (the quad faces the ground,
+/// the point light is below the quad's height), so Pairwise must be unbiased here too.
+std::shared_ptr<Scene> scaledEmitterScene(const std::shared_ptr<Device>& device, bool shrinking) {
+    SceneData data;
+    data.sourcePath = shrinking ? "shrinking-emitter" : "growing-emitter";
+    Material ground;
+    ground.baseColor = vec4(0.6f, 0.55f, 0.5f, 1);
+    ground.metallic = 0.2f;
+    ground.roughness = 0.4f;
+    Material glow;
+    glow.baseColor = vec4(0, 0, 0, 1);
+    glow.emissive = vec3(3.0f, 2.5f, 2.0f);
+    data.materials = {ground, glow};
+    data.meshes = {quadMesh("ground", vec3(0), vec2(3), 0), quadMesh("lamp", vec3(0), vec2(0.5f), 1)};
+    const vec4 small(0.4f, 1, 0.4f, 0), large(2.0f, 1, 1.2f, 0);
+    SceneNode lamp;
+    lamp.name = "Lamp";
+    lamp.translation = vec3(0, 1.2f, 0);
+    lamp.scale = vec3(shrinking ? large : small);
+    data.nodes = {lamp};
+    data.instances = {{0, kNoNode, mat4(1)}, {1, 0, lamp.localTransform()}};
+    AnimationChannel stretch;
+    stretch.nodeIndex = 0;
+    stretch.path = AnimationPath::Scale;
+    stretch.times = {0.0f, 0.4f};
+    stretch.values = shrinking ? std::vector<vec4>{large, small} : std::vector<vec4>{small, large};
+    data.animations = {Animation{"stretch", {stretch}}};
+    PunctualLight light;
+    light.position = vec3(2.5f, 0.8f, 1.5f);
+    light.intensity = 2.0f;
+    data.lights = {light};
+    Camera cam;
+    cam.position = vec3(0, 2.2f, 4.0f);
+    cam.target = vec3(0, 0, -0.3f);
+    cam.verticalFovRadians = 1.0f;
+    data.cameras = {cam};
+    return Scene::create(device, data);
+}
+
+// A scale-animated emitter changes its triangles' areas between frames: temporal reuse maps the
+// history's sample (light, uv) to the same (light, uv) on this frame's triangle, so its W (area
+// measure of last frame's triangle) needs the shift's Jacobian A_now / A_prev, and the history's
+// target in the MIS weights its inverse (docs/DESIGN.md, "ReSTIR DI under motion"). Without the
+// Jacobian the growing emitter's image is 20 % dark with RayTraced, the shrinking one's 34 %
+// bright with Pairwise, most pixels outside 4.5 SE; with it the wrong way round (A_prev / A_now)
+// 30 % dark and 104 % bright.
+TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalRayTracedMatchesTheReferenceWhileAnEmitterGrows) {
+    auto t0 = std::chrono::steady_clock::now();
+    auto scene = scaledEmitterScene(device, /*shrinking*/ false);
+    const std::vector<double> times = {0.0, 0.1, 0.2, 0.3};
+    Moments estimate = independentRunsInMotion(scene, spatiotemporal("RayTraced"), kRuns, times);
+    Moments ref = reference(scene); // at the runs' last time
+    expectUnbiased("GrowingEmitter", "Spatiotemporal RayTraced (64 runs x 4 frames, 0.1 s apart)", estimate, ref);
+    std::cout << "  " << secondsSince(t0) << " s\n";
+}
+
+TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalPairwiseMatchesTheReferenceWhileAnEmitterShrinks) {
+    auto t0 = std::chrono::steady_clock::now();
+    auto scene = scaledEmitterScene(device, /*shrinking*/ true);
+    const std::vector<double> times = {0.0, 0.1, 0.2, 0.3};
+    Moments estimate = independentRunsInMotion(scene, spatiotemporal("Pairwise"), kRuns, times);
+    Moments ref = reference(scene);
+    expectUnbiased("ShrinkingEmitter", "Spatiotemporal Pairwise (64 runs x 4 frames, 0.1 s apart)", estimate, ref);
     std::cout << "  " << secondsSince(t0) << " s\n";
 }
 

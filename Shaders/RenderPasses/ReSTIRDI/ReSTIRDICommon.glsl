@@ -7,9 +7,12 @@
 // expressed in AREA measure on emissive triangles and in the counting measure for punctual
 // lights (a point/spot/directional light is a single point of the domain). Area measure does
 // not depend on the shading point, so a W computed at one pixel stays valid when another pixel
-// or another frame reuses the sample (Bitterli et al. 2020, §4: reuse needs no Jacobian in
-// this measure). Accordingly the integrand is f(y) = BRDF·cos·Le·G·V with G = cos θ_light / d²
-// (for punctual lights: BRDF·cos·I·falloff/d²), and p̂(y) = luminance of f without V.
+// of the same frame reuses the sample (Bitterli et al. 2020, §4: reuse needs no Jacobian in
+// this measure), and so does a W from last frame while the emitter moves rigidly. An animated
+// scale changes a triangle's area: temporal reuse then converts the history's W and its target
+// with the area ratio (shiftJacobian). Accordingly the integrand is f(y) = BRDF·cos·Le·G·V with
+// G = cos θ_light / d² (for punctual lights: BRDF·cos·I·falloff/d²), and p̂(y) = luminance of f
+// without V.
 #extension GL_KHR_shader_subgroup_arithmetic : require
 #extension GL_EXT_shader_atomic_int64 : require
 #extension GL_EXT_shader_explicit_arithmetic_types_int64 : require
@@ -352,13 +355,35 @@ float pairwiseCanonicalTerm(float Mc, float Mi, float Msum, float targetCanonica
 }
 
 #ifdef SCENE_PREVIOUS_FRAME
+/// The Jacobian |dA_now / dA_prev| of temporal reuse's shift, which keeps (light, uv): uv is a
+/// point's barycentric parameterization (sampleLight), so on a triangle the map from last
+/// frame's triangle to this frame's is affine and its Jacobian is the ratio of the two areas,
+/// whatever transform changed them (a scale, non-uniform or negative, of the node or a parent).
+/// Rigid motion keeps the area: exactly 1 then, and for punctual lights (counting measure).
+/// 0 where last frame's triangle had no area (it could not have been sampled).
+float shiftJacobian(uint lightIndex) {
+    if (lightIndex >= gSceneConstants.lightCount) return 0.0;
+    LightData now = gLights[lightIndex], prev = gPrevLights[lightIndex];
+    if (lightType(now) != kLightTriangle) return 1.0;
+    float areaNow = length(cross(now.p1.xyz - now.p0.xyz, now.p2.xyz - now.p0.xyz));
+    float areaPrev = length(cross(prev.p1.xyz - prev.p0.xyz, prev.p2.xyz - prev.p0.xyz));
+    return areaPrev > 0.0 ? areaNow / areaPrev : 0.0;
+}
+
 /// p̂ of the sample at a shading point `d` of the PREVIOUS frame, as that frame's target was:
 /// its light where the previous frame placed it and, for RayTraced, visibility in the previous
 /// frame's scene. With this frame's occluders or lights instead, a temporal MIS weight is that
 /// of another target than the one the history was resampled with, and the estimate is biased
 /// wherever something moved (Bitterli et al. 2020, §4.3: p̂_k is domain k's own target).
+/// Returned in THIS frame's area measure, p̂_prev(y)·|dA_prev / dA_now| (Lin et al. 2022, GRIS:
+/// a shifted domain's target enters the MIS weights times the inverse shift's Jacobian), so it
+/// compares with this frame's p̂ where the sample's triangle changed its area. That makes the
+/// weights the balance heuristic of the two domains' densities. Weights that sum to one keep the
+/// mean either way: what corrects the mean is the history's W·shiftJacobian.
 float previousDomainTarget(Surface d, uint lightIndex, vec2 uv, inout uint rays) {
-    return targetAtDomain(d, evalLightPointPrev(lightIndex, uv, d.posW), true, rays);
+    float t = targetAtDomain(d, evalLightPointPrev(lightIndex, uv, d.posW), true, rays);
+    float jacobian = shiftJacobian(lightIndex);
+    return jacobian > 0.0 ? t / jacobian : 0.0;
 }
 #endif
 

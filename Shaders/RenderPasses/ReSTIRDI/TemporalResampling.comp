@@ -18,6 +18,11 @@
 //   Pairwise:         input k enters with m_k(y_k)·p̂_c(y_k)·W_k, m the pairwise MIS weights of
 //                     ReSTIRDICommon.glsl (c = the current reservoir, the history its one
 //                     partner), and W = Σ weights / p̂_c(y).
+// Measure: the history's sample keeps its (light, uv) and so lands on this frame's triangle.
+// Where an animated scale changed a triangle's area, W_1 (last frame's area measure) enters
+// every formula above times J(y_1) and p̂_1(y) of either sample times 1 / J(y), J(y) =
+// A_now / A_prev of y's triangle, so that all is in this frame's area measure (shiftJacobian,
+// previousDomainTarget); J = 1 under rigid motion and for punctual lights.
 #define RESTIRDI_SURFACE_HISTORY
 #define SCENE_PREVIOUS_FRAME
 #include "RenderPasses/ReSTIRDI/SurfaceData.glsl"
@@ -73,7 +78,8 @@ void main() {
                     float t = targetFunction(s, evalLightPoint(history.lightIndex, history.uv, s.posW));
                     float own = previousDomainTarget(prevSurface, history.lightIndex, history.uv, rays);
                     float m = pairwiseWeightOfInput(current.M, history.M, M, own, t);
-                    streamCandidate(state, history.lightIndex, history.uv, m * t * history.W, t, 1u, sampleNext1D(sg));
+                    float W = history.W * shiftJacobian(history.lightIndex);
+                    streamCandidate(state, history.lightIndex, history.uv, m * t * W, t, 1u, sampleNext1D(sg));
                 }
                 result = finishResampling(state, M, 1.0);
                 inheritVisibilityRecord(result, state.selectedDomain == 0u ? current : history);
@@ -86,7 +92,8 @@ void main() {
                 }
                 if (hasSample(history)) {
                     float t = targetFunction(s, evalLightPoint(history.lightIndex, history.uv, s.posW));
-                    streamCandidate(state, history.lightIndex, history.uv, t * history.W * history.M, t, 1u, sampleNext1D(sg));
+                    float W = history.W * shiftJacobian(history.lightIndex);
+                    streamCandidate(state, history.lightIndex, history.uv, t * W * history.M, t, 1u, sampleNext1D(sg));
                 }
                 float M = current.M + history.M;
                 float normalization = 1.0 / M;
