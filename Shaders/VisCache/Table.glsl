@@ -108,6 +108,42 @@ VC_FUNC uvec2 mergeDuplicate(VC_TABLE_PARAM VisCacheSlot s, uint placed, uint64_
     return before;
 }
 
+/// One pass over a bucket: the slot holding `fingerprint` (the scan stops there), else the first
+/// empty slot and the weakest occupied one (fewest samples), with the words read.
+struct BucketScan {
+    int match;
+    int firstEmpty;
+    int weakest;
+    uint weakestTotal;
+    uint64_t matchWord;
+    uint64_t weakestWord;
+};
+
+VC_FUNC BucketScan scanBucket(VC_TABLE_PARAM uint base, uint fingerprint) {
+    BucketScan r;
+    r.match = -1;
+    r.firstEmpty = -1;
+    r.weakest = -1;
+    r.weakestTotal = 0xffffffffu;
+    r.matchWord = 0ul;
+    r.weakestWord = 0ul;
+    for (uint i = 0u; i < kBucketSize; ++i) {
+        uint64_t e = VC_TABLE_LOAD(base + i);
+        if (e == 0ul) {
+            if (r.firstEmpty < 0) r.firstEmpty = int(i);
+        } else if (entryFingerprint(e) == fingerprint) {
+            r.match = int(i);
+            r.matchWord = e;
+            break;
+        } else if (entryTotal(e) < r.weakestTotal) {
+            r.weakest = int(i);
+            r.weakestWord = e;
+            r.weakestTotal = entryTotal(e);
+        }
+    }
+    return r;
+}
+
 /// Adds (addVisible, addTotal) samples to the slot's entry, creating it if needed.
 /// Returns the entry's counts BEFORE the update as (visible, total) — (0,0) for a new entry —
 /// or (0, 0xffffffff) if the update was dropped.
@@ -117,26 +153,13 @@ VC_FUNC uvec2 insertSamples(VC_TABLE_PARAM VisCacheSlot s, uint addVisible, uint
     if (addTotal == 0u) return uvec2(0u, 0xffffffffu);
     uint base = s.bucket * kBucketSize;
     for (uint attempt = 0u; attempt <= p.maxCasRetries; ++attempt) {
-        int match = -1;
-        int firstEmpty = -1;
-        int weakest = -1;
-        uint weakestTotal = 0xffffffffu;
-        uint64_t matchWord = 0ul;
-        uint64_t weakestWord = 0ul;
-        for (uint i = 0u; i < kBucketSize; ++i) {
-            uint64_t e = VC_TABLE_LOAD(base + i);
-            if (e == 0ul) {
-                if (firstEmpty < 0) firstEmpty = int(i);
-            } else if (entryFingerprint(e) == s.fingerprint) {
-                match = int(i);
-                matchWord = e;
-                break;
-            } else if (entryTotal(e) < weakestTotal) {
-                weakest = int(i);
-                weakestWord = e;
-                weakestTotal = entryTotal(e);
-            }
-        }
+        BucketScan scan = scanBucket(VC_TABLE_ARG base, s.fingerprint);
+        int match = scan.match;
+        int firstEmpty = scan.firstEmpty;
+        int weakest = scan.weakest;
+        uint weakestTotal = scan.weakestTotal;
+        uint64_t matchWord = scan.matchWord;
+        uint64_t weakestWord = scan.weakestWord;
         VC_STAT_ADD(stats, kStatProbeSlots, match >= 0 ? uint(match) + 1u : kBucketSize);
 
         uint target;

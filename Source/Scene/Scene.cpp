@@ -183,6 +183,29 @@ std::shared_ptr<Scene> Scene::create(std::shared_ptr<Device> device, SceneData d
 }
 
 void Scene::upload() {
+    uploadMeshes();
+    uploadInstances();
+    SceneTextures textures;
+    std::vector<MaterialGpu> materials;
+    for (const Material& m : mData.materials) materials.push_back(packMaterial(mData, m, textures));
+    mMaterialBuffer = Buffer::createFrom(mDevice, materials);
+    uploadTextures(textures);
+
+    // One light array (punctual lights, then every emissive triangle in world space) with its
+    // powers and sampling tables: the LightCollection owns both and their GPU buffers.
+    mLights = LightCollection::create(mData);
+    mLights->upload(mDevice);
+    mLightCount = mLights->lightCount();
+    mEmissiveTriangleCount = mLights->emissiveTriangleCount();
+    const uint32_t punctualCount = mLights->punctualLightCount();
+
+    mConstantsBuffer = Buffer::create(mDevice, sizeof(SceneConstantsGpu), MemoryUsage::Upload);
+    updateCamera();
+    logInfo("scene ", mData.sourcePath, ": ", mData.meshes.size(), " meshes, ", mData.instances.size(), " instances, ",
+            mTriangleCount, " triangles, ", punctualCount, " punctual lights, ", mEmissiveTriangleCount, " emissive triangles");
+}
+
+void Scene::uploadMeshes() {
     std::vector<vec4> positions, normals, texCoords, tangents;
     std::vector<uint32_t> indices;
     std::vector<MeshGpu> meshes;
@@ -245,7 +268,9 @@ void Scene::upload() {
         mBlas.push_back(BottomLevelAS::build(mDevice, desc));
     }
     mBlasBuildMs = msSince(blasStart);
+}
 
+void Scene::uploadInstances() {
     std::vector<InstanceGpu> instances;
     vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
     for (size_t i = 0; i < mData.instances.size(); ++i) {
@@ -273,25 +298,6 @@ void Scene::upload() {
     if (instances.empty()) instances.push_back({});
     mInstanceBuffer = Buffer::createFrom(mDevice, instances);
     mTlas = TopLevelAS::build(mDevice, accelInstances());
-
-    SceneTextures textures;
-    std::vector<MaterialGpu> materials;
-    for (const Material& m : mData.materials) materials.push_back(packMaterial(mData, m, textures));
-    mMaterialBuffer = Buffer::createFrom(mDevice, materials);
-    uploadTextures(textures);
-
-    // One light array (punctual lights, then every emissive triangle in world space) with its
-    // powers and sampling tables: the LightCollection owns both and their GPU buffers.
-    mLights = LightCollection::create(mData);
-    mLights->upload(mDevice);
-    mLightCount = mLights->lightCount();
-    mEmissiveTriangleCount = mLights->emissiveTriangleCount();
-    const uint32_t punctualCount = mLights->punctualLightCount();
-
-    mConstantsBuffer = Buffer::create(mDevice, sizeof(SceneConstantsGpu), MemoryUsage::Upload);
-    updateCamera();
-    logInfo("scene ", mData.sourcePath, ": ", mData.meshes.size(), " meshes, ", mData.instances.size(), " instances, ",
-            mTriangleCount, " triangles, ", punctualCount, " punctual lights, ", mEmissiveTriangleCount, " emissive triangles");
 }
 
 void Scene::updateCamera() {

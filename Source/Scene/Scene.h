@@ -101,6 +101,11 @@ public:
 private:
     Scene() = default;
     void upload();
+    /// Every mesh's vertices and indices in the shared buffers (triangles presorted for
+    /// lavapipe's BVH build) and its bottom-level acceleration structure.
+    void uploadMeshes();
+    /// The instances, the scene's bounds and magnitude, and the top-level acceleration structure.
+    void uploadInstances();
     /// The materials' textures as sampled images (SampledTexture), checked against the device's limits.
     void uploadTextures(const SceneTextures& textures);
     /// Copies the animator's world transforms into the instances, lights and cameras of the

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 
 namespace viscache::test {
 namespace {
@@ -397,6 +398,11 @@ struct ConfigurationCase {
     const char* visibility = "Full";   ///< ReSTIRDI `visibility` where the cache is not used
     bool discardInvisibleSamples = false;
     bool cachedCandidates = false;     ///< the cache gates the candidate test (cachedCandidateVisibility)
+    uint32_t runs = 64;                ///< independent runs (more where the test must see a small bias)
+    /// A biased configuration's documented bias of the image mean, in percent (measured once, at
+    /// these settings): the test asserts the measured bias agrees with it, so a change that moves
+    /// the bias is seen. NaN for the unbiased ones.
+    double expectedBiasPercent = std::numeric_limits<double>::quiet_NaN();
 };
 
 class ReSTIRDIConfigurationTest : public ReSTIRDIConvergenceTest, public testing::WithParamInterface<ConfigurationCase> {};
@@ -427,14 +433,20 @@ TEST_P(ReSTIRDIConfigurationTest, ConvergesToTheReferenceOrReportsItsBias) {
     // NEE++'s rule keeps its voxel-pair counts in a VisCache pass's table.
     const bool nee = std::string(c.visibility) == "NEE++";
     if (nee) cacheProps.update(neePlusPlusTableProperties());
-    Moments estimate = independentRunsInMotion(scene, props, kRuns, times, c.cache || nee ? &cacheProps : nullptr);
+    Moments estimate = independentRunsInMotion(scene, props, c.runs, times, c.cache || nee ? &cacheProps : nullptr);
     Moments ref = reference(scene); // at the runs' last pose
-    const std::string label = std::string(c.name) + (c.animated ? " in motion" : "") + " (64 runs x 8 frames)";
+    const std::string label =
+        std::string(c.name) + (c.animated ? " in motion" : "") + " (" + std::to_string(c.runs) + " runs x 8 frames)";
     const Agreement a = c.unbiased ? test::expectUnbiased(std::string(c.scene) + " " + label, estimate, ref)
                                    : compare(estimate, ref);
     if (!c.unbiased) {
         EXPECT_EQ(estimate.nonFinite, 0u);
         std::cout << c.scene << " " << label << ": " << a << "\n";
+        // Against the documented bias, itself measured with about this standard error: the two
+        // agree within 4.5 standard errors of their difference.
+        ASSERT_FALSE(std::isnan(c.expectedBiasPercent)) << "a biased configuration documents its bias";
+        EXPECT_NEAR(100.0 * a.relativeBias, c.expectedBiasPercent, kAgreementSigmas * std::sqrt(2.0) * 100.0 * a.relativeSE)
+            << c.scene << " " << label << ": the bias moved from the documented " << c.expectedBiasPercent << "%";
     }
     std::cout << "  detectable bias (90 % power): " << 100.0 * kDetectableBiasInSE * a.relativeSE << "% of the image mean; "
               << secondsSince(t0) << " s\n";
@@ -444,6 +456,10 @@ INSTANTIATE_TEST_SUITE_P(
     Shipped, ReSTIRDIConfigurationTest,
     // The shipped graph (scripts/graphs/ReSTIRDI_VisCache.py's SHIPPED): RayTraced, the cache,
     // no cacheSelection.
+    // Power: Pillars' image mean has a standard error of about 1.2 % here (a 7 % bias is detected
+    // with 90 % power), made about equally of the reference's (16 frames of 64 spp: 0.85 %) and
+    // the estimate's (0.88 % in 64 runs): 384 runs alone measured 0.92 % (5.3 % detectable), so
+    // seeing a 3 % bias there takes a reference about 16 times longer as well. Orbit's is 0.2-0.3 %.
     testing::Values(ConfigurationCase{"UnbiasedFull", "Pillars", false, "RayTraced", false, false, true},
                     ConfigurationCase{"UnbiasedFull", "Orbit", true, "RayTraced", false, false, true},
                     ConfigurationCase{"ShippedDefault", "Pillars", false, "RayTraced", true, false, true},
@@ -460,8 +476,10 @@ INSTANTIATE_TEST_SUITE_P(
                     ConfigurationCase{"CachedCandidates", "Orbit", true, "RayTraced", true, false, true, "Compacted", "Full", false, true},
                     ConfigurationCase{"RayTracedVisCacheSelection", "Pillars", false, "RayTraced", true, true, true},
                     ConfigurationCase{"RayTracedVisCacheSelection", "Orbit", true, "RayTraced", true, true, true},
-                    ConfigurationCase{"BasicVisCacheSelection", "Pillars", false, "Basic", true, true, false},
-                    ConfigurationCase{"BasicVisCacheSelection", "Orbit", true, "Basic", true, true, false},
+                    // The biased ones assert their documented bias (measured at these settings, +- its
+                    // 1 SE): within 4.5·√2 SE of it, about +-6.7 % on Pillars and +-1.4-1.8 % on Orbit.
+                    ConfigurationCase{"BasicVisCacheSelection", "Pillars", false, "Basic", true, true, false, "Compacted", "Full", false, false, 64, -0.57 /* +- 1.05 */},
+                    ConfigurationCase{"BasicVisCacheSelection", "Orbit", true, "Basic", true, true, false, "Compacted", "Full", false, false, 64, -3.04 /* +- 0.22 */},
                     // The competitors' rules: discardInvisibleSamples empties a reservoir whose final
                     // ray found its sample occluded, which ray-traced bias correction accounts for
                     // (the history's target carries its visibility), with Full and with the cache;
@@ -470,10 +488,10 @@ INSTANTIATE_TEST_SUITE_P(
                     ConfigurationCase{"DiscardInvisible", "Pillars", false, "RayTraced", false, false, true, "Compacted", "Full", true},
                     ConfigurationCase{"DiscardInvisible", "Orbit", true, "RayTraced", false, false, true, "Compacted", "Full", true},
                     ConfigurationCase{"DiscardInvisibleVisCache", "Orbit", true, "RayTraced", true, false, true, "Compacted", "Full", true},
-                    ConfigurationCase{"ReuseFinalVisibility", "Pillars", false, "RayTraced", false, false, false, "Compacted", "Reuse", true},
-                    ConfigurationCase{"ReuseFinalVisibility", "Orbit", true, "RayTraced", false, false, false, "Compacted", "Reuse", true},
-                    ConfigurationCase{"NeePlusPlus", "Pillars", false, "RayTraced", false, false, false, "Compacted", "NEE++"},
-                    ConfigurationCase{"NeePlusPlus", "Orbit", true, "RayTraced", false, false, false, "Compacted", "NEE++"},
+                    ConfigurationCase{"ReuseFinalVisibility", "Pillars", false, "RayTraced", false, false, false, "Compacted", "Reuse", true, false, 64, +0.33 /* +- 1.06 */},
+                    ConfigurationCase{"ReuseFinalVisibility", "Orbit", true, "RayTraced", false, false, false, "Compacted", "Reuse", true, false, 64, +1.25 /* +- 0.29 */},
+                    ConfigurationCase{"NeePlusPlus", "Pillars", false, "RayTraced", false, false, false, "Compacted", "NEE++", false, false, 64, +0.18 /* +- 1.06 */},
+                    ConfigurationCase{"NeePlusPlus", "Orbit", true, "RayTraced", false, false, false, "Compacted", "NEE++", false, false, 64, -0.21 /* +- 0.29 */},
                     // Russian roulette of the final ray without a prediction: unbiased for any p.
                     ConfigurationCase{"RussianRoulette", "Pillars", false, "RayTraced", false, false, true, "Compacted", "RussianRoulette"}),
     [](const testing::TestParamInfo<ConfigurationCase>& info) {

@@ -1,7 +1,9 @@
-"""Falcor's RTXDI.py with accumulation on renders what our own ReSTIRDI graph renders with the
-same options (GBufferRT + ReSTIRDI with RTXDIPass's defaults translated: 24 light candidates,
-one BRDF candidate, Basic bias correction, ...): 64 frames of CornellBox at 32², tone mapped,
-over independent seeds.
+"""RTXDIPass's option mapping: Falcor's RTXDI.py with accumulation on renders what our own
+ReSTIRDI graph renders with the same options (GBufferRT + ReSTIRDI with RTXDIPass's defaults
+translated: 24 light candidates, one BRDF candidate, Basic bias correction, ...): 64 frames of
+CornellBox at 32², tone mapped, over independent seeds. RTXDIPass runs a ReSTIRDI pass, so this
+is no comparison with another renderer: what it can fail on is the translation of Falcor's
+options and channels (a wrong default, a mapped option lost, the V-buffer's surfaces).
 
   * Means: the mean image mean of the RTXDI runs and of ours differ by at most 3 standard errors
     (the SE from the seed-to-seed spread of both sets).
@@ -73,7 +75,7 @@ def rel_mse(a, b):
     return float(numpy.mean((a - b) ** 2 / (0.5 * (a + b) + 1e-2) ** 2))
 
 
-class RTXDIMatchesOurReSTIRDI(unittest.TestCase):
+class RTXDIPassOptionsTranslateToTheSameReSTIRDI(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.falcor = [render(falcor_script(seed)) for seed in range(1, SEEDS + 1)]

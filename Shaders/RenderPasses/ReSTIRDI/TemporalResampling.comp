@@ -34,6 +34,20 @@ layout(std430) writeonly buffer ReservoirsOut { Reservoir gReservoirsOut[]; };
 layout(rg32f) uniform readonly image2D gMotionVector;
 #endif
 
+/// Last frame's pixel of this surface (by the motion vector) and its surface there; false where
+/// there is no history or it falls outside the frame.
+bool historyPixel(uvec2 pixel, ivec2 ip, out ivec2 prevPixel, out Surface prevSurface) {
+    vec2 motion = vec2(0.0);
+#if is_valid_gMotionVector
+    motion = imageLoad(gMotionVector, ip).xy;
+#endif
+    prevPixel = ivec2(floor(vec2(pixel) + 0.5 + motion));
+    bool prevInside = gHistoryValid != 0u && all(greaterThanEqual(prevPixel, ivec2(0))) && all(lessThan(prevPixel, ivec2(gFrameDim)));
+    prevSurface.valid = false;
+    if (prevInside) prevSurface = loadPrevSurface(prevPixel);
+    return prevInside;
+}
+
 void main() {
     uvec2 pixel;
     ivec2 ip;
@@ -49,16 +63,9 @@ void main() {
         Reservoir current = gReservoirsIn[index];
         result = current;
         // Where was this surface last frame?
-        vec2 motion = vec2(0.0);
-#if is_valid_gMotionVector
-        motion = imageLoad(gMotionVector, ip).xy;
-#endif
-        ivec2 prevPixel = ivec2(floor(vec2(pixel) + 0.5 + motion));
-        bool prevInside = gHistoryValid != 0u && all(greaterThanEqual(prevPixel, ivec2(0))) &&
-                          all(lessThan(prevPixel, ivec2(gFrameDim)));
+        ivec2 prevPixel;
         Surface prevSurface;
-        prevSurface.valid = false;
-        if (prevInside) prevSurface = loadPrevSurface(prevPixel);
+        bool prevInside = historyPixel(pixel, ip, prevPixel, prevSurface);
         // Depth in last frame's camera against depth in this frame's: a relative test that
         // tolerates the few-percent change a moving camera makes between two frames.
         if (prevInside && similarSurfaces(s, prevSurface)) {
