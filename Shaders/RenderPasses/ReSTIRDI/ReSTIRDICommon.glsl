@@ -364,6 +364,8 @@ float shiftJacobian(uint lightIndex) {
     if (lightIndex >= gSceneConstants.lightCount) return 0.0;
     LightData now = gLights[lightIndex], prev = gPrevLights[lightIndex];
     if (lightType(now) != kLightTriangle) return 1.0;
+    // An unmoved triangle: exactly 1, also where its area overflows a float (inf / inf).
+    if (all(equal(now.p0, prev.p0)) && all(equal(now.p1, prev.p1)) && all(equal(now.p2, prev.p2))) return 1.0;
     float areaNow = length(cross(now.p1.xyz - now.p0.xyz, now.p2.xyz - now.p0.xyz));
     float areaPrev = length(cross(prev.p1.xyz - prev.p0.xyz, prev.p2.xyz - prev.p0.xyz));
     return areaPrev > 0.0 ? areaNow / areaPrev : 0.0;
