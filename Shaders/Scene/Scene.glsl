@@ -5,6 +5,7 @@
 #extension GL_EXT_ray_query : require
 #include "Common/Math.glsl"
 #include "Scene/SceneTypes.glsl"
+#include "Scene/InstanceMask.glsl"
 
 layout(std430) readonly buffer SceneConstants { SceneConstantsData gSceneConstants; };
 layout(std430) readonly buffer SceneVertexPositions { vec4 gVertexPositions[]; };
@@ -122,9 +123,11 @@ Ray generatePrimaryRay(uvec2 pixel, uvec2 frameDim, vec2 jitter) {
     return ray;
 }
 
-bool traceClosestHit(Ray ray, out HitInfo hit) {
+/// The closest hit among the instances whose TLAS mask shares a bit with `mask`
+/// (InstanceMask.glsl; 0xff: every instance).
+bool traceClosestHitMasked(Ray ray, uint mask, out HitInfo hit) {
     rayQueryEXT q;
-    rayQueryInitializeEXT(q, gScene, kSceneRayFlags, 0xff, ray.origin, ray.tMin, ray.dir, ray.tMax);
+    rayQueryInitializeEXT(q, gScene, kSceneRayFlags, mask, ray.origin, ray.tMin, ray.dir, ray.tMax);
     proceedWithAlphaTest(q);
     hit.instanceIndex = 0u;
     hit.primitiveIndex = 0u;
@@ -137,6 +140,8 @@ bool traceClosestHit(Ray ray, out HitInfo hit) {
     hit.t = rayQueryGetIntersectionTEXT(q, true);
     return true;
 }
+
+bool traceClosestHit(Ray ray, out HitInfo hit) { return traceClosestHitMasked(ray, 0xffu, hit); }
 
 /// offsetRayOrigin at this scene's magnitude: the origin of a ray leaving the surface at p on
 /// the side its geometric normal n points to.

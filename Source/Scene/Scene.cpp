@@ -4,6 +4,7 @@
 #include "Core/TrianglePresort.h"
 #include "Scene/SceneImporter.h"
 #include "Scene/SceneTextures.h"
+#include "Scene/InstanceMask.glsl"
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -184,6 +185,15 @@ std::shared_ptr<Scene> Scene::create(std::shared_ptr<Device> device, SceneData d
 
 void Scene::upload() {
     uploadMeshes();
+    // One light array (punctual lights, then every emissive triangle in world space) with its
+    // powers and sampling tables: the LightCollection owns both and their GPU buffers. Built
+    // before the TLAS, whose instance masks mark the emissive instances.
+    mLights = LightCollection::create(mData);
+    mEmitterInstance.assign(mData.instances.size(), false);
+    for (uint32_t k = 0; k < mLights->emissiveTriangleCount(); ++k) {
+        const uint32_t instance = mLights->emissiveTriangleSource(k).x;
+        if (instance < mEmitterInstance.size()) mEmitterInstance[instance] = true;
+    }
     uploadInstances();
     SceneTextures textures;
     std::vector<MaterialGpu> materials;
@@ -191,9 +201,6 @@ void Scene::upload() {
     mMaterialBuffer = Buffer::createFrom(mDevice, materials);
     uploadTextures(textures);
 
-    // One light array (punctual lights, then every emissive triangle in world space) with its
-    // powers and sampling tables: the LightCollection owns both and their GPU buffers.
-    mLights = LightCollection::create(mData);
     mLights->upload(mDevice);
     mLightCount = mLights->lightCount();
     mEmissiveTriangleCount = mLights->emissiveTriangleCount();
@@ -403,7 +410,8 @@ std::vector<AccelInstance> Scene::accelInstances() const {
     for (size_t i = 0; i < mData.instances.size(); ++i) {
         const MeshInstance& inst = mData.instances[i];
         // customIndex = instance index: shaders look the instance up in SceneInstances by it.
-        if (mBlas[inst.meshIndex]) result.push_back({mBlas[inst.meshIndex], inst.transform, uint32_t(i), 0xff});
+        const uint8_t mask = uint8_t(shader::kInstanceMaskGeometry | (mEmitterInstance[i] ? shader::kInstanceMaskEmitter : 0u));
+        if (mBlas[inst.meshIndex]) result.push_back({mBlas[inst.meshIndex], inst.transform, uint32_t(i), mask});
     }
     return result;
 }

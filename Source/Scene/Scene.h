@@ -112,6 +112,7 @@ private:
     /// nodes that moved (marking the moved instances); returns what that changed.
     SceneUpdateFlags applyNodeTransforms(std::vector<bool>& movedInstances);
     SceneUpdateFlags advanceTo(double timeSeconds);
+    /// The instances' TLAS entries; an emissive instance's mask has kInstanceMaskEmitter too.
     std::vector<AccelInstance> accelInstances() const;
     void updateInstances();
     /// Rewrites the punctual light entries of the light buffer (positions and directions).
@@ -145,6 +146,7 @@ private:
     std::shared_ptr<Buffer> mInstanceBuffer; ///< per instance: transforms, mesh, material
     std::shared_ptr<Buffer> mMaterialBuffer;
     std::shared_ptr<LightCollection> mLights;
+    std::vector<bool> mEmitterInstance; ///< per instance: it holds emissive triangles (its TLAS mask)
     std::shared_ptr<Buffer> mConstantsBuffer; ///< host visible: camera and counts
     uint32_t mLightCount = 0;
     uint32_t mEmissiveTriangleCount = 0;

@@ -13,7 +13,7 @@ struct VisCacheConfig {
     float varThreshold = 0.2f;         ///< µ(1-µ) at which p reaches 1, (0, 0.25]
     float pMin = 0.2f;                 ///< lowest trace probability, (0, 1]; 1/pMin bounds the weight of a traced ray
     float fireflyBudget = 0.0f;        ///< bound on C·|V-µ|/p in the contribution's units; 0 = off
-    float muMin = 0.05f;               ///< RIS selection floor max(µ, muMin), (0, 1]
+    float muMin = 0.2f;                ///< RIS selection floor max(µ, muMin), (0, 1]; docs/DESIGN.md, "µ in the RIS target", measured 0.05–0.5
     uint32_t trustThreshold = 4;       ///< samples before µ is used, 1..65535
     uint32_t maxHistory = 1024;        ///< counts are rescaled to stay <= this, 2..65535 (µ preserved within 1/maxHistory)
     float refineVariance = 0.01f;      ///< parent µ(1-µ) at which inserts refine, [0, 0.25]

@@ -109,12 +109,8 @@ protected:
     static constexpr uint32_t kRisFrames = 128, kRuns = 64, kFramesPerRun = 4;
 
     static json noResampling() { return json{{"mode", "NoResampling"}, {"seed", 7}}; }
-    /// The default initialBrdfSamples 1 is kept on purpose: the pass documents a small bias of BRDF
-    /// candidates under reuse (their MIS weight assumes the light is visible, so a reservoir reused
-    /// elsewhere carries a slightly low W; docs/USAGE.md, "ReSTIRDI": Known limitations), and on
-    /// these scenes it stays within the test's resolution (with 0 the numbers are within a fraction
-    /// of a standard error of these). Should it ever fail here, that bias is the first suspect:
-    /// compare with initialBrdfSamples 0 before anything else.
+    /// BRDF candidates on (initialBrdfSamples 1), so their MIS weights with the light candidates
+    /// are under test too (docs/USAGE.md, "ReSTIRDI": BRDF candidates and visibility).
     static json spatiotemporal(const char* biasCorrection) {
         return json{{"mode", "Spatiotemporal"}, {"biasCorrection", biasCorrection}, {"initialBrdfSamples", 1}, {"seed", 9}};
     }
@@ -403,7 +399,16 @@ struct ConfigurationCase {
     /// these settings): the test asserts the measured bias agrees with it, so a change that moves
     /// the bias is seen. NaN for the unbiased ones.
     double expectedBiasPercent = std::numeric_limits<double>::quiet_NaN();
+    bool candidateVisibility = true;   ///< the candidate test (false: no traced visibility in any RIS target)
 };
+
+/// `c` without the candidate test: no RIS target holds a traced visibility (BRDF candidates'
+/// rays see only the emitters then), so Pairwise's ray-free MIS weights are exact
+/// (docs/DESIGN.md, "µ in the RIS target").
+ConfigurationCase withoutCandidateTest(ConfigurationCase c) {
+    c.candidateVisibility = false;
+    return c;
+}
 
 class ReSTIRDIConfigurationTest : public ReSTIRDIConvergenceTest, public testing::WithParamInterface<ConfigurationCase> {};
 
@@ -425,15 +430,17 @@ TEST_P(ReSTIRDIConfigurationTest, ConvergesToTheReferenceOrReportsItsBias) {
     json cacheProps = json{{"seed", 3}, {"fallback", false}, {"tracing", c.tracing}};
     props["visibility"] = c.visibility;
     props["discardInvisibleSamples"] = c.discardInvisibleSamples;
+    props["candidateVisibility"] = c.candidateVisibility;
+    props["cacheSelection"] = c.cacheSelection; // with Full final visibility: µ learned from Full's rays
     if (c.cache) {
         props["visibility"] = "VisCache";
-        props["cacheSelection"] = c.cacheSelection;
         props["cachedCandidateVisibility"] = c.cachedCandidates;
     }
     // NEE++'s rule keeps its voxel-pair counts in a VisCache pass's table.
     const bool nee = std::string(c.visibility) == "NEE++";
     if (nee) cacheProps.update(neePlusPlusTableProperties());
-    Moments estimate = independentRunsInMotion(scene, props, c.runs, times, c.cache || nee ? &cacheProps : nullptr);
+    const bool table = c.cache || c.cacheSelection || nee;
+    Moments estimate = independentRunsInMotion(scene, props, c.runs, times, table ? &cacheProps : nullptr);
     Moments ref = reference(scene); // at the runs' last pose
     const std::string label =
         std::string(c.name) + (c.animated ? " in motion" : "") + " (" + std::to_string(c.runs) + " runs x 8 frames)";
@@ -454,16 +461,17 @@ TEST_P(ReSTIRDIConfigurationTest, ConvergesToTheReferenceOrReportsItsBias) {
 
 INSTANTIATE_TEST_SUITE_P(
     Shipped, ReSTIRDIConfigurationTest,
-    // The shipped graph (scripts/graphs/ReSTIRDI_VisCache.py's SHIPPED): RayTraced, the cache,
-    // no cacheSelection.
+    // The shipped graph (scripts/graphs/ReSTIRDI_VisCache.py's SHIPPED, preset cached_target) is
+    // CachedTarget below; VisCacheWithCandidateTest is the cache on final visibility in the
+    // candidate-test pipeline (RayTraced, no cacheSelection), the shipped graph before it.
     // Power: Pillars' image mean has a standard error of about 1.2 % here (a 7 % bias is detected
     // with 90 % power), made about equally of the reference's (16 frames of 64 spp: 0.85 %) and
     // the estimate's (0.88 % in 64 runs): 384 runs alone measured 0.92 % (5.3 % detectable), so
     // seeing a 3 % bias there takes a reference about 16 times longer as well. Orbit's is 0.2-0.3 %.
     testing::Values(ConfigurationCase{"UnbiasedFull", "Pillars", false, "RayTraced", false, false, true},
                     ConfigurationCase{"UnbiasedFull", "Orbit", true, "RayTraced", false, false, true},
-                    ConfigurationCase{"ShippedDefault", "Pillars", false, "RayTraced", true, false, true},
-                    ConfigurationCase{"ShippedDefault", "Orbit", true, "RayTraced", true, false, true},
+                    ConfigurationCase{"VisCacheWithCandidateTest", "Pillars", false, "RayTraced", true, false, true},
+                    ConfigurationCase{"VisCacheWithCandidateTest", "Orbit", true, "RayTraced", true, false, true},
                     // The other tracing modes: one number per subgroup (the lanes' decisions are
                     // correlated, each stays unbiased) and per lane, traced inline.
                     ConfigurationCase{"SubgroupTracing", "Pillars", false, "RayTraced", true, false, true, "Subgroup"},
@@ -493,7 +501,20 @@ INSTANTIATE_TEST_SUITE_P(
                     ConfigurationCase{"NeePlusPlus", "Pillars", false, "RayTraced", false, false, false, "Compacted", "NEE++", false, false, 64, +0.18 /* +- 1.06 */},
                     ConfigurationCase{"NeePlusPlus", "Orbit", true, "RayTraced", false, false, false, "Compacted", "NEE++", false, false, 64, -0.21 /* +- 0.29 */},
                     // Russian roulette of the final ray without a prediction: unbiased for any p.
-                    ConfigurationCase{"RussianRoulette", "Pillars", false, "RayTraced", false, false, true, "Compacted", "RussianRoulette"}),
+                    ConfigurationCase{"RussianRoulette", "Pillars", false, "RayTraced", false, false, true, "Compacted", "RussianRoulette"},
+                    // No traced visibility in any RIS target (no candidate test), Pairwise: exact
+                    // with no bias-correction ray. Every final ray traced (Full.unshadowed); µ in every
+                    // target learned from Full's final rays; and the cache's pipeline, the shipped
+                    // graph (preset cached_target: µ in every target, the cache's estimate as final
+                    // visibility).
+                    withoutCandidateTest({"FullUnshadowed", "CornellLights", false, "Pairwise", false, false, true}),
+                    withoutCandidateTest({"FullUnshadowed", "Pillars", false, "Pairwise", false, false, true}),
+                    withoutCandidateTest({"FullUnshadowed", "Orbit", true, "Pairwise", false, false, true}),
+                    withoutCandidateTest({"FullTarget", "Pillars", false, "Pairwise", false, true, true}),
+                    withoutCandidateTest({"FullTarget", "Orbit", true, "Pairwise", false, true, true}),
+                    withoutCandidateTest({"CachedTarget", "CornellLights", false, "Pairwise", true, true, true}),
+                    withoutCandidateTest({"CachedTarget", "Pillars", false, "Pairwise", true, true, true}),
+                    withoutCandidateTest({"CachedTarget", "Orbit", true, "Pairwise", true, true, true})),
     [](const testing::TestParamInfo<ConfigurationCase>& info) {
         return std::string(info.param.name) + "_" + info.param.scene + (info.param.animated ? "_InMotion" : "");
     });

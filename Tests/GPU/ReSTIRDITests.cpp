@@ -18,6 +18,7 @@ namespace {
 struct SceneOptions {
     bool occluder = false;     ///< a quad at height 1 casting a shadow
     bool allLightTypes = false; ///< adds a spot and a directional light
+    bool lightBlocker = false;  ///< a quad at height 6.5, above the camera, hiding the area light from the whole ground
 };
 
 /// Ground (8 m half-size, glossy dielectric) under an emissive quad at height 7 and a point light
@@ -46,6 +47,10 @@ SceneData makeSceneData(const SceneOptions& options) {
     if (options.occluder) {
         data.meshes.push_back(quadMesh("occluder", vec3(0.8f, 1.0f, 0.3f), vec2(0.7f), 2));
         data.instances.push_back({2, 2, mat4(1)});
+    }
+    if (options.lightBlocker) {
+        data.meshes.push_back(quadMesh("light blocker", vec3(0.0f, 6.5f, 0.0f), vec2(12.0f), 2));
+        data.instances.push_back({uint32_t(data.meshes.size() - 1), 2, mat4(1)});
     }
     PunctualLight point;
     point.type = LightType::Point;
@@ -195,6 +200,34 @@ TEST_F(ReSTIRDITest, BrdfCandidateTracesOneRayPerPixelAndNoShadowRay) {
     EXPECT_LE(with.stats.at("brdfRays"), kPixels);
     EXPECT_EQ(without.stats.at("brdfRays"), 0.0);
     EXPECT_EQ(with.stats.at("shadowRays"), kPixels);
+}
+
+// Without the candidate test no visibility may enter a BRDF candidate's technique (a reservoir
+// occluded where it was drawn is reused where it is visible), so its ray sees only the emitters
+// (kInstanceMaskEmitter) and reaches every point of the area light, occluded or not, as the light
+// candidates' MIS weights assume. Here a blocker hides the area light from the whole ground, and
+// visibility "None" (V = 1) makes the image the unshadowed estimate, which the BRDF candidates
+// must leave unchanged: 256 independent NoResampling frames with and without them agree within
+// 4.5 standard errors of the image mean (1 SE 0.05 %; measured +0.03 %). With the ray seeing the
+// blocker (the scene's mask, 0xff) the BRDF technique finds nothing, the light candidates keep only
+// their MIS share, and the image mean measured 0.61 % low (12 SE; the point light, which the
+// blocker does not hide, is most of the image): the test fails.
+TEST_F(ReSTIRDITest, BrdfCandidatesWithoutTheCandidateTestSeeTheEmittersBehindOccluders) {
+    auto scene = Scene::create(device, makeSceneData({false, false, true}));
+    Moments moments[2];
+    for (uint32_t brdf : {0u, 1u}) {
+        auto graph = makeGraph(props({{"mode", "NoResampling"}, {"candidateVisibility", false}, {"visibility", "None"},
+                                      {"initialBrdfSamples", brdf}, {"seed", 5 + brdf}}),
+                               scene, kDims);
+        for (int frame = 0; frame < 256; ++frame) {
+            Frame f = renderFrame(*graph);
+            moments[brdf].add(f.color);
+            if (brdf == 1u && frame == 0) EXPECT_GT(f.stats.at("brdfRays"), 0.5 * kPixels) << "the BRDF candidates trace";
+        }
+    }
+    const Agreement a = compare(moments[1], moments[0]);
+    std::cout << "with BRDF candidates against without: " << a << "\n";
+    EXPECT_LE(std::abs(a.relativeBias), kAgreementSigmas * a.relativeSE) << a;
 }
 
 TEST_F(ReSTIRDITest, BasicBiasCorrectionTracesNoReuseRays) {

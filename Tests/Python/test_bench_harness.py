@@ -128,7 +128,8 @@ class HardQuickBenchmark(unittest.TestCase):
     verdicts; then report.py --section hard splices it into an existing RESULTS.md."""
 
     CONFIGS = ["Full", "Full.skip", "Full.Basic", "Full.Pairwise", "None", "Reuse", "Reuse+discard", "NEE++", "VisCache",
-               "VisCache+cand", "VisCache+sel", "VisCache.Basic+sel"]
+               "VisCache+cand", "VisCache+sel", "VisCache.Basic+sel", "Full.unshadowed", "VisCache.unshadowed", "Full.target",
+               "VisCache.target"]
 
     @classmethod
     def setUpClass(cls):
@@ -158,6 +159,10 @@ class HardQuickBenchmark(unittest.TestCase):
         self.assertFalse(restir["Full"]["sameFrameSkip"])
         self.assertTrue(all(r["sameFrameSkip"] for name, r in restir.items() if name != "Full"))
         self.assertEqual((restir["Reuse"]["visibility"], restir["Reuse"]["discardInvisibleSamples"]), ("Reuse", False))
+        # No traced visibility in any target: no candidate test, Pairwise; µ in the targets only where named.
+        for name in ("Full.unshadowed", "VisCache.unshadowed", "Full.target", "VisCache.target"):
+            self.assertEqual((restir[name]["candidateVisibility"], restir[name]["biasCorrection"]), (False, "Pairwise"), name)
+            self.assertEqual(restir[name]["cacheSelection"], name.endswith(".target"), name)
         self.assertEqual((restir["Reuse+discard"]["visibility"], restir["Reuse+discard"]["discardInvisibleSamples"]),
                          ("Reuse", True))
         self.assertEqual(restir["NEE++"]["visibility"], "NEE++")
@@ -215,7 +220,7 @@ class HardQuickBenchmark(unittest.TestCase):
             self.assertIn(f"### {scene}", text)
         for config in self.CONFIGS:
             self.assertIn(f"| {config} |", text)
-        self.assertIn("Holm-corrected over all 69 bias tests", text)  # 3 scenes x (12 + 11 paired)
+        self.assertIn("Holm-corrected over all 93 bias tests", text)  # 3 scenes x (16 + 15 paired)
         self.assertIn("`None` (no final ray) has a larger relMSE than unbiased Full", text)
         self.assertIn("repeats (seeds 3…4)", text)
         # The power section holds a hard_power run only, and a missing one is named.

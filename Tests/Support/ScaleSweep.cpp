@@ -67,8 +67,9 @@ SweepRender renderSweep(const std::shared_ptr<Device>& device, RenderContext& ct
         g->createPass("DirectLighting", "DirectLighting", Properties(Properties::json{{"seed", seed}}));
     } else {
         const bool cached = pipeline == SweepPipeline::ReSTIRDIVisCache;
-        // The shipped graph's ReSTIRDI (scripts/graphs/ReSTIRDI_VisCache.py SHIPPED) and its cache;
-        // without the cache, unbiased Full visibility.
+        // ReSTIRDI with the candidate test and RayTraced bias correction, its final visibility
+        // decided by the cache or (without it) traced every time: the cache's cost against the
+        // rays it saves, in the one pipeline where nothing else differs.
         if (cached)
             g->createPass("VisCache", "VisCache",
                           Properties(Properties::json{{"seed", seed}, {"fallback", false}, {"statistics", true}}));

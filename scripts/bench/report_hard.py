@@ -37,7 +37,7 @@ from summary import Results  # noqa: E402
 
 HARD_COMMAND = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite hard"
 TITLES = {"hard": "Hard scenes against unbiased Full", "hard_power": "Unbiasedness at full power",
-          "pmin": "pMin, the quality dial, against unbiased Full"}
+          "pmin": "pMin, the quality dial, against unbiased Full", "target": "µ in the RIS target, tuned"}
 POWER_COMMAND = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite hard_power"
 BASE = "Full"
 STAGES = ["candidates", "temporal", "spatial", "final"]
@@ -104,7 +104,9 @@ def scene_measures(res, data, scene):
         out.append({
             "config": config,
             "rays": {stage: res.rays(scene, config, stage) for stage in STAGES},
-            "allRays": res.rays(scene, config),
+            "shadowRays": res.rays(scene, config),
+            # Every ray: shadow rays and the BRDF candidates' closest-hit rays.
+            "allRays": res.rays(scene, config) + res.mean(scene, config, "brdfRaysPerPixel"),
             "ms": stats.mean_interval(ms)[:2],
             "msRatio": stats.ratio_interval(ms, base_ms) if config != BASE else None,
             "relMSE": stats.mean_interval(rel)[:2],
@@ -206,7 +208,7 @@ def markdown_section(data, images=None):
                    f"{100 * math.sqrt(ref['meanVarianceRel']):.3f} % |")
     out.append("")
     out.append(f"Columns: shadow rays per pixel per frame by stage (candidates / temporal / spatial / final) and "
-               f"in all; ms/frame (host wall clock, frames 2–{frames}) mean ± 95 % half-width over repeats; "
+               f"in all; all rays/px: every ray the frame traced, shadow rays and the BRDF candidates' rays; ms/frame (host wall clock, frames 2–{frames}) mean ± 95 % half-width over repeats; "
                f"ms ratio, equal-frame and equal-time relMSE ratios against `Full`: geometric mean [95 % interval] "
                f"over repeats (< 1: better than Full); relMSE after {frames} frames, floor removed; "
                + (f"relMSE {box}×{box}: the same after a {box}×{box} box filter of image and reference (its own "
@@ -228,11 +230,11 @@ def markdown_section(data, images=None):
                        f"relMSE after {frames} frames compares like with like; the equal-time ratio extrapolates "
                        f"the slower configuration's relMSE as 1/frames.")
             out.append("")
-        out.append("| config | rays/px cand / temp / spat / final | all rays/px | ms/frame | ms ratio | relMSE | "
+        out.append("| config | rays/px cand / temp / spat / final | shadow rays/px | all rays/px | ms/frame | ms ratio | relMSE | "
                    "equal-frame ratio | equal-time ratio | "
                    + (f"relMSE {box}×{box} | equal-frame ratio {box}×{box} | " if has_box else "")
                    + "bias | detectable | verdict | bias − Full's | verdict |")
-        out.append("|---|---|---:|---:|---:|---:|---:|---:|" + ("---:|---:|" if has_box else "")
+        out.append("|---|---|---:|---:|---:|---:|---:|---:|---:|" + ("---:|---:|" if has_box else "")
                    + "---:|---:|---|---:|---|")
         for m in measures[scene]:
             mean, half = m["bias"][0], m["bias"][1]
@@ -243,7 +245,7 @@ def markdown_section(data, images=None):
             else:
                 added, added_verdict = "–", "–"
             rays = " / ".join(fmt(m["rays"][stage]) for stage in STAGES)
-            out.append(f"| {m['config']} | {rays} | {fmt(m['allRays'])} | {interval_text(*m['ms'], digits=1)} | "
+            out.append(f"| {m['config']} | {rays} | {fmt(m['shadowRays'])} | {fmt(m['allRays'])} | {interval_text(*m['ms'], digits=1)} | "
                        f"{ratio_text(*m['msRatio']) if m['msRatio'] else '1'} | "
                        f"{interval_text(*m['relMSE'], digits=4)} | "
                        f"{ratio_text(*m['equalFrame']) if m['equalFrame'] else '1'} | "

@@ -91,8 +91,13 @@ SUITES = {
     # Full, the shipped graph and None (whose bias the test must find) on a static and an
     # animated hard scene, with the repeats and the reference length that power needs.
     "hard_power": {"scenes": ["Gratings", "Fans"], "modes": ["Spatiotemporal"], "size": 128, "frames": 32,
-                   "warmup": 2, "seeds": 64, "ref_spp": 16384, "configs": ["Full", "None", "VisCache"],
+                   "warmup": 2, "seeds": 64, "ref_spp": 16384, "configs": ["Full", "None", "VisCache", "VisCache.target"],
                    "grid_frames": 0, "scaling": None, "output_dir": os.path.join(RESULTS, "bench-hard-power")},
+    # µ in the RIS target tuned (docs/DESIGN.md, "µ in the RIS target"): the hard scenes, three
+    # repeats of 16 frames.
+    "target": {"scenes": HARD_SCENES, "modes": ["Spatiotemporal"], "size": 128, "frames": 16, "warmup": 2, "seeds": 3,
+               "ref_spp": 1024, "configs": None, "grid_frames": 0, "scaling": None,
+               "output_dir": os.path.join(RESULTS, "bench-target")},
     # pMin, the quality dial (docs/DESIGN.md): the shipped graph at five pMin against unbiased
     # Full on the committed scenes where the cache's trade shows (a traced ray weighs up to 1/pMin).
     "pmin": {"scenes": ["Pillars", "Blinds", "City"], "modes": ["Spatiotemporal"], "size": 128, "frames": 32,
@@ -146,6 +151,18 @@ def all_configs(graphs, suite="default"):
         return [("Full", "Full", "default", "RayTraced")] + [
             (f"pMin{p:g}", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"], {"pMin": p})
             for p in PMIN_SWEEP]
+    if suite == "target":
+        # µ in the RIS target, tuned: the levels selection walks, µmin, more candidates (cheap once
+        # they need no ray), against unbiased Full and the cache-free Full.unshadowed.
+        unshadowed = dict(graphs.UNSHADOWED)
+        return [("Full", "Full", "default", "RayTraced", {"restir": {"sameFrameSkip": False}}),
+                ("Full.unshadowed", "Full", "default", "Pairwise", {"restir": unshadowed}),
+                ("Full.unshadowed.c16", "Full", "default", "Pairwise", {"restir": {**unshadowed, "initialLightSamples": 16}}),
+                ("VisCache.target", "VisCache", "cached_target", "Pairwise"),
+                ("VisCache.target.L8", "VisCache", "cached_target", "Pairwise", {"restir": {"cacheSelectionLevels": 8}}),
+                ("VisCache.target.mu0.2", "VisCache", "cached_target", "Pairwise", {"muMin": 0.2}),
+                ("VisCache.target.mu0.5", "VisCache", "cached_target", "Pairwise", {"muMin": 0.5}),
+                ("VisCache.target.c16", "VisCache", "cached_target", "Pairwise", {"restir": {"initialLightSamples": 16}})]
     if suite.startswith("hard"):
         # Unbiased Full traces every final ray; "Full.skip" is Full with only the exact same-frame
         # skip (ReSTIRDI's default, which every other configuration has too); Reuse is RTXDI's
@@ -160,11 +177,24 @@ def all_configs(graphs, suite="default"):
                 ("Reuse", "Reuse", "default", "RayTraced"),
                 ("Reuse+discard", "Reuse", "default", "RayTraced", {"restir": {"discardInvisibleSamples": True}}),
                 ("NEE++", "NEE++", "default", "RayTraced"),
-                ("VisCache", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"]),
-                ("VisCache+cand", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"],
+                ("VisCache", "VisCache", "no_cache_selection", "RayTraced"),
+                ("VisCache+cand", "VisCache", "no_cache_selection", "RayTraced",
                  {"restir": {"cachedCandidateVisibility": True}}),
                 ("VisCache+sel", "VisCache", "default", "RayTraced"),
-                ("VisCache.Basic+sel", "VisCache", "default", "Basic")]
+                ("VisCache.Basic+sel", "VisCache", "default", "Basic"),
+                # No traced visibility in any RIS target: no candidate test, Pairwise's ray-free
+                # weights (exact then). Full.unshadowed traces every final ray (the strongest
+                # cache-free unbiased pipeline); VisCache.unshadowed decides its final rays by the
+                # cache, targets unshadowed; Full.target adds µ to every target, learned from
+                # Full's final rays; VisCache.target is the cache's pipeline (preset cached_target:
+                # µ in every target, the cache's estimate as final visibility).
+                ("Full.unshadowed", "Full", "default", "Pairwise", {"restir": dict(graphs.UNSHADOWED)}),
+                ("VisCache.unshadowed", "VisCache", "no_cache_selection", "Pairwise", {"restir": dict(graphs.UNSHADOWED)}),
+                ("Full.target", "Full", "cached_target", "Pairwise"),
+                ("VisCache.target", "VisCache", "cached_target", "Pairwise"),
+                # The shipped graph as shipped: its fallback to tracing on small, uncluttered scenes
+                # included, the cache's counters off (every other cache row has neither).
+                ("Shipped", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"], {"shipped": True})]
     configs = [("Full", "Full", "default", "RayTraced"), ("None", "None", "default", "RayTraced"),
                ("VisCache", "VisCache", "no_cache_selection", "RayTraced"),
                ("VisCache+sel", "VisCache", "default", "RayTraced")]
@@ -275,10 +305,14 @@ class Runner:
         self.name, self.visibility, self.preset, self.bias_correction, *overrides = config
         if overrides:
             extra = dict(overrides[0])
+            # "shipped": the graph as scripts/render.sh renders it (fallback and no counters).
+            if extra.pop("shipped", False):
+                cache_study = False
             restir = {**(restir or {}), **extra.pop("restir", {})}
             if extra:
                 cache = {**(cache or {}), **extra}
-        if self.visibility in ("VisCache", "NEE++") and cache_study:
+        steered = {**graphs.RESTIR_PRESETS.get(self.preset, {}), **(restir or {})}.get("cacheSelection", False)
+        if (self.visibility in ("VisCache", "NEE++") or steered) and cache_study:
             # The benchmark studies the cache itself: on every scene, small ones included (no
             # fallback to tracing), with its counters (hit levels, occupancy), whose cost is in
             # these timings. scripts/bench/cost.py (cache_study False) times the graph as shipped.
@@ -328,6 +362,8 @@ def row_from_stats(stats, pixels):
     row["gpuMs.lighting"] = stats["timings"].get("VisCache", 0.0) + stats["timings"].get("ReSTIRDI", 0.0)
     for s in RESTIR_STATS:
         row[s + "PerPixel"] = restir.get(s, 0.0) / pixels
+    # Every ray the frame traced: shadow rays of every stage and the BRDF candidates' rays.
+    row["allRaysPerPixel"] = row["shadowRaysPerPixel"] + row["brdfRaysPerPixel"]
     vc = passes.get("VisCache")
     for s in VISCACHE_STATS:
         row["vc." + s] = vc.get(s, "") if vc else ""

@@ -4,11 +4,13 @@
 # tone mapped.
 #
 # The shipped graph (this script as mogwai runs it, scripts/render.sh's default) is SHIPPED
-# below: biasCorrection RayTraced (history rays against the previous frame's scene), so the
-# whole pipeline is unbiased, and cacheSelection off. On the hard scenes of the benchmark
-# (docs/RESULTS.md, "Hard scenes against unbiased Full") it is the cache configuration that
-# matches unbiased Full's error at the least time; Basic is up to 10 % dark there, and
-# cacheSelection (the RIS target weighted by max(µ, µmin)) costs more than it saves.
+# below, preset cached_target: the cache's µ in every RIS target instead of the candidate test,
+# Pairwise's ray-free MIS weights (exact once no target holds a traced visibility), and the
+# cache's estimate as final visibility; its only shadow rays are the final estimator's, and the
+# whole pipeline is unbiased (docs/DESIGN.md, "µ in the RIS target"). On small, uncluttered
+# scenes the VisCache pass falls back to tracing, which leaves Full.unshadowed: the same
+# pipeline without µ, every final ray traced. Measured against unbiased Full (candidate test,
+# RayTraced) and the cache-free Full.unshadowed in docs/DESIGN.md.
 #
 #   build/release/bin/mogwai --headless -S Scenes/Pillars.gltf -s scripts/graphs/ReSTIRDI_VisCache.py \
 #       --frames 16 --output-dir results/viscache
@@ -21,10 +23,12 @@
 # counts in the VisCache pass's table (NEE_PLUS_PLUS_TABLE, its published constants) and decides
 # final rays by NEE++'s rule, the other competitor; mode="NoResampling" (or
 # Temporal, Spatial; default Spatiotemporal) picks ReSTIRDI's resampling mode;
-# bias_correction="Basic" (or Pairwise, Off; default RayTraced) ReSTIRDI's bias correction.
-# Basic and Pairwise are biased where visibility differs between reused surfaces (measured:
-# 3.2 % dark on Orbit in motion, 10 % on the hard Canopy scene; docs/DESIGN.md); RayTraced is
-# unbiased. The "default" preset keeps cacheSelection on; SHIPPED's preset turns it off.
+# bias_correction="Basic" (or Pairwise, Off; default the preset's, else RayTraced) ReSTIRDI's
+# bias correction. With the candidate test, Basic and Pairwise are biased where visibility
+# differs between reused surfaces (measured: 3.2 % dark on Orbit in motion, 10 % on the hard
+# Canopy scene; docs/DESIGN.md) and RayTraced is unbiased; without it (preset cached_target, or
+# restir=UNSHADOWED) Pairwise is exact. The "default" preset keeps cacheSelection on with the
+# candidate test; "no_cache_selection" is the cache on final visibility alone.
 import os
 
 from falcor import *
@@ -42,8 +46,15 @@ PRESETS = {
     "decay": {"decayPeriod": 16},
     "pospos": {"keyMode": "PosPos"},
 }
+# ReSTIRDI presets. "cached_target" is the cache in the RIS target instead of the candidate
+# test: every target is p̂·max(µ, µmin) with no traced visibility in any, so Pairwise's ray-free
+# MIS weights are exact and the cache's estimate decides final visibility (docs/DESIGN.md,
+# "µ in the RIS target"); it sets its own bias correction (UNSHADOWED holds what the pipeline
+# needs; the cache-free Full.unshadowed of the benchmark is UNSHADOWED alone).
+UNSHADOWED = {"candidateVisibility": False, "biasCorrection": "Pairwise"}
 RESTIR_PRESETS = {
     "no_cache_selection": {"cacheSelection": False},
+    "cached_target": {"cacheSelection": True, **UNSHADOWED},
 }
 # NEE++ (Guo et al. 2020) on the cache's table: one level of position x position keys over a
 # fixed voxel grid (ReSTIRDI builds the voxel coordinates: 16 per axis over the scene's bounds),
@@ -53,19 +64,20 @@ RESTIR_PRESETS = {
 # competitor is measured as published.
 NEE_PLUS_PLUS_TABLE = {"keyMode": "PosPos", "levels": 1, "jitter": False, "distanceLod": False, "trustThreshold": 1,
                        "maxHistory": 255, "capacity": 1 << 20}
-VISIBILITIES = ("VisCache", "Full", "Reuse", "NEE++", "None")
+VISIBILITIES = ("VisCache", "Full", "Reuse", "NEE++", "None", "RussianRoulette")
 RESTIR_MODES = ("NoResampling", "Temporal", "Spatial", "Spatiotemporal")
 BIAS_CORRECTIONS = ("Off", "Basic", "Pairwise", "RayTraced")
 # What the module-level graph below is (and VISCACHE_PRESET overrides the preset of).
-SHIPPED = {"preset": "no_cache_selection", "bias_correction": "RayTraced"}
+SHIPPED = {"preset": "cached_target", "bias_correction": "Pairwise"}
 
 
 def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, name="ReSTIRDI_VisCache", cache=None,
-                                   mode="Spatiotemporal", bias_correction="RayTraced", restir=None):
+                                   mode="Spatiotemporal", bias_correction=None, restir=None):
     """visibility "Full", "Reuse" or "None" builds the same pipeline without the cache (the
     baselines the presets are measured against); seed goes to ReSTIRDI and VisCache (independent runs); cache
     holds further VisCache properties, applied over the preset's (e.g. a table capacity); mode is
-    ReSTIRDI's resampling mode; bias_correction ReSTIRDI's biasCorrection; restir holds further
+    ReSTIRDI's resampling mode; bias_correction ReSTIRDI's biasCorrection (default: the preset's,
+    else RayTraced; a preset that sets its own refuses another); restir holds further
     ReSTIRDI properties, applied last (cacheSelection True with visibility "Full" is Full
     visibility with the cache steering selection: the graph then has a VisCache pass)."""
     preset = preset or os.environ.get("VISCACHE_PRESET", "default")
@@ -75,11 +87,15 @@ def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, n
         raise ValueError(f"visibility '{visibility}': expected one of {', '.join(VISIBILITIES)}")
     if mode not in RESTIR_MODES:
         raise ValueError(f"ReSTIR mode '{mode}': expected one of {', '.join(RESTIR_MODES)}")
+    preset_bias = RESTIR_PRESETS.get(preset, {}).get("biasCorrection")
+    if preset_bias and bias_correction not in (None, preset_bias):
+        raise ValueError(f"preset '{preset}' runs bias correction '{preset_bias}', not '{bias_correction}'")
+    bias_correction = bias_correction or preset_bias or "RayTraced"
     if bias_correction not in BIAS_CORRECTIONS:
         raise ValueError(f"bias correction '{bias_correction}': expected one of {', '.join(BIAS_CORRECTIONS)}")
     restir_overrides = dict(restir or {})
     nee = visibility == "NEE++"
-    cached = visibility == "VisCache" or bool(restir_overrides.get("cacheSelection", False))
+    cached = visibility == "VisCache" or bool({**RESTIR_PRESETS.get(preset, {}), **restir_overrides}.get("cacheSelection", False))
     if not cached and not nee and (preset != "default" or cache):
         raise ValueError(f"preset '{preset}' and cache properties configure the cache; visibility '{visibility}' has none")
     if nee and preset != "default":
@@ -107,7 +123,8 @@ def render_graph_ReSTIRDI_VisCache(preset=None, visibility="VisCache", seed=0, n
     return g
 
 
-ReSTIRDI_VisCache = render_graph_ReSTIRDI_VisCache(os.environ.get("VISCACHE_PRESET", SHIPPED["preset"]),
-                                                   bias_correction=SHIPPED["bias_correction"])
+_preset = os.environ.get("VISCACHE_PRESET", SHIPPED["preset"])
+# Another preset runs with its own bias correction, else RayTraced.
+ReSTIRDI_VisCache = render_graph_ReSTIRDI_VisCache(_preset)
 try: m.addGraph(ReSTIRDI_VisCache)
 except NameError: None

@@ -1,7 +1,8 @@
 #ifndef VISCACHE_RESTIRDI_CACHE_SELECTION_GLSL
 #define VISCACHE_RESTIRDI_CACHE_SELECTION_GLSL
 // The cache in ReSTIR DI's selection (docs/DESIGN.md, "VisCache in ReSTIR DI"):
-//  - the RIS target p̂ carries max(µ, µmin) from a coarse-level lookup (cacheSelection), steering
+//  - the RIS target p̂ carries max(µ, µmin) from a lookup (cacheSelection, down to the finest trusted
+//    level within cacheSelectionLevels), steering
 //    candidates toward lights the cache believes visible; µmin > 0 keeps p̂ > 0 wherever the
 //    integrand is, so resampling stays unbiased;
 //  - the candidate test gated by the cache (cachedCandidateVisibility).
@@ -23,7 +24,10 @@ VisCacheQuery selectionQuery(Surface s, LightPoint lp) {
 /// The visibility factor of the RIS target: max(µ, µmin) with cacheSelection, else 1.
 float targetVisibilityFactor(Surface s, LightPoint lp) {
 #if RESTIRDI_CACHE_SELECTION
-    VisCacheLookupResult r = visCacheLookup(selectionQuery(s, lp), visCacheFrameJitter(), 0u, gVisCacheParams, gVisCacheStats);
+    // The finest trusted level within gCacheSelectionLevels: the walk stops at the first smooth
+    // level (variance-gated writes), so where visibility is uniform it costs one or two probes.
+    VisCacheLookupResult r = visCacheLookup(selectionQuery(s, lp), visCacheFrameJitter(), gCacheSelectionLevels - 1u, gVisCacheParams,
+                                            gVisCacheStats);
     return visCacheSelectionWeight(r.visible, r.total, gVisCacheParams);
 #else
     return 1.0;

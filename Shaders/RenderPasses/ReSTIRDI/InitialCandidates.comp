@@ -27,6 +27,13 @@ layout(std430) readonly buffer ReSTIRDIEmissiveInstances { uint gEmissiveInstanc
 
 /// The light sample a BRDF ray found: the emissive triangle it hit, and its hit point as the
 /// uv that sampleLight() maps to it (inverse of the square-root warp: b0 = 1 - √u.x, b1 = u.y·√u.x).
+/// With the candidate test the ray sees the whole scene, so a BRDF candidate is a visible light
+/// point, and the test removes the light candidates that are not: the two techniques' MIS weights
+/// are then those of the visible points they both can reach. Without it no visibility may enter
+/// the technique (a reservoir occluded where it was drawn is reused where it is visible), so the
+/// ray sees only the emissive instances (kInstanceMaskEmitter): it finds the first emitter along
+/// its direction whatever occludes it, and p_B is its density at every light point that is
+/// first along its own direction (docs/DESIGN.md, "µ in the RIS target").
 bool brdfRayLightSample(Surface s, vec3 dir, out uint lightIndex, out vec2 uv) {
     Ray ray;
     ray.origin = offsetFromSurface(s.posW, s.Ng);
@@ -36,7 +43,7 @@ bool brdfRayLightSample(Surface s, vec3 dir, out uint lightIndex, out vec2 uv) {
     HitInfo hit;
     lightIndex = kNoLight;
     uv = vec2(0.0);
-    if (!traceClosestHit(ray, hit)) return false;
+    if (!traceClosestHitMasked(ray, gCandidateVisibility != 0u ? 0xffu : kInstanceMaskEmitter, hit)) return false;
     uint base = gEmissiveInstanceBase[hit.instanceIndex];
     if (base == kNoLight) return false;
     lightIndex = base + hit.primitiveIndex;

@@ -17,6 +17,8 @@ const ChannelList kOutputChannels = {
     {"visCacheDebug", "gVisCacheDebug", "Final visibility: cache level used + 1 (0 = miss), µ, p, traced (1/0)", true},
 };
 
+static_assert(ReSTIRDIOptions::kMaxCacheLevels == shader::kMaxLevels, "cacheSelectionLevels' range is the cache's level count");
+
 // Reservoir in Shaders/RenderPasses/ReSTIRDI/Reservoir.glsl (std430).
 constexpr VkDeviceSize kReservoirBytes = 32;
 constexpr uint32_t kNoLight = 0xffffffffu;

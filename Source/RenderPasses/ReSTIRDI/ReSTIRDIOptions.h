@@ -21,6 +21,7 @@ struct ReSTIRDIOptions {
     };
     static constexpr uint32_t kMaxSpatialSamples = 32; ///< = kMaxSpatialSamples in SpatialResampling.comp
     static constexpr uint32_t kMaxSpatialIterations = 16;
+    static constexpr uint32_t kMaxCacheLevels = 8; ///< = kMaxLevels in Shaders/VisCache/Params.glsl (ReSTIRDI.cpp asserts it)
 
     Mode mode = Mode::Spatiotemporal;
     LightSamplerType lightSampler = LightSamplerType::Power;
@@ -44,6 +45,7 @@ struct ReSTIRDIOptions {
     double finalVisibilityMaxDistance = 16.0;
     bool discardInvisibleSamples = false;
     bool cacheSelection = false;
+    uint32_t cacheSelectionLevels = 1;
     double finalVisibilityProbability = 0.5;
 };
 
@@ -98,6 +100,8 @@ inline OptionTable<ReSTIRDIOptions> makeReSTIRDIOptionTable() {
                     "Reuse: ... and while spatial reuse moved its sample less than this", "gFinalVisibilityMaxDistance");
     t.flag("discardInvisibleSamples", &O::discardInvisibleSamples, "a final ray that finds its sample occluded empties the reservoir");
     t.flag("cacheSelection", &O::cacheSelection, "RIS target p̂·max(µ, µmin) from the cache (needs a VisCache pass)");
+    t.range<uint32_t>("cacheSelectionLevels", &O::cacheSelectionLevels, 1, O::kMaxCacheLevels, "levels",
+                      "cacheSelection: the levels its lookup walks, coarse to fine (1: the coarsest only)", "gCacheSelectionLevels");
     t.range<double>("finalVisibilityProbability", &O::finalVisibilityProbability, 0.01, 1.0, "probability",
                     "RussianRoulette: the final ray's trace probability (its V is weighted by the inverse)", "gFinalVisibilityProbability");
     return t;

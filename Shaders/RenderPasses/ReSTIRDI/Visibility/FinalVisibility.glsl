@@ -29,6 +29,24 @@ bool gFinalStoreReservoir = false;
 /// A stored visibility answered instead of a ray (statistic reusedVisibility).
 uint gFinalReusedVisibility = 0u;
 
+/// The final shadow ray of a rule that traces without the table (Full, RussianRoulette): true if
+/// nothing blocks it. Where the cache steers selection (cacheSelection) and no table rule decides
+/// final visibility, these rays are what the table learns from, so each is recorded (with
+/// `uRecord`, the pixel's eviction number): otherwise µ in the RIS target would stay at "unknown"
+/// (weight 1) forever and selection would be that of the unshadowed target. Records are made in
+/// the final stage, after every resampling stage of the frame has read the table.
+bool traceFinalShadowRay(Surface s, LightPoint lp, float uRecord) {
+#if RESTIRDI_CACHE_SELECTION && !RESTIRDI_TABLE_FINAL_VISIBILITY
+    ShadowRay ray = shadowRayOf(s, lp);
+    float hitT = traceOcclusionDistance(ray.origin, ray.dir, ray.tMax);
+    // selectionQuery's query where no table rule decides final visibility (CacheSelection.glsl).
+    visCacheRecord(visCacheShadowQuery(s, lp), hitT < 0.0, hitT, visCacheFrameJitter(), uRecord, gVisCacheParams, gVisCacheStats);
+    return hitT < 0.0;
+#else
+    return traceShadowRay(s, lp);
+#endif
+}
+
 #ifndef RESTIRDI_VISIBILITY_RULE_FILE
 #error RESTIRDI_VISIBILITY_RULE_FILE: the pass names its final visibility rule's file (VisibilityRules.cpp)
 #endif

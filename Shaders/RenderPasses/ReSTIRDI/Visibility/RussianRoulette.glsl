@@ -10,7 +10,7 @@ float finalVisibility(Surface s, LightPoint lp, inout Reservoir r, vec3 contribu
     gVisCacheDebugValue = vec4(0.0, 0.0, p, trace ? 1.0 : 0.0);
     if (!trace) return 0.0;
     ++rays;
-    bool visible = traceShadowRay(s, lp);
+    bool visible = traceFinalShadowRay(s, lp, u.y);
     gFinalTracedInvisible = !visible;
     return visible ? 1.0 / p : 0.0;
 }
