@@ -24,6 +24,7 @@ number is computed here from run.json's rows; the rules:
   section; "detectable" is the bias this test finds with 90 % power.
 """
 import argparse
+import gzip
 import json
 import math
 import os
@@ -343,16 +344,24 @@ def findings(scenes, measures, verdicts, has_box=True):
     return lines
 
 
+def load_run(results):
+    """run.json of a results folder, or the run.json.gz a committed one keeps (docs/data/)."""
+    path = os.path.join(results, "run.json")
+    if not os.path.exists(path) and os.path.exists(path + ".gz"):
+        with gzip.open(path + ".gz", "rt") as f:
+            return json.load(f)
+    with open(path) as f:
+        return json.load(f)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--results", default=os.path.join(ROOT, "results", "bench-hard"))
     args = parser.parse_args()
-    path = os.path.join(args.results, "run.json")
     try:
-        with open(path) as f:
-            data = json.load(f)
+        data = load_run(args.results)
     except (OSError, ValueError) as e:
-        sys.exit(f"error: {path}: {e} (run `{HARD_COMMAND}` first)")
+        sys.exit(f"error: {args.results}: {e} (run `{HARD_COMMAND}` first)")
     print(markdown_section(data), end="")
 
 

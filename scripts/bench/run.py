@@ -369,9 +369,10 @@ def row_from_stats(stats, pixels):
         row["vc." + s] = vc.get(s, "") if vc else ""
     # Live entries: claimed minus those the decay sweep or a merge of a key's second copy emptied
     # (an eviction replaces one).
+    # (Without the cache's counters, as the shipped graph runs, there is no occupancy.)
     row["vc.occupancy"] = ((vc["total.claims"] - vc["total.decayCleared"] - vc.get("total.duplicatesMerged", 0))
                            / vc["tableEntries"]
-                           if vc and vc.get("tableEntries") else "")
+                           if vc and vc.get("tableEntries") and "total.claims" in vc else "")
     row["vc.probeSlotsPerLookup"] = vc["probeSlots"] / vc["lookups"] if vc and vc.get("lookups") else ""
     err = passes.get("ErrorMeasure", {})
     for s in ERROR_STATS:

@@ -8,8 +8,9 @@ def render_graph_ReSTIRDI_VisCache():
     g = RenderGraph("ReSTIRDI_VisCache")
     g.addPass(createPass("GBufferRT", {'samplePattern': SamplePattern.Center}), "GBufferRT")
     g.addPass(createPass("VisCache", {'seed': 0}), "VisCache")
-    g.addPass(createPass("ReSTIRDI", {'mode': 'Spatiotemporal', 'biasCorrection': RTXDIBiasCorrection.RayTraced,
-                                      'visibility': 'VisCache', 'cacheSelection': False, 'seed': 0}), "ReSTIRDI")
+    g.addPass(createPass("ReSTIRDI", {'mode': 'Spatiotemporal', 'biasCorrection': RTXDIBiasCorrection.Pairwise,
+                                      'candidateVisibility': False, 'visibility': 'VisCache', 'cacheSelection': True,
+                                      'seed': 0}), "ReSTIRDI")
     g.addPass(createPass("AccumulatePass", {'enabled': True, 'precisionMode': AccumulatePrecision.Single}), "AccumulatePass")
     g.addPass(createPass("ToneMapper", {'exposureCompensation': 0.0, 'autoExposure': False}), "ToneMapper")
     for channel in ["posW", "normW", "faceNormalW", "albedo", "viewW", "mtlParams", "emissive", "mvec"]:
