@@ -10,8 +10,15 @@
 // image means must agree within 4.5 SE. The checks have power: with visibility "None" and no
 // candidate visibility (a biased estimator) CornellLights' NoResampling has 110 of 1024 pixels
 // outside and the image means of both scenes are 13-15 standard errors off (+1.6% and +20%).
-// Pillars' per-pixel spread is large at 32x32 (its image-mean SE is ~1.3%), so there the
-// image-mean check is the sharper one.
+// Pillars' per-pixel spread is large at 32x32, so there the image-mean check is the sharper one,
+// and its image mean is noisy too: against a 16-frame reference (1 SE 0.90 % by itself) 1 SE is
+// 1.0-1.5 %. Its configuration cases (below) compare runs of 24 frames, each run's sample the
+// mean of its last 12, with one 1024-frame reference (0.13 %) that all Pillars cases share
+// (sharedDirectLightingReference): 1 SE 0.26-0.38 %, so a 1.5-2.2 % bias is detected with 90 %
+// power, and Basic's -1.9 % is seen. The unbiasedness tests above keep their own 16-frame
+// reference: against the long one their per-pixel check misfires, the few-sample standard
+// errors of Pillars' heavy-tailed pixels no longer padded by the reference's (NoResampling,
+// unbiased, had 4 of 1024 pixels outside 4.5 SE; Spatial x5 11, failing the 99 % bound).
 #include "RenderGraph/RenderGraph.h"
 #include "Scene/Scene.h"
 #include "Support/Convergence.h"
@@ -23,6 +30,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <stdexcept>
 
 namespace viscache::test {
 namespace {
@@ -55,6 +63,14 @@ protected:
     /// 16 independent frames of 64-spp next-event estimation.
     Moments reference(const std::shared_ptr<Scene>& scene) { return directLightingReference(device, *ctx, scene, kDims); }
 
+    /// The long reference of a static suite scene: kLongReferenceFrames frames of 64 spp (Pillars:
+    /// 1 SE of the image mean 0.13 %, against 0.90 % for 16 frames), rendered once for all the
+    /// tests that use it (Support/Convergence.h, sharedDirectLightingReference).
+    static constexpr uint32_t kLongReferenceFrames = 1024;
+    Moments sharedReference(const std::string& sceneName) {
+        return sharedDirectLightingReference(device, *ctx, sourcePath("Scenes/" + sceneName + ".gltf"), kDims, kLongReferenceFrames);
+    }
+
     /// NoResampling: every frame is independent (no state carries over), so frames are samples.
     Moments independentFrames(const std::shared_ptr<Scene>& scene, const json& props, uint32_t frames) {
         auto g = makeGraph("ReSTIRDI", props, scene);
@@ -80,18 +96,33 @@ protected:
     /// times[f] (Scene::update once per frame, as the runner does; a negative time leaves the
     /// scene alone), keeping the last frame, so the scene ends at the last time, where the
     /// reference must be taken. With `cacheProps` a VisCache pass runs before ReSTIRDI; setting
-    /// the scene clears its table too, so every run starts from an empty cache.
+    /// the scene clears its table too, so every run starts from an empty cache. With
+    /// `averagedFrames` > 1 a run's sample is the mean of its last `averagedFrames` frames, which
+    /// must not move the scene (they share one reference): still one sample per run, so the runs
+    /// stay independent, each frame's expectation is the reference's where the estimator is
+    /// unbiased, and so is their mean's.
     Moments independentRunsInMotion(const std::shared_ptr<Scene>& scene, const json& props, uint32_t runs,
-                                    const std::vector<double>& times, const json* cacheProps = nullptr) {
+                                    const std::vector<double>& times, const json* cacheProps = nullptr,
+                                    uint32_t averagedFrames = 1) {
+        if (averagedFrames < 1 || averagedFrames > times.size() ||
+            std::any_of(times.end() - averagedFrames + 1, times.end(), [](double t) { return t >= 0.0; }))
+            throw std::invalid_argument("averaged frames must be 1 to the run's length and leave the scene still");
         auto g = makeGraph("ReSTIRDI", props, scene, cacheProps);
         Moments m;
         for (uint32_t r = 0; r < runs; ++r) {
             g->setScene(*ctx, scene);
-            for (double t : times) {
-                if (t >= 0.0) scene->update(t);
+            std::vector<double> sum;
+            for (size_t f = 0; f < times.size(); ++f) {
+                if (times[f] >= 0.0) scene->update(times[f]);
                 render(*g);
+                if (f + averagedFrames < times.size()) continue;
+                const std::vector<float> rgba = g->getOutput("ReSTIRDI.color")->readRGBA();
+                sum.resize(rgba.size(), 0.0);
+                for (size_t i = 0; i < rgba.size(); ++i) sum[i] += rgba[i];
             }
-            m.add(g->getOutput("ReSTIRDI.color")->readRGBA());
+            std::vector<float> mean(sum.size());
+            for (size_t i = 0; i < sum.size(); ++i) mean[i] = float(sum[i] / averagedFrames);
+            m.add(mean);
         }
         return m;
     }
@@ -334,13 +365,14 @@ TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalPairwiseMatchesTheReferenceWhileAn
 
 // The three corrections are documented as biased (docs/USAGE.md), so their bias is printed for
 // the record with its standard error; only finiteness is required. One test per scene keeps each
-// under ~20 s on lavapipe.
+// under ~20 s on lavapipe. Pillars' is measured against the long shared reference (nothing
+// per pixel is asserted here).
 class ReSTIRDIConvergenceBiasTest : public ReSTIRDIConvergenceTest {
 protected:
     void measure(const char* sceneName) {
         auto t0 = std::chrono::steady_clock::now();
         auto scene = load(sceneName);
-        Moments ref = reference(scene);
+        Moments ref = std::string(sceneName) == "Pillars" ? sharedReference(sceneName) : reference(scene);
         for (const char* bias : {"Off", "Basic", "Pairwise"}) {
             Moments m = independentRuns(scene, spatiotemporal(bias), kRuns / 2, kFramesPerRun);
             EXPECT_EQ(m.nonFinite, 0u) << sceneName << " " << bias;
@@ -405,7 +437,10 @@ struct ConfigurationCase {
     double expectedBiasPercent = std::numeric_limits<double>::quiet_NaN();
 };
 
-class ReSTIRDIConfigurationTest : public ReSTIRDIConvergenceTest, public testing::WithParamInterface<ConfigurationCase> {};
+class ReSTIRDIConfigurationTest : public ReSTIRDIConvergenceTest, public testing::WithParamInterface<ConfigurationCase> {
+protected:
+    static constexpr uint32_t kStaticFramesPerRun = 24, kStaticAveragedFrames = 12;
+};
 
 // A bias this large would be seen 90 % of the time: the 4.5-SE bound plus 1.28 SE (the 90 %
 // quantile of the estimate's own error), both in units of the image mean's standard error.
@@ -415,8 +450,12 @@ TEST_P(ReSTIRDIConfigurationTest, ConvergesToTheReferenceOrReportsItsBias) {
     const ConfigurationCase c = GetParam();
     auto t0 = std::chrono::steady_clock::now();
     auto scene = load(c.scene);
-    // 8 frames a run, so a run's cache has learned for 7 frames before the kept one.
-    std::vector<double> times(8, -1.0);
+    // In motion 8 frames a run, 0.1 s apart across the block's jump, so a run's cache has learned
+    // for 7 frames before the kept one (the reference is of the last frame's pose). A static
+    // scene's runs are kStaticFramesPerRun long and their sample is the mean of the last
+    // kStaticAveragedFrames (the cache has learned for 12 to 23 frames, ReSTIR's history has
+    // reached its cap, maxHistoryLength 20): the power of Pillars' cases (below).
+    std::vector<double> times(c.animated ? 8 : kStaticFramesPerRun, -1.0);
     if (c.animated)
         for (size_t f = 0; f < times.size(); ++f) times[f] = 0.75 + 0.1 * double(f);
     json props = spatiotemporal(c.biasCorrection);
@@ -433,10 +472,13 @@ TEST_P(ReSTIRDIConfigurationTest, ConvergesToTheReferenceOrReportsItsBias) {
     // NEE++'s rule keeps its voxel-pair counts in a VisCache pass's table.
     const bool nee = std::string(c.visibility) == "NEE++";
     if (nee) cacheProps.update(neePlusPlusTableProperties());
-    Moments estimate = independentRunsInMotion(scene, props, c.runs, times, c.cache || nee ? &cacheProps : nullptr);
-    Moments ref = reference(scene); // at the runs' last pose
-    const std::string label =
-        std::string(c.name) + (c.animated ? " in motion" : "") + " (" + std::to_string(c.runs) + " runs x 8 frames)";
+    Moments estimate = independentRunsInMotion(scene, props, c.runs, times, c.cache || nee ? &cacheProps : nullptr,
+                                               c.animated ? 1 : kStaticAveragedFrames);
+    // In motion at the runs' last pose; a static scene's is the long one its tests share.
+    Moments ref = c.animated ? reference(scene) : sharedReference(c.scene);
+    const std::string label = std::string(c.name) + (c.animated ? " in motion" : "") + " (" + std::to_string(c.runs) + " runs x " +
+                              std::to_string(times.size()) + " frames" +
+                              (c.animated ? std::string() : ", the last " + std::to_string(kStaticAveragedFrames) + " averaged") + ")";
     const Agreement a = c.unbiased ? test::expectUnbiased(std::string(c.scene) + " " + label, estimate, ref)
                                    : compare(estimate, ref);
     if (!c.unbiased) {
@@ -448,7 +490,10 @@ TEST_P(ReSTIRDIConfigurationTest, ConvergesToTheReferenceOrReportsItsBias) {
         EXPECT_NEAR(100.0 * a.relativeBias, c.expectedBiasPercent, kAgreementSigmas * std::sqrt(2.0) * 100.0 * a.relativeSE)
             << c.scene << " " << label << ": the bias moved from the documented " << c.expectedBiasPercent << "%";
     }
-    std::cout << "  detectable bias (90 % power): " << 100.0 * kDetectableBiasInSE * a.relativeSE << "% of the image mean; "
+    // The standard error's two parts, each relative to the reference's image mean.
+    const auto relativeSE = [&](const Moments& m) { return 100.0 * std::sqrt(m.imageMeanVariance()) / ref.imageMean(); };
+    std::cout << "  detectable bias (90 % power): " << 100.0 * kDetectableBiasInSE * a.relativeSE << "% of the image mean (1 SE "
+              << 100.0 * a.relativeSE << "%: the reference's " << relativeSE(ref) << "%, the estimate's " << relativeSE(estimate) << "%); "
               << secondsSince(t0) << " s\n";
 }
 
@@ -456,10 +501,17 @@ INSTANTIATE_TEST_SUITE_P(
     Shipped, ReSTIRDIConfigurationTest,
     // The shipped graph (scripts/graphs/ReSTIRDI_VisCache.py's SHIPPED): RayTraced, the cache,
     // no cacheSelection.
-    // Power: Pillars' image mean has a standard error of about 1.2 % here (a 7 % bias is detected
-    // with 90 % power), made about equally of the reference's (16 frames of 64 spp: 0.85 %) and
-    // the estimate's (0.88 % in 64 runs): 384 runs alone measured 0.92 % (5.3 % detectable), so
-    // seeing a 3 % bias there takes a reference about 16 times longer as well. Orbit's is 0.2-0.3 %.
+    // Power (1 SE of the image mean; 5.78 SE are detected with 90 % power): with 64 runs of 8
+    // frames against a 16-frame reference Pillars' was 1.05-1.22 % (6.1-7.1 % detectable), the
+    // reference's 0.90 % and the estimate's 0.56-0.82 % (384 runs alone: 0.92 %). Its cases now
+    // compare 24-frame runs, each the mean of its last 12 frames, with the 1024-frame reference
+    // all of them share: 0.33 % (the reference's 0.13 %, the estimate's 0.30 %), 1.9 %
+    // detectable; CachedCandidates 0.38 % and RussianRoulette 0.37 % (2.2 and 2.1 %), whose final
+    // rays' noise is new every frame, so the mean of 12 helps most there (CachedCandidates: 0.86 %
+    // for the 24th frame alone). A late frame is what helps elsewhere: once ReSTIR's history
+    // is full a frame is half as noisy as the 8th (the shipped graph: 0.28 % at frame 24, 0.55 %
+    // at frame 8). A run's first frame (its pipelines are created) costs 0.5-0.8 s, a later one
+    // 4-6 ms, so the 16 frames more cost 4-8 s a case. Orbit's, in motion: 0.22-0.57 %.
     testing::Values(ConfigurationCase{"UnbiasedFull", "Pillars", false, "RayTraced", false, false, true},
                     ConfigurationCase{"UnbiasedFull", "Orbit", true, "RayTraced", false, false, true},
                     ConfigurationCase{"ShippedDefault", "Pillars", false, "RayTraced", true, false, true},
@@ -477,8 +529,14 @@ INSTANTIATE_TEST_SUITE_P(
                     ConfigurationCase{"RayTracedVisCacheSelection", "Pillars", false, "RayTraced", true, true, true},
                     ConfigurationCase{"RayTracedVisCacheSelection", "Orbit", true, "RayTraced", true, true, true},
                     // The biased ones assert their documented bias (measured at these settings, +- its
-                    // 1 SE): within 4.5·√2 SE of it, about +-6.7 % on Pillars and +-1.4-1.8 % on Orbit.
-                    ConfigurationCase{"BasicVisCacheSelection", "Pillars", false, "Basic", true, true, false, "Compacted", "Full", false, false, 64, -0.57 /* +- 1.05 */},
+                    // 1 SE): within 4.5·√2 SE of it, about +-2.1 % on Pillars (+-1.7 % in Basic's 128
+                    // runs) and +-1.4-1.8 % on Orbit. Basic's on Pillars grows with the run's history
+                    // (single frames: -1.2 % +- 0.6 % at the 6th, -1.8 % +- 0.4 % at the 24th; it
+                    // measured -0.57 % +- 1.05 % in 8-frame runs, unseen). Its 128 runs see it: marked
+                    // unbiased, the case fails with "Pillars BasicVisCacheSelection (128 runs x 24
+                    // frames, the last 12 averaged): 99.90% of pixels within 4.50 SE (1 outside);
+                    // image mean bias -1.88% +- 0.26% (1 SE)", 7.2 SE (the bound 4.5 SE, 1.19 %).
+                    ConfigurationCase{"BasicVisCacheSelection", "Pillars", false, "Basic", true, true, false, "Compacted", "Full", false, false, 128, -1.89 /* +- 0.26 */},
                     ConfigurationCase{"BasicVisCacheSelection", "Orbit", true, "Basic", true, true, false, "Compacted", "Full", false, false, 64, -3.04 /* +- 0.22 */},
                     // The competitors' rules: discardInvisibleSamples empties a reservoir whose final
                     // ray found its sample occluded, which ray-traced bias correction accounts for
@@ -488,9 +546,9 @@ INSTANTIATE_TEST_SUITE_P(
                     ConfigurationCase{"DiscardInvisible", "Pillars", false, "RayTraced", false, false, true, "Compacted", "Full", true},
                     ConfigurationCase{"DiscardInvisible", "Orbit", true, "RayTraced", false, false, true, "Compacted", "Full", true},
                     ConfigurationCase{"DiscardInvisibleVisCache", "Orbit", true, "RayTraced", true, false, true, "Compacted", "Full", true},
-                    ConfigurationCase{"ReuseFinalVisibility", "Pillars", false, "RayTraced", false, false, false, "Compacted", "Reuse", true, false, 64, +0.33 /* +- 1.06 */},
+                    ConfigurationCase{"ReuseFinalVisibility", "Pillars", false, "RayTraced", false, false, false, "Compacted", "Reuse", true, false, 64, -0.11 /* +- 0.33 */},
                     ConfigurationCase{"ReuseFinalVisibility", "Orbit", true, "RayTraced", false, false, false, "Compacted", "Reuse", true, false, 64, +1.25 /* +- 0.29 */},
-                    ConfigurationCase{"NeePlusPlus", "Pillars", false, "RayTraced", false, false, false, "Compacted", "NEE++", false, false, 64, +0.18 /* +- 1.06 */},
+                    ConfigurationCase{"NeePlusPlus", "Pillars", false, "RayTraced", false, false, false, "Compacted", "NEE++", false, false, 64, -0.29 /* +- 0.33 */},
                     ConfigurationCase{"NeePlusPlus", "Orbit", true, "RayTraced", false, false, false, "Compacted", "NEE++", false, false, 64, -0.21 /* +- 0.29 */},
                     // Russian roulette of the final ray without a prediction: unbiased for any p.
                     ConfigurationCase{"RussianRoulette", "Pillars", false, "RayTraced", false, false, true, "Compacted", "RussianRoulette"}),

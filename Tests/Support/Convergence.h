@@ -77,5 +77,17 @@ void expectNoNonFiniteValues(const RenderGraph& g);
 /// its own seed) at `dims`.
 Moments directLightingReference(const std::shared_ptr<Device>& device, RenderContext& ctx,
                                 const std::shared_ptr<Scene>& scene, uvec2 dims, uint32_t frames = kReferenceFrames);
+/// directLightingReference of the scene file `scenePath`, loaded and left static (its time never
+/// set), rendered once and kept in a file of the build tree (test-references/), so the tests that
+/// compare with the same long reference share it although CTest runs each in its own process.
+/// The file is named by a hash of everything that can change the reference: the files of the
+/// scene's folder, every file of the device's shader directory, the test executable, the
+/// framework library and the GBufferRT and DirectLighting plugins, the device and driver, the
+/// pass properties, `dims` and `frames`; a changed input names another file, so a stale one is
+/// never read. The first test to need it renders it under an exclusive lock of that name (tests
+/// running in parallel wait for it, then load it) and writes it to a temporary name that it
+/// renames, so no reader sees half a file; a test that failed while rendering keeps nothing.
+Moments sharedDirectLightingReference(const std::shared_ptr<Device>& device, RenderContext& ctx,
+                                      const std::string& scenePath, uvec2 dims, uint32_t frames);
 
 } // namespace viscache::test
