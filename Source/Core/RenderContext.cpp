@@ -240,20 +240,22 @@ void RenderContext::barrier() {
     vkCmdPipelineBarrier(mCmd, stages, stages | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
 }
 
+void RenderContext::clearColorImage(const Texture& texture, const VkClearColorValue& value) {
+    VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    vkCmdClearColorImage(mCmd, texture.vk(), VK_IMAGE_LAYOUT_GENERAL, &value, 1, &range);
+    barrier();
+}
+
 void RenderContext::clearTexture(const Texture& texture, vec4 value) {
     VkClearColorValue c;
     c.float32[0] = value.x; c.float32[1] = value.y; c.float32[2] = value.z; c.float32[3] = value.w;
-    VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    vkCmdClearColorImage(mCmd, texture.vk(), VK_IMAGE_LAYOUT_GENERAL, &c, 1, &range);
-    barrier();
+    clearColorImage(texture, c);
 }
 
 void RenderContext::clearTextureUint(const Texture& texture, uvec4 value) {
     VkClearColorValue c;
     c.uint32[0] = value.x; c.uint32[1] = value.y; c.uint32[2] = value.z; c.uint32[3] = value.w;
-    VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    vkCmdClearColorImage(mCmd, texture.vk(), VK_IMAGE_LAYOUT_GENERAL, &c, 1, &range);
-    barrier();
+    clearColorImage(texture, c);
 }
 
 void RenderContext::clearBuffer(const Buffer& buffer, uint32_t value) {

@@ -50,6 +50,8 @@ public:
     double timing(const std::string& name) const;
 
 private:
+    /// The whole first mip and layer of `texture` (in the general layout) cleared to `value`.
+    void clearColorImage(const Texture& texture, const VkClearColorValue& value);
     /// Writes vars' descriptor set and binds it with the program's pipeline.
     void bindProgram(ComputeVars& vars);
     /// A set of `layout`, from a pool that holds `samplerDescriptors` combined image samplers

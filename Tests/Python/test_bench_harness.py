@@ -129,7 +129,7 @@ class HardQuickBenchmark(unittest.TestCase):
 
     CONFIGS = ["Full", "Full.skip", "Full.Basic", "Full.Pairwise", "None", "Reuse", "Reuse+discard", "NEE++", "VisCache",
                "VisCache+cand", "VisCache+sel", "VisCache.Basic+sel", "Full.unshadowed", "VisCache.unshadowed", "Full.target",
-               "VisCache.target"]
+               "VisCache.target", "Shipped"]
 
     @classmethod
     def setUpClass(cls):
@@ -163,6 +163,11 @@ class HardQuickBenchmark(unittest.TestCase):
         for name in ("Full.unshadowed", "VisCache.unshadowed", "Full.target", "VisCache.target"):
             self.assertEqual((restir[name]["candidateVisibility"], restir[name]["biasCorrection"]), (False, "Pairwise"), name)
             self.assertEqual(restir[name]["cacheSelection"], name.endswith(".target"), name)
+        # The shipped graph as shipped: its fallback on and the cache's counters off, unlike every other cache row.
+        cache = {name: c["effectiveProperties"]["Spatiotemporal"].get("VisCache") for name, c in by_name.items()}
+        self.assertEqual((cache["Shipped"]["fallback"], cache["Shipped"]["statistics"]), (True, False))
+        self.assertEqual((cache["VisCache.target"]["fallback"], cache["VisCache.target"]["statistics"]), (False, True))
+        self.assertEqual(restir["Shipped"], restir["VisCache.target"])
         self.assertEqual((restir["Reuse+discard"]["visibility"], restir["Reuse+discard"]["discardInvisibleSamples"]),
                          ("Reuse", True))
         self.assertEqual(restir["NEE++"]["visibility"], "NEE++")
@@ -220,7 +225,7 @@ class HardQuickBenchmark(unittest.TestCase):
             self.assertIn(f"### {scene}", text)
         for config in self.CONFIGS:
             self.assertIn(f"| {config} |", text)
-        self.assertIn("Holm-corrected over all 93 bias tests", text)  # 3 scenes x (16 + 15 paired)
+        self.assertIn("Holm-corrected over all 99 bias tests", text)  # 3 scenes x (17 + 16 paired)
         self.assertIn("`None` (no final ray) has a larger relMSE than unbiased Full", text)
         self.assertIn("repeats (seeds 3…4)", text)
         # The power section holds a hard_power run only, and a missing one is named.
