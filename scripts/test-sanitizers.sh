@@ -34,7 +34,7 @@ built=$(date +%s)
 source "$ROOT/scripts/sanitizer-env.sh" strict_init_order=1
 CTEST=(ctest --test-dir "$BUILD_DIR" --output-on-failure -j "${VISCACHE_TEST_JOBS:-2}")
 PYTHON_TESTS='^(Python|Image)\.'
-STATISTICAL_TESTS='^GPU\.(ReSTIRDIConvergence(Bias)?Test\.|Shipped/ReSTIRDIConfigurationTest\.|Scenes/VisCachePipelineUnbiasedTest\.|ClosedFormLightTest\.|Pipelines/ScaleSweepTest\.|ReSTIRDITest\.ReuseConvergesToTheReferenceImageMean$)'
+STATISTICAL_TESTS='^GPU\.(ReSTIRDIConvergence(Bias)?Test\.|Pipelines/ReSTIRDIStaticConvergenceTest\.|Shipped/ReSTIRDIConfigurationTest\.|Scenes/VisCachePipelineUnbiasedTest\.|ClosedFormLightTest\.|Pipelines/ScaleSweepTest\.|ReSTIRDITest\.ReuseConvergesToTheReferenceImageMean$)'
 # Native executables first, with full allocation stacks.
 "${CTEST[@]}" -E "$PYTHON_TESTS|$STATISTICAL_TESTS" "$@"
 # Then everything that runs in python3 (and the runners it starts): stacks 3 frames deep, so

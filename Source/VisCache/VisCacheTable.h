@@ -9,13 +9,6 @@ namespace viscache {
 
 using VisCacheCounters = std::array<uint64_t, shader::kStatCounterCount>;
 
-/// How a consumer traces the rays its decisions (trace iff u < p) keep (docs/DESIGN.md, "What
-/// the cache costs").
-enum class VisCacheTracing : uint32_t {
-    PerLane = 0,   ///< each query its own u, traced where it was decided
-    Subgroup = 1,  ///< one u per subgroup and use: the lanes that skip skip together
-    Compacted = 2, ///< each query its own u; the kept rays are traced in a dense dispatch of their own
-};
 /// The name of a statistics counter slot (shader::kStat*), e.g. "lookups", "hitsLevel2".
 const char* visCacheCounterName(uint32_t counter);
 
@@ -97,7 +90,6 @@ struct VisCacheBinding {
     shader::VisCacheParams params;
     uint32_t keyMode = shader::kModePosNormDirDist; ///< the key mode consumers use for shadow rays
     bool statistics = false;                        ///< consumers count lookups and updates (VISCACHE_STATISTICS)
-    VisCacheTracing tracing = VisCacheTracing::Compacted; ///< how consumers trace what they decide to trace
     /// The scene is too small for the cache to pay (VisCache `fallback`): consumers trace every
     /// final ray and do not look the cache up.
     bool fallback = false;

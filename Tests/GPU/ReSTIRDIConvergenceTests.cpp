@@ -139,6 +139,8 @@ protected:
     // 128 independent frames of NoResampling; 64 independent runs of 4 frames of reuse.
     static constexpr uint32_t kRisFrames = 128, kRuns = 64, kFramesPerRun = 4;
 
+public:
+    // The pipelines' properties, public so that test cases can be instantiated with them.
     static json noResampling() { return json{{"mode", "NoResampling"}, {"seed", 7}}; }
     /// BRDF candidates on (initialBrdfSamples 1), so their MIS weights with the light candidates
     /// are under test too (docs/USAGE.md, "ReSTIRDI": BRDF candidates and visibility).
@@ -149,51 +151,41 @@ protected:
 
 // ---- Unbiasedness -------------------------------------------------------------------------------
 
-TEST_F(ReSTIRDIConvergenceTest, NoResamplingRisMatchesTheReferenceOnCornellLights) {
+/// A pipeline on a static scene against its 16-frame reference, pixel by pixel and in the image
+/// mean: NoResampling's frames are independent samples; a reusing pipeline's samples are
+/// independent runs of kFramesPerRun frames.
+struct StaticCase {
+    const char* name; ///< the pipeline, as the test's name shows it
+    const char* scene;
+    Properties::json props;
+    bool reuses; ///< samples are runs (reuse carries state across frames), else single frames
+};
+
+class ReSTIRDIStaticConvergenceTest : public ReSTIRDIConvergenceTest, public testing::WithParamInterface<StaticCase> {};
+
+TEST_P(ReSTIRDIStaticConvergenceTest, MatchesTheReference) {
+    const StaticCase& c = GetParam();
     auto t0 = std::chrono::steady_clock::now();
-    auto scene = load("CornellLights");
+    auto scene = load(c.scene);
     Moments ref = reference(scene);
-    expectUnbiased("CornellLights", "NoResampling (128 frames)", independentFrames(scene, noResampling(), kRisFrames), ref);
+    const std::string label = std::string(c.name) + (c.reuses ? " (64 runs x 4 frames)" : " (128 frames)");
+    expectUnbiased(c.scene, label,
+                   c.reuses ? independentRuns(scene, c.props, kRuns, kFramesPerRun) : independentFrames(scene, c.props, kRisFrames), ref);
     std::cout << "  " << secondsSince(t0) << " s\n";
 }
 
-TEST_F(ReSTIRDIConvergenceTest, NoResamplingRisMatchesTheReferenceOnPillars) {
-    auto t0 = std::chrono::steady_clock::now();
-    auto scene = load("Pillars");
-    Moments ref = reference(scene);
-    expectUnbiased("Pillars", "NoResampling (128 frames)", independentFrames(scene, noResampling(), kRisFrames), ref);
-    std::cout << "  " << secondsSince(t0) << " s\n";
-}
-
-TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalRayTracedMatchesTheReferenceOnCornellLights) {
-    auto t0 = std::chrono::steady_clock::now();
-    auto scene = load("CornellLights");
-    Moments ref = reference(scene);
-    expectUnbiased("CornellLights", "Spatiotemporal RayTraced (64 runs x 4 frames)",
-                   independentRuns(scene, spatiotemporal("RayTraced"), kRuns, kFramesPerRun), ref);
-    std::cout << "  " << secondsSince(t0) << " s\n";
-}
-
-TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalRayTracedMatchesTheReferenceOnPillars) {
-    auto t0 = std::chrono::steady_clock::now();
-    auto scene = load("Pillars");
-    Moments ref = reference(scene);
-    expectUnbiased("Pillars", "Spatiotemporal RayTraced (64 runs x 4 frames)",
-                   independentRuns(scene, spatiotemporal("RayTraced"), kRuns, kFramesPerRun), ref);
-    std::cout << "  " << secondsSince(t0) << " s\n";
-}
-
-/// RTXDI's spatial-only mode resamples several times a frame (spatialIterations; RTXDIPass's
-/// default is 5): each pass reuses the last one's reservoirs with neighbours of its own, and with
-/// ray-traced MIS the chain stays unbiased.
-TEST_F(ReSTIRDIConvergenceTest, SpatialFiveIterationsRayTracedMatchesTheReferenceOnPillars) {
-    auto t0 = std::chrono::steady_clock::now();
-    auto scene = load("Pillars");
-    Moments ref = reference(scene);
-    const json props{{"mode", "Spatial"}, {"spatialIterations", 5}, {"biasCorrection", "RayTraced"}, {"seed", 11}};
-    expectUnbiased("Pillars", "Spatial x5 RayTraced (64 runs x 4 frames)", independentRuns(scene, props, kRuns, kFramesPerRun), ref);
-    std::cout << "  " << secondsSince(t0) << " s\n";
-}
+INSTANTIATE_TEST_SUITE_P(
+    Pipelines, ReSTIRDIStaticConvergenceTest,
+    testing::Values(StaticCase{"NoResamplingRis", "CornellLights", ReSTIRDIConvergenceTest::noResampling(), false},
+                    StaticCase{"NoResamplingRis", "Pillars", ReSTIRDIConvergenceTest::noResampling(), false},
+                    StaticCase{"SpatiotemporalRayTraced", "CornellLights", ReSTIRDIConvergenceTest::spatiotemporal("RayTraced"), true},
+                    StaticCase{"SpatiotemporalRayTraced", "Pillars", ReSTIRDIConvergenceTest::spatiotemporal("RayTraced"), true},
+                    // RTXDI's spatial-only mode resamples several times a frame (spatialIterations;
+                    // RTXDIPass's default is 5): each pass reuses the last one's reservoirs with
+                    // neighbours of its own, and with ray-traced MIS the chain stays unbiased.
+                    StaticCase{"SpatialFiveIterationsRayTraced", "Pillars",
+                               Properties::json{{"mode", "Spatial"}, {"spatialIterations", 5}, {"biasCorrection", "RayTraced"}, {"seed", 11}}, true}),
+    [](const testing::TestParamInfo<StaticCase>& info) { return std::string(info.param.name) + "_" + info.param.scene; });
 
 /// A scene where every light sees every shading point: a glossy ground under six emissive quads
 /// of different sizes and colours, all at one height (a shadow ray to one ends before the plane
@@ -422,7 +414,7 @@ struct ConfigurationCase {
     bool cache;             ///< VisCache final visibility
     bool cacheSelection;    ///< the RIS target weighted by the cache's µ
     bool unbiased;
-    const char* tracing = "Compacted"; ///< VisCache `tracing` (the default: Compacted)
+    const char* tracing = "Compacted"; ///< ReSTIRDI `cacheTracing` (the default: Compacted)
     const char* visibility = "Full";   ///< ReSTIRDI `visibility` where the cache is not used
     bool discardInvisibleSamples = false;
     bool cachedCandidates = false;     ///< the cache gates the candidate test (cachedCandidateVisibility)
@@ -466,7 +458,8 @@ TEST_P(ReSTIRDIConfigurationTest, ConvergesToTheReferenceOrReportsItsBias) {
     json props = spatiotemporal(c.biasCorrection);
     // fallback off: Pillars and Orbit are small enough that the shipped graph traces every ray
     // (tested below as FallbackToTracing); here the cache itself is under test.
-    json cacheProps = json{{"seed", 3}, {"fallback", false}, {"tracing", c.tracing}};
+    json cacheProps = json{{"seed", 3}, {"fallback", false}};
+    props["cacheTracing"] = c.tracing;
     props["visibility"] = c.visibility;
     props["discardInvisibleSamples"] = c.discardInvisibleSamples;
     props["candidateVisibility"] = c.candidateVisibility;

@@ -365,8 +365,8 @@ class BadGraphInput(unittest.TestCase):
             (lambda: g.create_pass("V", "VisCache", {"keyMode": "Foo"}),
              "RenderGraph 'Bad': cannot create pass 'V' of type 'VisCache': VisCache: property 'keyMode' must be "
              "\"PosNormDirDist\" or \"PosPos\", got \"Foo\""),
-            (lambda: g.create_pass("V", "VisCache", {"tracing": "Inline"}),
-             "RenderGraph 'Bad': cannot create pass 'V' of type 'VisCache': VisCache: property 'tracing' must be "
+            (lambda: g.create_pass("R", "ReSTIRDI", {"cacheTracing": "Inline"}),
+             "RenderGraph 'Bad': cannot create pass 'R' of type 'ReSTIRDI': ReSTIRDI: property 'cacheTracing' must be "
              "\"PerLane\", \"Subgroup\" or \"Compacted\", got \"Inline\""),
             (lambda: g.create_pass("R", "ReSTIRDI", {"mode": "Foo"}),
              "RenderGraph 'Bad': cannot create pass 'R' of type 'ReSTIRDI': ReSTIRDI: property 'mode' must be one of "

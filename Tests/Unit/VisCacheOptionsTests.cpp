@@ -91,7 +91,6 @@ Properties::json nonDefaults() {
                             {"keyMode", "PosPos"},
                             {"seed", 7},
                             {"statistics", true},
-                            {"tracing", "Subgroup"},
                             {"fallback", false},
                             {"fallbackTriangles", 100},
                             {"fallbackBoxCrossings", 12.5}};
@@ -105,7 +104,6 @@ TEST(VisCacheOptions, PropertiesRoundTripInGetPropertiesOrder) {
     EXPECT_EQ(table.write(o).toJson(), in.toJson());
     EXPECT_EQ(table.write(table.parse(table.write(o))).toJson(), in.toJson());
     EXPECT_EQ(o.flags, shader::kFlagJitter | shader::kFlagMonotonicity | shader::kFlagFixedProbability);
-    EXPECT_EQ(o.tracing, VisCacheTracing::Subgroup);
     EXPECT_EQ(o.keyMode, shader::kModePosPos);
     EXPECT_EQ(o.maxCasRetries, VisCacheConfig{}.maxCasRetries) << "not a property";
     EXPECT_TRUE(in.unknownKeys().empty()) << "parse() reads every property";
@@ -119,11 +117,10 @@ TEST(VisCacheOptions, PropertiesRoundTripInGetPropertiesOrder) {
                                               "normalResolution", "distanceBinsPerOctave", "maxMonotoneBins", "jitter",
                                               "distanceLod", "varianceGatedWrites", "subgroupCombining", "eviction",
                                               "distanceMonotonicity", "fixedProbability", "decayPeriod", "capacity", "keyMode",
-                                              "seed", "statistics", "tracing", "fallback", "fallbackTriangles",
+                                              "seed", "statistics", "fallback", "fallbackTriangles",
                                               "fallbackBoxCrossings"}));
     EXPECT_EQ(table.parse(Properties()).flags, shader::kDefaultFlags);
     EXPECT_EQ(defaults.at("keyMode"), "PosNormDirDist");
-    EXPECT_EQ(defaults.at("tracing"), "Compacted");
 }
 
 TEST(VisCacheOptions, OneFlagPropertySetsOrClearsOnlyItsBit) {
@@ -188,8 +185,6 @@ TEST(VisCacheOptions, RefusalsKeepTheirMessages) {
     EXPECT_EQ(refusal({{"trustThreshold", 600}, {"maxHistory", 512}}),
               "VisCache: 'trustThreshold' (600) must not exceed 'maxHistory' (512)");
     EXPECT_EQ(refusal({{"keyMode", "Foo"}}), "VisCache: property 'keyMode' must be \"PosNormDirDist\" or \"PosPos\", got \"Foo\"");
-    EXPECT_EQ(refusal({{"tracing", "Inline"}}),
-              "VisCache: property 'tracing' must be \"PerLane\", \"Subgroup\" or \"Compacted\", got \"Inline\"");
     EXPECT_EQ(refusal({{"fallbackBoxCrossings", -1.0}}), "VisCache: property 'fallbackBoxCrossings' must be a number >= 0, got -1");
     EXPECT_EQ(refusal({{"keyMode", 2}}), "property 'keyMode': expected a string, got 2");
     EXPECT_EQ(refusal({{"jitter", 1}}), "property 'jitter': expected a boolean, got 1");

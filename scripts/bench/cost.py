@@ -47,8 +47,8 @@ CONFIGS = {
     "None": ("None", "default", {}, {}),
     "VisCache": ("VisCache", "no_cache_selection", {}, {}),
     "VisCache.cache": ("VisCache", "no_cache_selection", {}, CACHE),
-    "VisCache.Subgroup": ("VisCache", "no_cache_selection", {}, {**CACHE, "tracing": "Subgroup"}),
-    "VisCache.PerLane": ("VisCache", "no_cache_selection", {}, {**CACHE, "tracing": "PerLane"}),
+    "VisCache.Subgroup": ("VisCache", "no_cache_selection", {"cacheTracing": "Subgroup"}, CACHE),
+    "VisCache.PerLane": ("VisCache", "no_cache_selection", {"cacheTracing": "PerLane"}, CACHE),
     "VisCache+sel": ("VisCache", "default", {}, CACHE),
     "Full+sel": ("Full", "default", {"cacheSelection": True}, CACHE),
     # The table's size and subgroup combining (the capacity suite): "entriesPerPixelLevel" sets the

@@ -162,7 +162,11 @@ def all_configs(graphs, suite="default"):
                 ("VisCache.target.L8", "VisCache", "cached_target", "Pairwise", {"restir": {"cacheSelectionLevels": 8}}),
                 ("VisCache.target.mu0.2", "VisCache", "cached_target", "Pairwise", {"muMin": 0.2}),
                 ("VisCache.target.mu0.5", "VisCache", "cached_target", "Pairwise", {"muMin": 0.5}),
-                ("VisCache.target.c16", "VisCache", "cached_target", "Pairwise", {"restir": {"initialLightSamples": 16}})]
+                ("VisCache.target.c16", "VisCache", "cached_target", "Pairwise", {"restir": {"initialLightSamples": 16}}),
+                # Without the BRDF candidate (one closest-hit ray a pixel, about as many rays as
+                # the shipped graph's shadow rays), in both pipelines.
+                ("Full.unshadowed.noBrdf", "Full", "default", "Pairwise", {"restir": {**unshadowed, "initialBrdfSamples": 0}}),
+                ("VisCache.target.noBrdf", "VisCache", "cached_target", "Pairwise", {"restir": {"initialBrdfSamples": 0}})]
     if suite.startswith("hard"):
         # Unbiased Full traces every final ray; "Full.skip" is Full with only the exact same-frame
         # skip (ReSTIRDI's default, which every other configuration has too); Reuse is RTXDI's

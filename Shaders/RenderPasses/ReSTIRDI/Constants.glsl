@@ -5,6 +5,12 @@
 #define VISCACHE_RESTIRDI_CONSTANTS_GLSL
 #include "VisCache/Portable.glsl"
 
+// Values of the define RESTIRDI_VISCACHE_TRACING, the option cacheTracing: how the table rules
+// trace the final rays they keep (defines, as the shaders choose their code with #if).
+#define RESTIRDI_VISCACHE_TRACING_PER_LANE 0
+#define RESTIRDI_VISCACHE_TRACING_SUBGROUP 1
+#define RESTIRDI_VISCACHE_TRACING_COMPACTED 2
+
 VC_BEGIN_NAMESPACE
 
 // Normalizations of reused reservoirs: the value of gBiasCorrection.

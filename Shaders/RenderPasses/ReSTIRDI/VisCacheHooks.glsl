@@ -10,10 +10,7 @@
 #ifndef RESTIRDI_CACHE_SELECTION
 #define RESTIRDI_CACHE_SELECTION 0
 #endif
-// Values of RESTIRDI_VISCACHE_TRACING (VisCacheTable.h, VisCacheTracing).
-#define RESTIRDI_VISCACHE_TRACING_PER_LANE 0
-#define RESTIRDI_VISCACHE_TRACING_SUBGROUP 1
-#define RESTIRDI_VISCACHE_TRACING_COMPACTED 2
+#include "RenderPasses/ReSTIRDI/Constants.glsl" // the values of RESTIRDI_VISCACHE_TRACING
 #ifndef RESTIRDI_VISCACHE_TRACING
 #define RESTIRDI_VISCACHE_TRACING RESTIRDI_VISCACHE_TRACING_SUBGROUP
 #endif
@@ -54,14 +51,15 @@ vec3 visCacheFrameJitter() {
 const uint kSubgroupUseFinal = 0x53554247u;
 const uint kSubgroupUseCandidate = 0x43414e44u;
 
-/// One uniform number per subgroup, per frame and per use: a hash of the frame, the seed, the
-/// use and the subgroup's position, so it depends neither on the table nor on any pixel's other
-/// random numbers. Each lane traces iff this u < its own p: every lane's estimate stays
+/// One uniform number per subgroup, per frame and per use: a hash of the frame, ReSTIRDI's seed
+/// (so that runs with different seeds are independent, as every other random number of theirs),
+/// the use and the subgroup's position, so it depends neither on the table nor on any pixel's
+/// other random numbers. Each lane traces iff this u < its own p: every lane's estimate stays
 /// unbiased, and the lanes that skip skip together.
 float visCacheSubgroupUniform(uint use) {
     uint group = gl_WorkGroupID.x + gl_NumWorkGroups.x * (gl_WorkGroupID.y + gl_NumWorkGroups.y * gl_WorkGroupID.z);
     uint h = pcgHashVc(group * gl_NumSubgroups + gl_SubgroupID);
-    h = pcgHashVc(h ^ pcgHashVc(gVisCacheParams.frameIndex ^ pcgHashVc(gVisCacheParams.seed ^ use)));
+    h = pcgHashVc(h ^ pcgHashVc(gVisCacheParams.frameIndex ^ pcgHashVc(gSeed ^ use)));
     return float(h >> 8u) * (1.0 / 16777216.0);
 }
 

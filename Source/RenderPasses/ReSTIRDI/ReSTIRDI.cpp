@@ -173,8 +173,8 @@ bool ReSTIRDI::specializeStages(const RenderData& renderData) {
     defines["RESTIRDI_CACHED_CANDIDATES"] = mOptions.cachedCandidateVisibility && mRule->cacheEstimator ? "1" : "0";
     defines["RESTIRDI_VISCACHE_KEY_MODE"] = std::to_string(binding.keyMode);
     defines["VISCACHE_STATISTICS"] = binding.statistics ? "1" : "0";
-    defines["RESTIRDI_VISCACHE_TRACING"] = std::to_string(uint32_t(binding.tracing));
-    const bool compacted = mRule->readsTable && binding.tracing == VisCacheTracing::Compacted;
+    defines["RESTIRDI_VISCACHE_TRACING"] = std::to_string(uint32_t(mOptions.cacheTracing));
+    const bool compacted = mRule->readsTable && mOptions.cacheTracing == ReSTIRDIOptions::CacheTracing::Compacted;
     if (defines != mStageDefines) {
         for (auto& stage : mStages)
             stage.pass = stage.name == kFinalTraceStage && !compacted ? nullptr : ComputePass::create(mDevice, stage.shaderFile, defines);

@@ -19,6 +19,13 @@ struct ReSTIRDIOptions {
         RayTraced = shader::kBiasCorrectionRayTraced,
         Pairwise = shader::kBiasCorrectionPairwise,
     };
+    /// How the table rules (VisCache, NEE++) trace the final rays their decisions (trace iff
+    /// u < p) keep (docs/DESIGN.md, "What the cache costs").
+    enum class CacheTracing : uint32_t {
+        PerLane = RESTIRDI_VISCACHE_TRACING_PER_LANE,     ///< each query its own u, traced where it was decided
+        Subgroup = RESTIRDI_VISCACHE_TRACING_SUBGROUP,    ///< one u per subgroup and use: the lanes that skip skip together
+        Compacted = RESTIRDI_VISCACHE_TRACING_COMPACTED,  ///< each query its own u; the kept rays traced in a dense dispatch
+    };
     static constexpr uint32_t kMaxSpatialSamples = 32; ///< = kMaxSpatialSamples in SpatialResampling.comp
     static constexpr uint32_t kMaxSpatialIterations = 16;
     static constexpr uint32_t kMaxCacheLevels = 8; ///< = kMaxLevels in Shaders/VisCache/Params.glsl (ReSTIRDI.cpp asserts it)
@@ -41,18 +48,22 @@ struct ReSTIRDIOptions {
     double normalThreshold = 0.5;
     uint32_t seed = 0;
     uint32_t visibility = 0; ///< the final visibility rule: an index into visibilityRules()
-    uint32_t finalVisibilityMaxAge = 4;
-    double finalVisibilityMaxDistance = 16.0;
     bool discardInvisibleSamples = false;
     bool cacheSelection = false;
     uint32_t cacheSelectionLevels = 1;
-    double finalVisibilityProbability = 0.5;
+    // Rule knobs: each is read by one visibility rule only and declared with that rule
+    // (VisibilityRules.cpp, declareOptions).
+    uint32_t finalVisibilityMaxAge = 4;                  ///< Reuse
+    double finalVisibilityMaxDistance = 16.0;            ///< Reuse
+    CacheTracing cacheTracing = CacheTracing::Compacted; ///< the table rules, VisCache and NEE++
+    double finalVisibilityProbability = 0.5;             ///< RussianRoulette
 };
 
 /// The table of ReSTIRDI's options: for each member above its property name, range or choices,
 /// doc and uniform (the shaders' g<Name>, declared in ReSTIRDIParams through the define
-/// RESTIRDI_OPTION_UNIFORMS). A new option is a member and an entry here, its use in a shader and
-/// its row in docs/USAGE.md (Tests/Unit/ReSTIRDIOptionsTests.cpp holds the row to the entry).
+/// RESTIRDI_OPTION_UNIFORMS). A new option is a member and an entry here (or, where one visibility
+/// rule alone reads it, in that rule's declareOptions), its use in a shader and its row in
+/// docs/USAGE.md (Tests/Unit/ReSTIRDIOptionsTests.cpp holds the row to the entry).
 inline OptionTable<ReSTIRDIOptions> makeReSTIRDIOptionTable() {
     using O = ReSTIRDIOptions;
     OptionTable<O> t("ReSTIRDI");
@@ -94,16 +105,12 @@ inline OptionTable<ReSTIRDIOptions> makeReSTIRDIOptionTable() {
     std::vector<OptionChoice<uint32_t>> rules;
     for (uint32_t i = 0; i < visibilityRules().size(); ++i) rules.push_back({i, visibilityRules()[i].name});
     t.choice("visibility", &O::visibility, rules, "the final visibility rule (VisibilityRules.cpp)");
-    t.range<uint32_t>("finalVisibilityMaxAge", &O::finalVisibilityMaxAge, 1, 255, "frames",
-                      "Reuse: a stored final visibility answers while at most this old", "gFinalVisibilityMaxAge");
-    t.range<double>("finalVisibilityMaxDistance", &O::finalVisibilityMaxDistance, 0.0, 1.0e6, "pixels",
-                    "Reuse: ... and while spatial reuse moved its sample less than this", "gFinalVisibilityMaxDistance");
+    for (const VisibilityRule& rule : visibilityRules())
+        if (rule.declareOptions) rule.declareOptions(t);
     t.flag("discardInvisibleSamples", &O::discardInvisibleSamples, "a final ray that finds its sample occluded empties the reservoir");
     t.flag("cacheSelection", &O::cacheSelection, "RIS target p̂·max(µ, µmin) from the cache (needs a VisCache pass)");
     t.range<uint32_t>("cacheSelectionLevels", &O::cacheSelectionLevels, 1, O::kMaxCacheLevels, "levels",
                       "cacheSelection: the levels its lookup walks, coarse to fine (1: the coarsest only)", "gCacheSelectionLevels");
-    t.range<double>("finalVisibilityProbability", &O::finalVisibilityProbability, 0.01, 1.0, "probability",
-                    "RussianRoulette: the final ray's trace probability (its V is weighted by the inverse)", "gFinalVisibilityProbability");
     return t;
 }
 

@@ -1,5 +1,6 @@
 #include "RenderPasses/ReSTIRDI/VisibilityRules.h"
 #include "Core/Error.h"
+#include "RenderPasses/ReSTIRDI/ReSTIRDIOptions.h"
 #include "Scene/Scene.h"
 #include <algorithm>
 
@@ -39,15 +40,42 @@ void bindNeePlusPlusGrid(ComputeVars& vars, const Scene& scene) {
     vars.set("gNeeGridScale", vec4(scale, 0.0f));
 }
 
+// The knobs each rule alone reads (ReSTIRDIOptions' rule knobs), declared as ReSTIRDI options.
+using Options = ReSTIRDIOptions;
+
+void declareReuseOptions(OptionTable<Options>& t) {
+    t.range<uint32_t>("finalVisibilityMaxAge", &Options::finalVisibilityMaxAge, 1, 255, "frames",
+                      "Reuse: a stored final visibility answers while at most this old", "gFinalVisibilityMaxAge");
+    t.range<double>("finalVisibilityMaxDistance", &Options::finalVisibilityMaxDistance, 0.0, 1.0e6, "pixels",
+                    "Reuse: ... and while spatial reuse moved its sample less than this", "gFinalVisibilityMaxDistance");
+}
+
+/// VisCache's and NEE++'s (both decide through TableRule.glsl); declared once, with VisCache.
+void declareTableRuleOptions(OptionTable<Options>& t) {
+    t.choiceInProse("cacheTracing", &Options::cacheTracing,
+                    {{Options::CacheTracing::PerLane, "PerLane"}, {Options::CacheTracing::Subgroup, "Subgroup"},
+                     {Options::CacheTracing::Compacted, "Compacted"}},
+                    "VisCache, NEE++: how the final rays the estimator keeps are traced")
+        .ablation();
+}
+
+void declareRussianRouletteOptions(OptionTable<Options>& t) {
+    t.range<double>("finalVisibilityProbability", &Options::finalVisibilityProbability, 0.01, 1.0, "probability",
+                    "RussianRoulette: the final ray's trace probability (its V is weighted by the inverse)",
+                    "gFinalVisibilityProbability");
+}
+
 std::vector<VisibilityRule> makeRules() {
     //                     name        shader (in Shaders/RenderPasses/ReSTIRDI/Visibility/)     table  cache  writes
     return {VisibilityRule{"Full", "RenderPasses/ReSTIRDI/Visibility/Full.glsl", false, false, false, {}, {}},
-            VisibilityRule{"Reuse", "RenderPasses/ReSTIRDI/Visibility/Reuse.glsl", false, false, true, {}, {}},
-            VisibilityRule{"VisCache", "RenderPasses/ReSTIRDI/Visibility/VisCache.glsl", true, true, false, {}, {}},
+            VisibilityRule{"Reuse", "RenderPasses/ReSTIRDI/Visibility/Reuse.glsl", false, false, true, {}, {}, declareReuseOptions},
+            VisibilityRule{"VisCache", "RenderPasses/ReSTIRDI/Visibility/VisCache.glsl", true, true, false, {}, {},
+                           declareTableRuleOptions},
             VisibilityRule{"NEE++", "RenderPasses/ReSTIRDI/Visibility/NeePlusPlus.glsl", true, false, false, requireNeePlusPlusTable,
                            bindNeePlusPlusGrid},
             VisibilityRule{"None", "RenderPasses/ReSTIRDI/Visibility/None.glsl", false, false, false, {}, {}},
-            VisibilityRule{"RussianRoulette", "RenderPasses/ReSTIRDI/Visibility/RussianRoulette.glsl", false, false, false, {}, {}}};
+            VisibilityRule{"RussianRoulette", "RenderPasses/ReSTIRDI/Visibility/RussianRoulette.glsl", false, false, false, {}, {},
+                           declareRussianRouletteOptions}};
 }
 
 } // namespace

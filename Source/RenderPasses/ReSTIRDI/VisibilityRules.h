@@ -7,12 +7,15 @@
 namespace viscache {
 
 class Scene;
+struct ReSTIRDIOptions;
+template <typename Options> class OptionTable;
 
 /// One way of deciding the visibility of ReSTIR DI's selected sample in the final shading (the
 /// pass's `visibility` property), as RTXDI separates its resampling from the application's
 /// visibility bridge. Its shader side is one file in Shaders/RenderPasses/ReSTIRDI/Visibility/,
 /// which the final shading includes (Shaders/RenderPasses/ReSTIRDI/Visibility/FinalVisibility.glsl says what it defines). A new
-/// rule is an entry here, its shader file, its row in docs/USAGE.md and its test.
+/// rule is an entry here, its shader file, its row in docs/USAGE.md and its test; a knob only
+/// that rule reads is declared with it (`declareOptions`), beside the rule's other entries.
 struct VisibilityRule {
     const char* name;      ///< the `visibility` property's value
     const char* shaderFile; ///< its file, from Shaders/ (the include RESTIRDI_VISIBILITY_RULE_FILE opens it)
@@ -23,6 +26,9 @@ struct VisibilityRule {
     std::function<void(const VisCacheBinding&)> checkTable;
     /// Sets the uniforms only this rule reads.
     std::function<void(ComputeVars&, const Scene&)> bind;
+    /// Adds the options only this rule reads to ReSTIRDI's option table (their members are the
+    /// "rule knobs" of ReSTIRDIOptions); the table calls it for every rule, in rule order.
+    void (*declareOptions)(OptionTable<ReSTIRDIOptions>&) = nullptr;
 };
 
 /// Every rule, the default ("Full") first; the `visibility` option holds an index into it.

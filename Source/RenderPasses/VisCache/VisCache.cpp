@@ -101,7 +101,7 @@ void VisCache::execute(RenderContext& ctx, const RenderData& renderData) {
     mTable->decay(ctx, renderData.getFrameIndex(), period);
 
     renderData.getDictionary().set(kVisCacheDictionaryKey, VisCacheBinding{mTable, mTable->params(), mOptions.keyMode,
-                                                                            mOptions.statistics, mOptions.tracing, mFallback});
+                                                                            mOptions.statistics, mFallback});
     mExecuted = true;
 }
 

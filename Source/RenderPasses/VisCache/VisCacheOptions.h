@@ -27,7 +27,6 @@ struct VisCacheOptions : VisCacheConfig {
     uint32_t keyMode = shader::kModePosNormDirDist;
     uint32_t seed = 0;
     bool statistics = false;          ///< consumers count (VISCACHE_STATISTICS); off: only the decay sweep counts
-    VisCacheTracing tracing = VisCacheTracing::Compacted;
     bool fallback = true;             ///< trace everything where the scene is small and uncluttered
     uint64_t fallbackTriangles = kDefaultFallbackTriangles;
     double fallbackBoxCrossings = kDefaultFallbackBoxCrossings;
@@ -73,16 +72,12 @@ inline const OptionTable<VisCacheOptions>& visCacheOptionTable() {
         t.flagBit("fixedProbability", &O::flags, shader::kFlagFixedProbability, "baseline: a constant trace probability").ablation();
         t.value("decayPeriod", &O::decayPeriod, "frames, 0 = off", "frames per full aging sweep");
         t.value("capacity", &O::capacity, "entries, 0 = auto", "table size");
+        // The table's, not a consumer's: entries are meaningful only under the key that wrote them,
+        // so every consumer of one table must query it with the same key.
         t.choiceInProse("keyMode", &O::keyMode, {{shader::kModePosNormDirDist, "PosNormDirDist"}, {shader::kModePosPos, "PosPos"}},
-                        "the key consumers use for shadow rays")
-            .ablation();
-        t.value("seed", &O::seed, "", "seeds the quantization jitter and Subgroup tracing's numbers");
+                        "the table's key: shading point × query, or position × position");
+        t.value("seed", &O::seed, "", "seeds the quantization jitter");
         t.flag("statistics", &O::statistics, "consumers count lookups, hits, updates and retries").ablation();
-        t.choiceInProse("tracing", &O::tracing,
-                        {{VisCacheTracing::PerLane, "PerLane"}, {VisCacheTracing::Subgroup, "Subgroup"},
-                         {VisCacheTracing::Compacted, "Compacted"}},
-                        "how the final rays the estimator keeps are traced")
-            .ablation();
         t.flag("fallback", &O::fallback, "trace every final ray on a small, uncluttered scene");
         t.value("fallbackTriangles", &O::fallbackTriangles, "triangles", "fallback below this many triangles ...");
         t.value("fallbackBoxCrossings", &O::fallbackBoxCrossings, "boxes, ≥ 0", "... and below this many box crossings");
