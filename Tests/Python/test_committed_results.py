@@ -1,34 +1,74 @@
-"""The measurements committed under docs/data/: every folder holds a benchmark run's data
-(run.json.gz, what scripts/bench/run.py wrote) and the report the docs cite (report.md), which
-must be exactly what scripts/bench/report_hard.py makes of that data today, so no number in it
-was edited by hand and a change to the report's arithmetic shows here."""
+"""The measurements committed under docs/data/ (scripts/bench/results_data.py): every folder holds
+a benchmark run's data (*.json.gz, what its script wrote) and the report the docs cite
+(report.md), which must be exactly what the report script makes of that data today, and
+docs/data/README.md must be the index the data gives; so no number in them was edited by hand
+and a change to a report's arithmetic shows here. Whether each run's code is still the current
+code is printed as information (it changes with every commit to the measured folders); with
+VISCACHE_REQUIRE_CURRENT=run1,run2 those runs must be current."""
 import os
+import shutil
 import sys
+import tempfile
 import unittest
 
 SOURCE_DIR = os.environ.get("VISCACHE_SOURCE_DIR", os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..")))
-DATA = os.path.join(SOURCE_DIR, "docs", "data")
 sys.path.insert(0, os.path.join(SOURCE_DIR, "scripts", "bench"))
-import report_hard  # noqa: E402
+import results_data  # noqa: E402
+
+DATA = os.path.join(SOURCE_DIR, "docs", "data")
+REGENERATE = f"`{results_data.COMMAND} regenerate`"
 
 
 class CommittedResults(unittest.TestCase):
-    def folders(self):
-        return sorted(os.path.join(DATA, d) for d in os.listdir(DATA) if os.path.isdir(os.path.join(DATA, d)))
-
     def test_there_is_committed_data(self):
-        self.assertTrue(self.folders(), f"{DATA}: no committed run")
+        self.assertTrue(results_data.folders(DATA), f"{DATA}: no committed run")
 
     def test_every_report_is_regenerated_byte_for_byte(self):
-        for folder in self.folders():
+        for folder in results_data.folders(DATA):
             with self.subTest(folder=os.path.relpath(folder, SOURCE_DIR)):
-                with open(os.path.join(folder, "report.md"), encoding="utf-8") as f:
+                with open(os.path.join(folder, results_data.REPORT), encoding="utf-8") as f:
                     committed = f.read()
-                regenerated = report_hard.markdown_section(report_hard.load_run(folder))
-                self.assertEqual(committed, regenerated,
-                                 f"{folder}/report.md is not what report_hard.py makes of run.json.gz: regenerate it with "
-                                 f"`/usr/bin/python3 scripts/bench/report_hard.py --results {os.path.relpath(folder, SOURCE_DIR)} "
-                                 f"> {os.path.relpath(folder, SOURCE_DIR)}/report.md`")
+                self.assertEqual(committed, results_data.report_text(folder),
+                                 f"{folder}/{results_data.REPORT} is not what its data gives: run {REGENERATE}")
+
+    def test_the_index_is_regenerated_byte_for_byte(self):
+        with open(os.path.join(DATA, results_data.INDEX), encoding="utf-8") as f:
+            committed = f.read()
+        self.assertEqual(committed, results_data.index_text(DATA), f"docs/data/README.md is stale: run {REGENERATE}")
+
+    def test_the_index_names_every_run_with_its_commit_and_trees(self):
+        index = results_data.index_text(DATA)
+        for folder in results_data.folders(DATA):
+            git = results_data.load(folder)["git"]
+            row = next(line for line in index.splitlines() if line.startswith(f"| [{os.path.basename(folder)}]"))
+            self.assertIn(git["commit"][:12], row)
+            for tree in results_data.MEASURED_TREES:
+                self.assertIn(git["trees"][tree][:12], row, f"{folder}: {tree}")
+
+    def test_one_edited_number_is_seen(self):
+        """The check compares the regenerated text, so a report with one figure changed fails."""
+        folder = results_data.folders(DATA)[0]
+        with tempfile.TemporaryDirectory(prefix="viscache-data-") as tmp:
+            copy = os.path.join(tmp, os.path.basename(folder))
+            shutil.copytree(folder, copy)
+            report = os.path.join(copy, results_data.REPORT)
+            self.assertNotIn(report, results_data.differences(tmp))
+            data = results_data.load(copy)
+            data["frames"][-1]["relMSE"] = float(data["frames"][-1]["relMSE"]) * 1.5
+            results_data.write_gzip_json(os.path.join(copy, results_data.data_file(copy)), data)
+            self.assertIn(report, results_data.differences(tmp))
+
+    def test_how_current_each_run_is(self):
+        lines = results_data.status_lines(DATA, SOURCE_DIR)
+        print("\n" + "\n".join(lines), file=sys.stderr)
+        self.assertEqual(len(lines), len(results_data.folders(DATA)))
+        for line in lines:
+            self.assertRegex(line, r"(code unchanged since|changed since) `[0-9a-f]{12}`$")
+        required = [name for name in os.environ.get("VISCACHE_REQUIRE_CURRENT", "").split(",") if name]
+        for name in required:
+            line = next((line for line in lines if line.startswith(name + ":")), None)
+            self.assertIsNotNone(line, f"VISCACHE_REQUIRE_CURRENT names {name}, which docs/data/ does not hold")
+            self.assertIn("code unchanged since", line, "a run required to be current measured other code")
 
 
 if __name__ == "__main__":
