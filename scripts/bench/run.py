@@ -272,12 +272,20 @@ def load_average():
         return None
 
 
+# The folders whose code a measurement measures: a committed result (docs/data/) is current
+# while the tree hashes of these at its commit equal the current ones (results_data.py status).
+MEASURED_TREES = ("Source", "Shaders", "scripts/graphs")
+
+
 def git_info():
     def git(*a):
         return subprocess.run(["git", "-C", ROOT, *a], capture_output=True, text=True).stdout
     # Porcelain lines are "XY path"; the leading status column may be a space, so no strip() first.
     dirty = [line[3:] for line in git("status", "--porcelain", "--untracked-files=no").splitlines() if line]
-    return {"commit": git("rev-parse", "HEAD").strip(), "dirtyFiles": dirty}
+    trees = {tree: git("rev-parse", f"HEAD:{tree}").strip() for tree in MEASURED_TREES}
+    return {"commit": git("rev-parse", "HEAD").strip(), "dirtyFiles": dirty, "trees": trees,
+            # A local change inside a measured folder means the tree hash does not name the code that ran.
+            "dirtyTrees": sorted({t for t in MEASURED_TREES for f in dirty if f.startswith(t + "/")})}
 
 
 def read_rgb(falcor, path):
@@ -465,8 +473,9 @@ def captures_dir(args, scene):
     return os.path.join(args.output_dir, "captures", os.path.splitext(os.path.basename(scene))[0])
 
 
-def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out, properties):
-    """Warm-up, restart, round-robin measured frames for every configuration, per mode and seed."""
+def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out, properties, repeats):
+    """Warm-up, restart, round-robin measured frames for every configuration, per (mode, seed)
+    of `repeats` (this shard's repeats of the scene)."""
     import numpy as np
     path = scene_path(scene)
     pixels = args.size * args.size
@@ -476,8 +485,7 @@ def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out
     captures = captures_dir(args, scene)
     os.makedirs(captures, exist_ok=True)
     tile = max(8, args.size // 4)
-    seeds = range(args.first_seed, args.first_seed + args.seeds)
-    for mode, seed in [(mode, seed) for mode in args.modes for seed in seeds]:
+    for mode, seed in repeats:
         runners = [Runner(falcor, graphs, path, args.size, c, seed, mode, ref_abs, args.epsilon) for c in configs]
         reference.setdefault("triangles", runners[0].m.scene_triangle_count)
         reference.setdefault("lights", runners[0].m.scene_light_count)
@@ -575,6 +583,37 @@ def equal_time_grid(falcor, graphs, scene, configs, reference, args, progress, o
                             "relMSE": row["relMSE"], "exr": os.path.relpath(image[0], ROOT),
                             "image": os.path.relpath(os.path.join(captures, f"grid.{name}.npy"), ROOT),
                             "reference": os.path.relpath(reference_npy, ROOT), "referenceExr": reference["path"]})
+
+
+SCALING_JOB = "scaling"
+
+
+def job_list(args, scaling):
+    """The units a shard takes, in the order a run of them all renders them: every (scene, mode,
+    seed) repeat, then the scaling study. A repeat is not split further: its configurations
+    render round-robin, one frame each in turn, so that their ratios pair values measured on one
+    machine under one load."""
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    jobs = [(scene, mode, seed) for scene in args.scenes for mode in args.modes for seed in seeds]
+    return jobs + ([SCALING_JOB] if scaling else [])
+
+
+def shard_jobs(jobs, shard):
+    """Shard i of n (1-based) takes every n-th job from the i-th: each scene's repeats spread
+    over the shards, so shards of a suite with one slow scene take about equally long."""
+    index, count = shard
+    return jobs[index - 1::count]
+
+
+def parse_shard(text):
+    """"i/n" -> (i, n) with 1 <= i <= n."""
+    try:
+        index, count = (int(part) for part in text.split("/"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected i/n (e.g. 1/4), got '{text}'")
+    if not 1 <= index <= count:
+        raise argparse.ArgumentTypeError(f"shard {text}: i must be between 1 and n")
+    return index, count
 
 
 def scene_path(scene):
@@ -738,6 +777,9 @@ def parse_args(argv):
     parser.add_argument("--epsilon", type=float, default=0.01, help="relMSE epsilon (default 0.01)")
     parser.add_argument("--no-scaling", action="store_true", help="skip the scaling study")
     parser.add_argument("--output-dir", help="default results/bench (--suite modes256: results/bench-modes256)")
+    parser.add_argument("--shard", type=parse_shard, metavar="I/N",
+                        help="run only shard I of N of the run's (scene, mode, seed) repeats and its scaling "
+                             "study (scripts/bench/merge.py joins the shards' output folders into one run)")
     parser.add_argument("--references-dir", default=make_references.DEFAULT_OUTPUT,
                         help="reference cache (default results/references, shared with make_references.py)")
     args = parser.parse_args(argv)
@@ -792,23 +834,29 @@ def main(argv):
     load_before = load_average()
     git = git_info()  # recorded before rendering: the tree may move on while a long run goes
     sweeps = SCALING.get(args.scaling) if args.scaling else None
+    jobs = job_list(args, sweeps)
+    mine = shard_jobs(jobs, args.shard) if args.shard else jobs
+    scenes = [scene for scene in args.scenes if any(job[0] == scene for job in mine if job != SCALING_JOB)]
+    # The grid pairs with the first seed's ms of the first mode: it goes with that repeat.
+    grid_scenes = [scene for scene in scenes if args.grid_frames and (scene, args.modes[0], args.first_seed) in mine]
     # The equal-time frame counts come from the measured ms: guess high (the bar ends at 100 % anyway).
-    per_scene = len(args.modes) * args.seeds * len(configs) * (args.warmup + args.frames) + \
-        (3 * (args.warmup + 2 * args.grid_frames) if args.grid_frames else 0)
-    progress = Progress(len(args.scenes) * per_scene + (scaling_frames(sweeps) if sweeps else 0))
+    progress = Progress(sum(len(configs) * (args.warmup + args.frames) for job in mine if job != SCALING_JOB)
+                        + len(grid_scenes) * 3 * (args.warmup + 2 * args.grid_frames)
+                        + (scaling_frames(sweeps) if SCALING_JOB in mine else 0))
     out = {"frames": [], "tiles": [], "images": [], "grid": [], "scaling": []}
     references, phase_seconds, properties = {}, {}, {}
-    for scene in args.scenes:
+    for scene in scenes:
         references[scene] = reference_for(scene, scene_path(scene), args.size, args, progress)
     phase_seconds["references"] = round(time.monotonic() - start, 1)
     progress.restart_clock()
-    for scene in args.scenes:
+    for scene in scenes:
         t = time.monotonic()
-        measure_scene(falcor, graphs, scene, configs, references[scene], args, progress, out, properties)
-        if args.grid_frames:
+        repeats = [(mode, seed) for job_scene, mode, seed in (j for j in mine if j != SCALING_JOB) if job_scene == scene]
+        measure_scene(falcor, graphs, scene, configs, references[scene], args, progress, out, properties, repeats)
+        if scene in grid_scenes:
             equal_time_grid(falcor, graphs, scene, configs, references[scene], args, progress, out)
         phase_seconds[scene] = round(time.monotonic() - t, 1)
-    if sweeps:
+    if SCALING_JOB in mine:
         t = time.monotonic()
         scaling_study(falcor, graphs, sweeps, args, progress, out)
         phase_seconds["scaling"] = round(time.monotonic() - t, 1)
@@ -820,12 +868,6 @@ def main(argv):
     check_finite(out)
     seconds = time.monotonic() - start
 
-    os.makedirs(args.output_dir, exist_ok=True)
-    csvs = {}
-    for table, rows in out.items():
-        if rows:
-            csvs[table] = os.path.join(args.output_dir, table + ".csv")
-            write_csv(csvs[table], rows)
     command = "PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py " + " ".join(argv)
     meta = {
         "command": command.strip(), "started": started, "seconds": round(seconds, 1), "phaseSeconds": phase_seconds,
@@ -844,16 +886,30 @@ def main(argv):
                                  for n, v, p, b, *o in configs],
                      "scaling": sweeps},
         "references": references,
-        "csv": {table: os.path.relpath(path, ROOT) for table, path in csvs.items()},
-        **out,
     }
-    json_path = os.path.join(args.output_dir, "run.json")
+    if args.shard:
+        meta["shard"] = {"index": args.shard[0], "count": args.shard[1], "jobs": [list(j) if j != SCALING_JOB else j
+                                                                                   for j in mine]}
+    write_run(args.output_dir, meta, out)
+
+
+def write_run(output_dir, meta, out):
+    """The CSV files of `out`'s tables and run.json (meta, the CSV paths and every row) in
+    output_dir: what a run writes, and what scripts/bench/merge.py writes for its shards."""
+    os.makedirs(output_dir, exist_ok=True)
+    csvs = {}
+    for table, rows in out.items():
+        if rows:
+            csvs[table] = os.path.join(output_dir, table + ".csv")
+            write_csv(csvs[table], rows)
+    meta = {**meta, "csv": {table: os.path.relpath(path, ROOT) for table, path in csvs.items()}, **out}
+    json_path = os.path.join(output_dir, "run.json")
     with open(json_path + ".tmp", "w") as f:
         json.dump(meta, f, indent=1)
         f.write("\n")
     os.replace(json_path + ".tmp", json_path)
     print(f"{sum(len(r) for r in out.values())} rows -> {', '.join(os.path.relpath(p, ROOT) for p in csvs.values())}, "
-          f"{os.path.relpath(json_path, ROOT)} ({seconds:.1f} s)")
+          f"{os.path.relpath(json_path, ROOT)} ({meta['seconds']:.1f} s)")
 
 
 def run_main(main_function):
