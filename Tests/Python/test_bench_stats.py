@@ -107,6 +107,56 @@ class ReferenceNoiseFloor(unittest.TestCase):
         self.assertAlmostEqual(float(np.var(means, ddof=1)) / 1.2207e-4, 1.0, delta=0.3)
 
 
+class CrossHalfRelMSE(unittest.TestCase):
+    """stats.cross_relative_mse against the truth of a synthetic image whose reference halves
+    have shadow-ray noise (each sample sees the light or not, so a dark half is common) of the
+    size of the error measured: the case where the floor subtraction fails."""
+    EPSILON = 0.01
+
+    def setUp(self):
+        import numpy as np
+        rng = np.random.default_rng(11)
+        self.truth = rng.uniform(0.05, 1.0, size=(256, 256, 3))
+        # A half of 8 samples, each lit with probability 1/2: 35 % relative noise per half.
+        self.a, self.b = (self.truth * 2.0 * rng.binomial(8, 0.5, self.truth.shape) / 8.0 for _ in range(2))
+        self.reference = 0.5 * (self.a + self.b)
+        self.weights = 1.0 / (self.truth ** 2 + self.EPSILON)
+
+    def floor_subtracted(self, estimate):
+        """What the reports did: relMSE against R minus the floor the halves measure."""
+        return (stats.relative_mse(estimate, self.reference, self.EPSILON)
+                - stats.reference_noise_floor(self.a, self.b, self.EPSILON)[0])
+
+    def z_against_truth(self, estimate, value):
+        """(value - relMSE against the truth) in standard errors of the cross estimator's terms."""
+        import numpy as np
+        target = ((estimate - self.truth) ** 2 * self.weights).ravel()
+        terms = ((estimate - self.a) * (estimate - self.b) * self.weights).ravel() - target
+        return (value - target.mean()) / (terms.std(ddof=1) / np.sqrt(terms.size))
+
+    def test_with_the_references_denominator_it_is_the_floor_subtraction(self):
+        import numpy as np
+        estimate = self.truth * (1.0 + 0.3 * np.random.default_rng(3).standard_normal(self.truth.shape))
+        self.assertAlmostEqual(stats.cross_relative_mse(estimate, self.a, self.b, self.EPSILON),
+                               self.floor_subtracted(estimate), places=12)
+
+    def test_the_numerator_is_unbiased_where_the_floor_subtraction_is_not(self):
+        import numpy as np
+        error = 0.3 * self.truth * np.random.default_rng(4).standard_normal(self.truth.shape)
+        for name, estimate in (("an image with an error as large as the reference's noise", self.truth + error),
+                               ("a perfect image", self.truth)):
+            with self.subTest(name):
+                # A denominator independent of the halves (here the truth's): no bias left.
+                cross = stats.cross_relative_mse(estimate, self.a, self.b, self.EPSILON, denominator=self.truth)
+                self.assertLess(abs(self.z_against_truth(estimate, cross)), 4.0)
+                # The floor subtraction (the cross estimator with R as the denominator): many
+                # standard errors off, the noisy denominator's bias.
+                self.assertGreater(self.z_against_truth(estimate, self.floor_subtracted(estimate)), 10.0)
+        floor = stats.reference_noise_floor(self.a, self.b, self.EPSILON)[0]
+        truth_rel = float(((error ** 2) * self.weights).mean())
+        self.assertGreater(floor, 0.5 * truth_rel, "the case is one where the floor is as large as the error")
+
+
 class BoxFilteredRelMSE(unittest.TestCase):
     def test_the_box_filter_divides_noise_and_keeps_bias(self):
         import numpy as np

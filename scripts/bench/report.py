@@ -495,7 +495,9 @@ def render(res, data, modes_data, pngs, doc_dir, report_seconds):
         w(f"  - {scene}: `{ref['path']}`, {sc['frames']} frames × {sc['samplesPerFrame']} samples per pixel, "
           f"{sc['seconds']} s to render{halves}{extra}")
     floor_text = ("minus the relMSE floor, the noise the reference itself adds (estimated from its halves, "
-                  "`scripts/bench/stats.py`; first-order, valid while it is small against the relMSE)"
+                  "`scripts/bench/stats.py`; per pixel the two-half estimator mean((x − A)(x − B) / (R² + ε)), whose "
+                  "numerator has none of the reference's noise while its denominator R² does: valid while the floor "
+                  "is small against the relMSE)"
                   if s.get("halfReferences") else "it includes the reference's own noise (a floor)")
     w(f"- relMSE: mean over pixels and RGB of (a − b)² / (b² + ε), ε = {s['epsilon']}, of the mean of the first n "
       f"measured frames against the reference; {floor_text}.")

@@ -15,7 +15,9 @@ number is computed here from run.json's rows; the rules:
   Student-t 95 % half-width over repeats; ms ratio: geometric mean of the paired ratios with
   its interval (stats.ratio_interval);
 - relMSE after n frames: ErrorMeasure's, minus the reference's noise floor (estimated from its
-  two independent halves, stats.reference_noise_floor);
+  two independent halves, stats.reference_noise_floor), which is the two-half estimator
+  stats.cross_relative_mse; the section says on which scenes the floor is under 10 % of every
+  relMSE it reports (elsewhere the denominator's bias is not small);
 - equal time as in docs/RESULTS.md's headline (Results.equal_time_ratio), per repeat, then the
   geometric mean and its interval;
 - bias: a repeat's signed error of the accumulated image's mean (the mean of its measured
@@ -129,6 +131,36 @@ def scene_measures(res, data, scene):
     return out
 
 
+FLOOR_SHARE = 0.1  # a floor below a tenth of every relMSE reported leaves the denominator's bias small
+
+
+def floor_shares(scenes, measures, data):
+    """Per scene the largest floor / relMSE over the relMSEs its table reports (per pixel and,
+    where measured, after the box filter, each against its own floor)."""
+    shares = {}
+    for scene in scenes:
+        ref = data["references"][scene]
+        pairs = [(ref.get("relMSEFloor", 0.0), m["relMSE"][0]) for m in measures[scene]]
+        if "relMSEBoxFloor" in ref:
+            pairs += [(ref["relMSEBoxFloor"], m["relMSEBox"][0]) for m in measures[scene]]
+        ratios = [floor / rel if rel > 0 else math.inf for floor, rel in pairs if math.isfinite(rel)]
+        shares[scene] = max(ratios, default=math.nan)
+    return shares
+
+
+def floor_statement(scenes, measures, data):
+    """Which scenes' relMSEs the reference is long enough for (floor under FLOOR_SHARE of each)."""
+    shares = floor_shares(scenes, measures, data)
+    good = [scene for scene in scenes if shares[scene] < FLOOR_SHARE]
+    short = [f"{scene} (up to {shares[scene]:.2f})" for scene in scenes if not shares[scene] < FLOOR_SHARE]
+    text = (f"The floor is below {100 * FLOOR_SHARE:.0f} % of every relMSE reported on "
+            f"{', '.join(good) if good else 'no scene'}")
+    if short:
+        text += (f"; it is not on {', '.join(short)}: there the relMSEs and their ratios carry that bias, and a "
+                 "longer reference (`--ref-spp`) is what removes it")
+    return text + "."
+
+
 def config_line(c, settings):
     restir = c.get("properties", {}).get("restir")
     return (f"`{c['name']}` (final visibility {c['visibility']}, biasCorrection {c['biasCorrection']}, preset `{c['preset']}`"
@@ -191,10 +223,12 @@ def markdown_section(data, images=None):
     out.append("Configurations (every ratio is against `Full`, unbiased Full):")
     out += [f"- {config_line(c, s)}" for c in s["configs"]]
     out.append("")
-    out.append("References: DirectLighting, two independent halves (seeds "
-               f"{s['referenceSeed']} and {s['referenceSeed'] + 1}) averaged. The relMSE floor is the relMSE the "
-               "reference's own noise adds, estimated from the halves and subtracted from every relMSE below "
-               "(first-order: valid while the floor is small against the relMSE).")
+    out.append("References: DirectLighting, two independent halves A and B (seeds "
+               f"{s['referenceSeed']} and {s['referenceSeed'] + 1}) averaged into R. The relMSE floor is the relMSE the "
+               "reference's own noise adds, estimated from the halves and subtracted from every relMSE below: per "
+               "pixel the same as the two-half estimator mean((x − A)(x − B) / (R² + ε)) "
+               "(`stats.cross_relative_mse`), whose numerator holds none of the reference's noise; its denominator "
+               "R² still does, a bias that grows with the floor. " + floor_statement(s["scenes"], measures, data))
     out.append("")
     out.append("| scene | triangles (each mesh once) | lights | reference spp | relMSE floor | "
                + (f"relMSE floor {box}×{box} | " if has_box else "") + "reference image-mean SE |")

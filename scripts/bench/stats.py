@@ -159,3 +159,23 @@ def relative_mse(estimate, reference, epsilon):
     terms = ((estimate - reference) ** 2 / (reference ** 2 + epsilon)).ravel()
     terms = terms[np.isfinite(terms)]
     return float(terms.mean())
+
+
+def cross_relative_mse(estimate, half_a, half_b, epsilon, denominator=None):
+    """relMSE against the truth from two independent half references A and B: the mean over
+    pixels and channels of (x - A)(x - B) / (D^2 + epsilon), non-finite terms left out. For an
+    estimate x independent of both, E[(x - A)(x - B)] = (x - truth)^2 exactly: the numerator
+    holds no term of the references' noise, at any noise level.
+
+    D is the reference R = (A + B) / 2 unless given (ErrorMeasure's convention). Per pixel
+    (x - A)(x - B) = (x - R)^2 - (A - B)^2 / 4, so with D = R this is relMSE(x, R) minus
+    reference_noise_floor, term by term: the floor subtraction the reports make is this
+    estimator. What it leaves is the denominator's bias: R comes from the same halves as the
+    numerator (a pixel whose halves came out dark gets a small D and a large weight), an error
+    that grows with the floor and is no longer small once the floor nears the relMSE. With a D
+    independent of A and B the estimate is unbiased for the MSE weighted by 1 / (D^2 + epsilon)."""
+    import numpy as np
+    weight_image = 0.5 * (half_a + half_b) if denominator is None else denominator
+    terms = ((estimate - half_a) * (estimate - half_b) / (weight_image ** 2 + epsilon)).ravel()
+    terms = terms[np.isfinite(terms)]
+    return float(terms.mean())
