@@ -11,6 +11,7 @@ they exist, and the sections of scripts/bench/report_dynamic.py (debug views, Or
 follow when that file exists.
 """
 import argparse
+import gzip
 import importlib.util
 import json
 import math
@@ -327,7 +328,7 @@ def main():
                        **{name: os.path.join(args.cost_results, "bench-" + name) for name in SECTIONS if name.startswith("cost-")}}
     if args.section:
         run_json = os.path.join(section_results[args.section], SECTIONS[args.section][4])
-        if not os.path.exists(run_json):
+        if not (os.path.exists(run_json) or os.path.exists(run_json + ".gz")):
             sys.exit(f"error: {run_json} does not exist (run `{SECTIONS[args.section][3]}` first)")
         try:
             with open(args.output) as fh:
@@ -377,8 +378,11 @@ def section_block(name, results_dir, images_dir=None):
     makes it; a section's plots go to `images_dir` (beside the report)."""
     begin, end, title, command, filename, suites, renderer = SECTIONS[name]
     path = os.path.join(results_dir, filename)
+    # A committed run (docs/data/NAME, scripts/bench/results_data.py) keeps its data gzipped.
+    if not os.path.exists(path) and os.path.exists(path + ".gz"):
+        path += ".gz"
     if os.path.exists(path):
-        with open(path) as fh:
+        with (gzip.open(path, "rt", encoding="utf-8") if path.endswith(".gz") else open(path)) as fh:
             data = json.load(fh)
         suite = data.get("settings", {}).get("suite", data.get("suite"))
         if suite not in suites:
