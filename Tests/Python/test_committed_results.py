@@ -5,6 +5,7 @@ docs/data/README.md must be the index the data gives; so no number in them was e
 and a change to a report's arithmetic shows here. Whether each run's code is still the current
 code is printed as information (it changes with every commit to the measured folders); with
 VISCACHE_REQUIRE_CURRENT=run1,run2 those runs must be current."""
+import gzip
 import os
 import shutil
 import sys
@@ -57,6 +58,21 @@ class CommittedResults(unittest.TestCase):
             data["frames"][-1]["relMSE"] = float(data["frames"][-1]["relMSE"]) * 1.5
             results_data.write_gzip_json(os.path.join(copy, results_data.data_file(copy)), data)
             self.assertIn(report, results_data.differences(tmp))
+
+    def test_adding_a_run_gives_its_committed_folder(self):
+        """`add` of a committed run's JSON writes the same data bytes and the same report."""
+        folder = results_data.folders(DATA)[0]
+        name = results_data.data_file(folder)
+        with tempfile.TemporaryDirectory(prefix="viscache-data-") as tmp:
+            results = os.path.join(tmp, "results")
+            os.makedirs(results)
+            with gzip.open(os.path.join(folder, name), "rb") as f, open(os.path.join(results, name[:-3]), "wb") as out:
+                out.write(f.read())
+            data_dir = os.path.join(tmp, "data")
+            results_data.add("again", results, data_dir)
+            for file in (name, results_data.REPORT):
+                with open(os.path.join(folder, file), "rb") as a, open(os.path.join(data_dir, "again", file), "rb") as b:
+                    self.assertEqual(a.read(), b.read(), file)
 
     def test_how_current_each_run_is(self):
         lines = results_data.status_lines(DATA, SOURCE_DIR)

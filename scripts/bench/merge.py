@@ -112,6 +112,7 @@ def merged_references(shards):
 
 
 def unsharded_command(command):
+    """A shard's command without its --shard: the command whose run the merge rebuilds."""
     return re.sub(r"\s--shard\s+\S+", "", command)
 
 
@@ -148,7 +149,7 @@ def merge(folders, output_dir):
         meta["machines"] = machines
     meta["shards"] = [{"index": d["shard"]["index"], "command": d["command"], "seconds": d["seconds"],
                        "started": d["started"]} for _, d in shards]
-    run.write_run(output_dir, meta, {table: rows for table, rows in out.items()})
+    run.write_run(output_dir, meta, out)
 
 
 def main(argv):

@@ -34,6 +34,10 @@ from run import MEASURED_TREES  # noqa: E402
 # The data file a folder holds names the script whose report it gets.
 RENDERERS = {"run.json.gz": report_hard.markdown_section, "cost.json.gz": cost.markdown_section,
              "alpha.json.gz": alpha_cost.markdown_section}
+# The suites each of those scripts reports (run.py's default suites need report.py's plots and
+# its whole RESULTS.md: not a section of their own).
+SUITES = {"run.json.gz": ("hard", "hard_quick", "hard_power", "pmin", "target"),
+          "cost.json.gz": ("tracing", "shipped", "capacity", "quick"), "alpha.json.gz": ("alpha",)}
 REPORT = "report.md"
 INDEX = "README.md"
 COMMAND = "/usr/bin/python3 scripts/bench/results_data.py"
@@ -165,6 +169,11 @@ def add(name, results, data_dir=DATA_DIR):
         raise ValueError(f"{results}: expected one of {', '.join(n[:-3] for n in RENDERERS)}, found {sources or 'none'}")
     with open(os.path.join(results, sources[0][:-len(".gz")]), encoding="utf-8") as f:
         data = json.load(f)
+    if suite_of(data) not in SUITES[sources[0]]:
+        raise ValueError(f"{results}: a run of suite {suite_of(data)}; {sources[0]} holds one of "
+                         f"{', '.join(SUITES[sources[0]])}")
+    if "shard" in data:
+        raise ValueError(f"{results}: one shard of a run; commit what scripts/bench/merge.py makes of them all")
     folder = os.path.join(data_dir, name)
     os.makedirs(folder, exist_ok=True)
     write_gzip_json(os.path.join(folder, sources[0]), data)
