@@ -1,7 +1,8 @@
 """A benchmark run split into shards (`scripts/bench/run.py --shard i/n`) and joined by
 scripts/bench/merge.py is the run the unsharded command writes: the same tables with the same
 rows in the same order and the same keys, the same settings and references; only what a clock
-measured (frame times, run times) and the output folder's name may differ. Three repeats in two
+measured (frame times, run times), the cache's counters (which hang on the order concurrent
+inserts ran in) and the output folder's name may differ. Three repeats in two
 shards: the merge must interleave them (shard 1 holds seeds 0 and 2)."""
 import csv
 import json
@@ -17,9 +18,11 @@ RUN = os.path.join(SOURCE_DIR, "scripts", "bench", "run.py")
 MERGE = os.path.join(SOURCE_DIR, "scripts", "bench", "merge.py")
 TINY = ["--suite", "quick", "--configs", "Full", "VisCache", "--no-scaling", "--grid-frames", "0", "--frames", "2",
         "--warmup", "1", "--seeds", "3", "--size", "16", "--ref-spp", "8"]
-# What a clock measured, or what names the run's own folder or command.
-TIMED_ROW_KEYS = ("frameMs",)
-TIMED_ROW_PREFIXES = ("gpuMs.",)
+# What a clock measured, or what names the run's own folder or command. The cache's counters
+# too: concurrent inserts race for a table's slots, so how many inserts landed and how many slots
+# a lookup probed vary from run to run (two unsharded runs differ there and in nothing else).
+VARYING_ROW_KEYS = ("frameMs",)
+VARYING_ROW_PREFIXES = ("gpuMs.", "vc.")
 RUN_ONLY_KEYS = ("command", "started", "seconds", "phaseSeconds", "loadAverage", "csv", "shards")
 
 
@@ -27,11 +30,16 @@ def run(*args):
     return subprocess.run([sys.executable, *args], capture_output=True, text=True, timeout=900)
 
 
+def row_keys(row):
+    """A row's columns but the GPU timers (a frame lacks the timer of a pass it skipped)."""
+    return sorted(key for key in row if not key.startswith("gpuMs."))
+
+
 def untimed(row, folder):
-    """The row without clock readings, its capture paths relative to its run's folder."""
+    """The row without what varies from run to run, its capture paths relative to its run's folder."""
     out = {}
     for key, value in row.items():
-        if key in TIMED_ROW_KEYS or key.startswith(TIMED_ROW_PREFIXES):
+        if key in VARYING_ROW_KEYS or key.startswith(VARYING_ROW_PREFIXES):
             continue
         out[key] = value.replace(folder, "<run>") if isinstance(value, str) else value
     return out
@@ -71,6 +79,7 @@ class ShardedRun(unittest.TestCase):
         whole, merged = self.load("whole"), self.load("merged")
         for table in ("frames", "tiles", "images", "grid", "scaling"):
             with self.subTest(table=table):
+                self.assertEqual([row_keys(r) for r in whole[table]], [row_keys(r) for r in merged[table]])
                 self.assertEqual([untimed(r, self.relative("whole")) for r in whole[table]],
                                  [untimed(r, self.relative("merged")) for r in merged[table]])
 
