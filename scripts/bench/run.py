@@ -8,6 +8,8 @@ study (resolution, light count, triangle count, table size).
     PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite modes256  # ReSTIR modes at 256x256
     PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --quick           # smoke run, about a minute
     PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --scenes Pillars --size 64 --no-scaling
+    PYTHONPATH=build/release/bin /usr/bin/python3 scripts/bench/run.py --suite hard --shard 2/4 --output-dir S2
+    /usr/bin/python3 scripts/bench/merge.py --output-dir results/bench-hard S1 S2 S3 S4  # the shards, joined
     /usr/bin/python3 scripts/bench/report.py                                             # -> docs/RESULTS.md + plots
 
 Writes into --output-dir (default results/bench/, for --suite modes256 results/bench-modes256/; not
@@ -836,11 +838,12 @@ def main(argv):
     sweeps = SCALING.get(args.scaling) if args.scaling else None
     jobs = job_list(args, sweeps)
     mine = shard_jobs(jobs, args.shard) if args.shard else jobs
-    scenes = [scene for scene in args.scenes if any(job[0] == scene for job in mine if job != SCALING_JOB)]
+    my_repeats = [job for job in mine if job != SCALING_JOB]
+    scenes = [scene for scene in args.scenes if any(job[0] == scene for job in my_repeats)]
     # The grid pairs with the first seed's ms of the first mode: it goes with that repeat.
     grid_scenes = [scene for scene in scenes if args.grid_frames and (scene, args.modes[0], args.first_seed) in mine]
     # The equal-time frame counts come from the measured ms: guess high (the bar ends at 100 % anyway).
-    progress = Progress(sum(len(configs) * (args.warmup + args.frames) for job in mine if job != SCALING_JOB)
+    progress = Progress(len(my_repeats) * len(configs) * (args.warmup + args.frames)
                         + len(grid_scenes) * 3 * (args.warmup + 2 * args.grid_frames)
                         + (scaling_frames(sweeps) if SCALING_JOB in mine else 0))
     out = {"frames": [], "tiles": [], "images": [], "grid": [], "scaling": []}
@@ -851,7 +854,7 @@ def main(argv):
     progress.restart_clock()
     for scene in scenes:
         t = time.monotonic()
-        repeats = [(mode, seed) for job_scene, mode, seed in (j for j in mine if j != SCALING_JOB) if job_scene == scene]
+        repeats = [(mode, seed) for job_scene, mode, seed in my_repeats if job_scene == scene]
         measure_scene(falcor, graphs, scene, configs, references[scene], args, progress, out, properties, repeats)
         if scene in grid_scenes:
             equal_time_grid(falcor, graphs, scene, configs, references[scene], args, progress, out)
