@@ -15,6 +15,25 @@ VkSamplerAddressMode toVk(SamplerAddress mode) {
     }
 }
 
+/// The sampler of a texture with `levels` mip levels, as glTF's sampler describes it.
+VkSampler createSampler(VkDevice vk, const SamplerDesc& desc, uint32_t levels) {
+    VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    sci.magFilter = desc.magLinear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
+    sci.minFilter = desc.minLinear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
+    sci.mipmapMode = desc.mip == SamplerMip::Linear ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    sci.addressModeU = toVk(desc.addressU);
+    sci.addressModeV = toVk(desc.addressV);
+    sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    sci.minLod = 0.0f;
+    // No mip filter (glTF's NEAREST / LINEAR minification): level 0 only. maxLod 0.25, not 0,
+    // as the Vulkan specification advises for this case: λ is clamped to maxLod before the
+    // magnify-or-minify choice, so 0 would magnify everywhere.
+    sci.maxLod = desc.mip == SamplerMip::None ? 0.25f : float(levels - 1);
+    VkSampler sampler = VK_NULL_HANDLE;
+    checkVk(vkCreateSampler(vk, &sci, nullptr, &sampler), "vkCreateSampler");
+    return sampler;
+}
+
 } // namespace
 
 size_t SampledTexture::texelCount(uint32_t width, uint32_t height, uint32_t levels) {
@@ -72,19 +91,7 @@ std::shared_ptr<SampledTexture> SampledTexture::create(std::shared_ptr<Device> d
     vci.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, levels, 0, 1};
     checkVk(vkCreateImageView(vk, &vci, nullptr, &t->mView), "vkCreateImageView");
 
-    VkSamplerCreateInfo sci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-    sci.magFilter = desc.magLinear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
-    sci.minFilter = desc.minLinear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
-    sci.mipmapMode = desc.mip == SamplerMip::Linear ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
-    sci.addressModeU = toVk(desc.addressU);
-    sci.addressModeV = toVk(desc.addressV);
-    sci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
-    sci.minLod = 0.0f;
-    // No mip filter (glTF's NEAREST / LINEAR minification): level 0 only. maxLod 0.25, not 0,
-    // as the Vulkan specification advises for this case: λ is clamped to maxLod before the
-    // magnify-or-minify choice, so 0 would magnify everywhere.
-    sci.maxLod = desc.mip == SamplerMip::None ? 0.25f : float(levels - 1);
-    checkVk(vkCreateSampler(vk, &sci, nullptr, &t->mSampler), "vkCreateSampler");
+    t->mSampler = createSampler(vk, desc, levels);
 
     auto staging = Buffer::create(device, byteCount, MemoryUsage::Upload, 0, texels);
     device->submitAndWait([&](VkCommandBuffer cmd) {

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <unistd.h>
@@ -178,6 +179,85 @@ uint32_t uniformSize(int glType, const glslang::TType* type) {
     return scalar * count;
 }
 
+/// The reflection of a linked program: workgroup size, storage and uniform blocks, the uniform
+/// block's members and the opaque bindings (samplers, images, acceleration structures).
+ProgramReflection reflectProgram(glslang::TProgram& program, const std::string& virtualName) {
+    ProgramReflection r;
+    for (int i = 0; i < 3; ++i) r.workgroupSize[i] = program.getLocalSize(i);
+    for (int i = 0; i < program.getNumBufferBlocks(); ++i) {
+        const auto& b = program.getBufferBlock(i);
+        r.bindings.push_back({b.name, uint32_t(b.getBinding()), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
+    }
+    int uniformBlockIndex = -1;
+    for (int i = 0; i < program.getNumUniformBlocks(); ++i) {
+        const auto& b = program.getUniformBlock(i);
+        if (uniformBlockIndex >= 0)
+            throwError(virtualName, ": more than one uniform block (", r.uniforms.empty() ? "" : "", b.name,
+                       "); put all uniforms of a program in one std140 block");
+        uniformBlockIndex = i;
+        r.uniformBlockBinding = b.getBinding();
+        r.uniformBlockSize = uint32_t(b.size);
+        r.bindings.push_back({b.name, uint32_t(b.getBinding()), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER});
+    }
+    for (int i = 0; i < program.getNumUniformVariables(); ++i) {
+        const auto& u = program.getUniform(i);
+        const glslang::TType* type = u.getType();
+        if (u.index >= 0) { // a member of the uniform block
+            r.uniforms.push_back({u.name, uint32_t(u.offset), uniformSize(u.glDefineType, type)});
+        } else if (u.getBinding() >= 0) {
+            // An array of samplers is one binding of as many descriptors; its reflected name
+            // may carry the first element's "[0]".
+            std::string name = u.name;
+            if (name.size() > 3 && name.compare(name.size() - 3, 3, "[0]") == 0) name.resize(name.size() - 3);
+            uint32_t count = 1;
+            if (type && type->isArray()) {
+                if (type->isUnsizedArray()) throwError(virtualName, ": '", name, "' is an unsized array; give it a size (a define)");
+                count = uint32_t(type->getCumulativeArraySize());
+            }
+            r.bindings.push_back({name, uint32_t(u.getBinding()), descriptorTypeOf(type), count});
+        }
+    }
+    return r;
+}
+
+/// A cached program, if both its files are there and readable; a corrupt entry is ignored
+/// (warned about) and compiled again.
+std::optional<CompiledShader> readCachedShader(const fs::path& spvPath, const fs::path& jsonPath) {
+    std::string spvBytes, jsonText;
+    if (!(readFile(spvPath, spvBytes) && readFile(jsonPath, jsonText) && spvBytes.size() % 4 == 0 && !spvBytes.empty()))
+        return std::nullopt;
+    try {
+        CompiledShader cached;
+        cached.reflection = reflectionFromJson(nlohmann::json::parse(jsonText));
+        cached.spirv.resize(spvBytes.size() / 4);
+        std::memcpy(cached.spirv.data(), spvBytes.data(), spvBytes.size());
+        cached.fromCache = true;
+        return cached;
+    } catch (const std::exception& e) {
+        logWarning("ignoring corrupt shader cache entry ", jsonPath.string(), ": ", e.what());
+        return std::nullopt;
+    }
+}
+
+/// Writes a program to the cache through unique temporaries renamed into place: concurrent
+/// test processes may fill the same cache. Failing to write only costs a later compile.
+void writeCachedShader(const std::string& cacheDir, const fs::path& spvPath, const fs::path& jsonPath, const CompiledShader& out) {
+    std::error_code ec;
+    fs::create_directories(cacheDir, ec);
+    std::string suffix = ".tmp-" + std::to_string(::getpid());
+    {
+        std::ofstream f(spvPath.string() + suffix, std::ios::binary);
+        f.write(reinterpret_cast<const char*>(out.spirv.data()), std::streamsize(out.spirv.size() * 4));
+    }
+    {
+        std::ofstream f(jsonPath.string() + suffix);
+        f << reflectionToJson(out.reflection).dump();
+    }
+    fs::rename(jsonPath.string() + suffix, jsonPath, ec);
+    if (!ec) fs::rename(spvPath.string() + suffix, spvPath, ec);
+    if (ec) logDebug("shader cache not written (", cacheDir, "): ", ec.message());
+}
+
 } // namespace
 
 ShaderCompiler::ShaderCompiler(std::string shaderDir, std::string cacheDir)
@@ -234,19 +314,9 @@ CompiledShader ShaderCompiler::compileComputeSource(const std::string& source, c
     fs::path jsonPath = mCacheDir.empty() ? fs::path() : fs::path(mCacheDir) / (std::string(keyText) + ".json");
 
     if (!mCacheDir.empty()) {
-        std::string spvBytes, jsonText;
-        if (readFile(spvPath, spvBytes) && readFile(jsonPath, jsonText) && spvBytes.size() % 4 == 0 && !spvBytes.empty()) {
-            try {
-                CompiledShader cached;
-                cached.reflection = reflectionFromJson(nlohmann::json::parse(jsonText));
-                cached.spirv.resize(spvBytes.size() / 4);
-                std::memcpy(cached.spirv.data(), spvBytes.data(), spvBytes.size());
-                cached.fromCache = true;
-                ++mCacheHits;
-                return cached;
-            } catch (const std::exception& e) {
-                logWarning("ignoring corrupt shader cache entry ", jsonPath.string(), ": ", e.what());
-            }
+        if (std::optional<CompiledShader> cached = readCachedShader(spvPath, jsonPath)) {
+            ++mCacheHits;
+            return *cached;
         }
     }
     ++mCacheMisses;
@@ -261,42 +331,7 @@ CompiledShader ShaderCompiler::compileComputeSource(const std::string& source, c
     program.buildReflection(EShReflectionSeparateBuffers | EShReflectionAllBlockVariables);
 
     CompiledShader out;
-    ProgramReflection& r = out.reflection;
-    for (int i = 0; i < 3; ++i) r.workgroupSize[i] = program.getLocalSize(i);
-    for (int i = 0; i < program.getNumBufferBlocks(); ++i) {
-        const auto& b = program.getBufferBlock(i);
-        r.bindings.push_back({b.name, uint32_t(b.getBinding()), VK_DESCRIPTOR_TYPE_STORAGE_BUFFER});
-    }
-    int uniformBlockIndex = -1;
-    for (int i = 0; i < program.getNumUniformBlocks(); ++i) {
-        const auto& b = program.getUniformBlock(i);
-        if (uniformBlockIndex >= 0)
-            throwError(virtualName, ": more than one uniform block (", r.uniforms.empty() ? "" : "", b.name,
-                       "); put all uniforms of a program in one std140 block");
-        uniformBlockIndex = i;
-        r.uniformBlockBinding = b.getBinding();
-        r.uniformBlockSize = uint32_t(b.size);
-        r.bindings.push_back({b.name, uint32_t(b.getBinding()), VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER});
-    }
-    for (int i = 0; i < program.getNumUniformVariables(); ++i) {
-        const auto& u = program.getUniform(i);
-        const glslang::TType* type = u.getType();
-        if (u.index >= 0) { // a member of the uniform block
-            r.uniforms.push_back({u.name, uint32_t(u.offset), uniformSize(u.glDefineType, type)});
-        } else if (u.getBinding() >= 0) {
-            // An array of samplers is one binding of as many descriptors; its reflected name
-            // may carry the first element's "[0]".
-            std::string name = u.name;
-            if (name.size() > 3 && name.compare(name.size() - 3, 3, "[0]") == 0) name.resize(name.size() - 3);
-            uint32_t count = 1;
-            if (type && type->isArray()) {
-                if (type->isUnsizedArray()) throwError(virtualName, ": '", name, "' is an unsized array; give it a size (a define)");
-                count = uint32_t(type->getCumulativeArraySize());
-            }
-            r.bindings.push_back({name, uint32_t(u.getBinding()), descriptorTypeOf(type), count});
-        }
-    }
-
+    out.reflection = reflectProgram(program, virtualName);
     glslang::SpvOptions options;
     options.generateDebugInfo = false;
     options.disableOptimizer = false;
@@ -305,23 +340,7 @@ CompiledShader ShaderCompiler::compileComputeSource(const std::string& source, c
     glslang::GlslangToSpv(*program.getIntermediate(EShLangCompute), out.spirv, &logger, &options);
     if (out.spirv.empty()) throwError(virtualName, ": SPIR-V generation failed: ", logger.getAllMessages());
 
-    if (!mCacheDir.empty()) {
-        std::error_code ec;
-        fs::create_directories(mCacheDir, ec);
-        // Write to unique temporaries and rename: concurrent test processes may fill the same cache.
-        std::string suffix = ".tmp-" + std::to_string(::getpid());
-        {
-            std::ofstream f(spvPath.string() + suffix, std::ios::binary);
-            f.write(reinterpret_cast<const char*>(out.spirv.data()), std::streamsize(out.spirv.size() * 4));
-        }
-        {
-            std::ofstream f(jsonPath.string() + suffix);
-            f << reflectionToJson(r).dump();
-        }
-        fs::rename(jsonPath.string() + suffix, jsonPath, ec);
-        if (!ec) fs::rename(spvPath.string() + suffix, spvPath, ec);
-        if (ec) logDebug("shader cache not written (", mCacheDir, "): ", ec.message());
-    }
+    if (!mCacheDir.empty()) writeCachedShader(mCacheDir, spvPath, jsonPath, out);
     return out;
 }
 
