@@ -412,6 +412,20 @@ def tile_bias(bias, reference_mean, tile):
     return values
 
 
+def references_dir_for(path, args):
+    """Where a scene's references live. A reference is named after its scene's file name, so
+    generated variants in folders of their own (City.gltf at several facade details) would share
+    one name and overwrite each other's references in a run that measures several: each gets a
+    folder of its own, named after its folder and that folder's path. The committed and the hard
+    scenes keep the shared folder."""
+    import hashlib
+    folder = os.path.dirname(os.path.abspath(path))
+    if folder in (os.path.join(ROOT, "Scenes"), os.path.abspath(HARD_SCENE_DIR)):
+        return args.references_dir
+    tag = hashlib.sha256(folder.encode()).hexdigest()[:8]
+    return os.path.join(args.references_dir, f"{os.path.basename(folder)}.{tag}")
+
+
 def reference_for(scene, path, size, args, progress):
     """The reference: two independent DirectLighting halves of ref_spp / 2 samples per pixel
     (seeds REFERENCE_SEED and REFERENCE_SEED + 1) averaged, with the noise they measure
@@ -426,20 +440,20 @@ def reference_for(scene, path, size, args, progress):
                          f"{frames_needed or 1} frame(s)")
     half -= half % per_frame
     t = time.monotonic()
+    directory = references_dir_for(path, args)
 
     def render(seed):
         progress.note(f"reference {scene} {size}x{size}, {half} spp ({per_frame} per frame, seed {seed}) ...")
-        exr, sidecar = make_references.make_reference(path, size, size, half, per_frame, seed,
-                                                      args.references_dir, quiet=True)
+        exr, sidecar = make_references.make_reference(path, size, size, half, per_frame, seed, directory, quiet=True)
         if frames_needed is not None and sidecar["frames"] != frames_needed:
             # The cache is keyed by samples per pixel; an animated reference also needs its frames.
-            exr, sidecar = make_references.make_reference(path, size, size, half, per_frame, seed,
-                                                          args.references_dir, force=True, quiet=True)
+            exr, sidecar = make_references.make_reference(path, size, size, half, per_frame, seed, directory,
+                                                          force=True, quiet=True)
         return exr, sidecar
 
     halves = [render(seed) for seed in (REFERENCE_SEED, REFERENCE_SEED + 1)]
     name = make_references.reference_name(path, size, size, 2 * half)
-    return combine_halves(falcor_module(), scene, halves, os.path.join(args.references_dir, name + ".halves.exr"),
+    return combine_halves(falcor_module(), scene, halves, os.path.join(directory, name + ".halves.exr"),
                           args.epsilon, t)
 
 
@@ -474,9 +488,13 @@ def combine_halves(falcor, scene, halves, path, epsilon, start):
 
 
 def captures_dir(args, scene):
-    """Where a scene's captures go: a scene given as a path captures under its file name (joining
-    an absolute path would replace the folder)."""
-    return os.path.join(args.output_dir, "captures", os.path.splitext(os.path.basename(scene))[0])
+    """Where a scene's captures go: a scene given as a path captures under its folder's and file's
+    names (joining an absolute path would replace the folder; the file name alone would put the
+    variants of one scene in one folder)."""
+    if not scene.endswith(".gltf"):
+        return os.path.join(args.output_dir, "captures", scene)
+    folder = os.path.basename(os.path.dirname(os.path.abspath(scene)))
+    return os.path.join(args.output_dir, "captures", folder + "." + os.path.splitext(os.path.basename(scene))[0])
 
 
 def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out, properties, repeats):
@@ -495,6 +513,8 @@ def measure_scene(falcor, graphs, scene, configs, reference, args, progress, out
         runners = [Runner(falcor, graphs, path, args.size, c, seed, mode, ref_abs, args.epsilon) for c in configs]
         reference.setdefault("triangles", runners[0].m.scene_triangle_count)
         reference.setdefault("lights", runners[0].m.scene_light_count)
+        # The VisCache pass's fallback decides from the triangles and this (scripts/bench/report_fallback.py).
+        reference.setdefault("boxCrossings", runners[0].m.scene_box_crossings)
         for r in runners:
             properties.setdefault(r.name, {}).setdefault(mode, r.properties())
         for _ in range(args.warmup):
