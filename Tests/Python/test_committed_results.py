@@ -1,7 +1,8 @@
 """The measurements committed under docs/data/ (scripts/bench/results_data.py): every folder holds
 a benchmark run's data (*.json.gz, what its script wrote) and the report the docs cite
 (report.md), which must be exactly what the report script makes of that data today, and
-docs/data/README.md must be the index the data gives; so no number in them was edited by hand
+docs/data/README.md must be the index the data gives, and README.md's headline table what
+results_data.headline_table() makes of its runs; so no number in them was edited by hand
 and a change to a report's arithmetic shows here. Whether each run's code is still the current
 code is printed as information (it changes with every commit to the measured folders); with
 VISCACHE_REQUIRE_CURRENT=run1,run2 those runs must be current."""
@@ -58,6 +59,29 @@ class CommittedResults(unittest.TestCase):
             data["frames"][-1]["relMSE"] = float(data["frames"][-1]["relMSE"]) * 1.5
             results_data.write_gzip_json(os.path.join(copy, results_data.data_file(copy)), data)
             self.assertIn(report, results_data.differences(tmp))
+
+    def test_the_readme_headline_is_regenerated_byte_for_byte(self):
+        with open(os.path.join(SOURCE_DIR, "README.md"), encoding="utf-8") as f:
+            block = results_data.readme_block(f.read())
+        self.assertIsNotNone(block, f"README.md: no {results_data.HEADLINE_BEGIN} ... {results_data.HEADLINE_END}")
+        self.assertEqual(block, results_data.headline_table(DATA),
+                         f"README.md's headline table is not what docs/data/ gives: run `{results_data.COMMAND} readme`")
+
+    def test_one_edited_number_in_the_readme_headline_is_seen(self):
+        """A README whose table has one figure changed by hand differs from the regenerated one."""
+        with tempfile.TemporaryDirectory(prefix="viscache-readme-") as tmp:
+            readme = os.path.join(tmp, "README.md")
+            shutil.copy(os.path.join(SOURCE_DIR, "README.md"), readme)
+            self.assertFalse(results_data.readme_differs(readme, DATA))
+            with open(readme, encoding="utf-8") as f:
+                text = f.read()
+            block = results_data.readme_block(text)
+            row = next(line for line in block.splitlines() if line.startswith("| Canopy"))
+            edited = row.replace("0.", "0.9", 1)
+            self.assertNotEqual(edited, row)
+            with open(readme, "w", encoding="utf-8") as f:
+                f.write(text.replace(row, edited, 1))
+            self.assertTrue(results_data.readme_differs(readme, DATA))
 
     def test_adding_a_run_gives_its_committed_folder(self):
         """`add` of a committed run's JSON writes the same data bytes and the same report."""

@@ -161,6 +161,21 @@ def floor_statement(scenes, measures, data):
     return text + "."
 
 
+def bias_verdicts(scenes, measures):
+    """{(scene, config): (rejected, p_Holm)} against the reference and {(scene, config, BASE):
+    ...} paired with unbiased Full: two families in one, Holm over all of them."""
+    tests, p_values = [], []
+    for scene in scenes:
+        for m in measures[scene]:
+            tests.append((scene, m["config"]))
+            p_values.append(m["bias"][3])
+            if m["added"]:
+                tests.append((scene, m["config"], BASE))
+                p_values.append(m["added"][3])
+    rejected, adjusted = stats.holm(p_values, ALPHA)
+    return {key: (rej, adj) for key, rej, adj in zip(tests, rejected, adjusted)}
+
+
 def config_line(c, settings):
     restir = c.get("properties", {}).get("restir")
     return (f"`{c['name']}` (final visibility {c['visibility']}, biasCorrection {c['biasCorrection']}, preset `{c['preset']}`"
@@ -179,18 +194,7 @@ def markdown_section(data, images=None):
     box = data["references"][s["scenes"][0]].get("box", "n/a")
     suite = s.get("suite", "hard")
     power = suite == "hard_power"
-    # Two families in one: each configuration against the reference, and each but Full against
-    # Full (paired); Holm over all of them.
-    tests, p_values = [], []
-    for scene in s["scenes"]:
-        for m in measures[scene]:
-            tests.append((scene, m["config"]))
-            p_values.append(m["bias"][3])
-            if m["added"]:
-                tests.append((scene, m["config"], BASE))
-                p_values.append(m["added"][3])
-    rejected, adjusted = stats.holm(p_values, ALPHA)
-    verdicts = {key: (rej, adj) for key, rej, adj in zip(tests, rejected, adjusted)}
+    verdicts = bias_verdicts(s["scenes"], measures)
     plot = None
     if images and suite in ("hard", "hard_quick"):
         import plots
@@ -253,7 +257,7 @@ def markdown_section(data, images=None):
                f"error of the image mean against the reference ± 95 % interval; detectable: the bias that test "
                f"finds with 90 % power; bias − Full's: the paired difference from unbiased Full in the same repeat "
                f"(the reference's error and much shared noise cancel, so it sees smaller biases); verdicts: "
-               f"Holm-corrected over all {len(p_values)} bias tests of this section at α = {ALPHA}.")
+               f"Holm-corrected over all {len(verdicts)} bias tests of this section at α = {ALPHA}.")
     if plot:
         out += ["", f"![Speed against error on the hard scenes: ms/frame and equal-frame relMSE against unbiased "
                     f"Full per configuration, 95 % intervals; hollow where a bias is detected]"
