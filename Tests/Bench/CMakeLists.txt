@@ -10,6 +10,6 @@ target_link_libraries(CostModelBench PRIVATE VisCacheTestSupport)
 add_executable(VisCacheBench VisCacheBench.cpp)
 target_link_libraries(VisCacheBench PRIVATE VisCacheTestSupport)
 
-# The scale and translation sweep (docs/DESIGN.md, "Scale-free numerics"): prints its table.
+# The scale and translation sweep (docs/DESIGN-NOTES.md, "Scale-free numerics"): prints its table.
 add_executable(ScaleSweepBench ScaleSweepBench.cpp)
 target_link_libraries(ScaleSweepBench PRIVATE VisCacheTestSupport)

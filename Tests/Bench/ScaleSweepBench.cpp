@@ -1,4 +1,4 @@
-// The scale and translation sweep of docs/DESIGN.md ("Scale-free numerics"): for each lighting
+// The scale and translation sweep of docs/DESIGN-NOTES.md ("Scale-free numerics"): for each lighting
 // pipeline, a scene rendered scaled by 1e-18 ... 1e18 and moved 10^2 ... 10^6 scene sizes from
 // the origin, each copy against the x1 render of the same seed, with the noise between seeds at
 // x1 beside it (Tests/GPU/ScaleSweepTests.cpp asserts on the CI subset). Prints markdown rows.

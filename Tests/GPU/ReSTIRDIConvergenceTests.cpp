@@ -233,7 +233,8 @@ std::shared_ptr<Scene> unoccludedManyLightScene(const std::shared_ptr<Device>& d
 // against weights that do not sum to 1: with p̂_c(y_c) standing in for p̂_i(y_c) in the spatial
 // canonical weight it measured -6.72% +- 0.20% and 16 pixels outside 4.5 SE (with the point lights
 // below the lamps; -6.30% +- 0.19% when one lamp still shadowed a light), and without the
-// canonical input's defensive share M_c / M_sum -40.8%; both fail (docs/DESIGN.md, "Pairwise MIS").
+// canonical input's defensive share M_c / M_sum -40.8%; both fail (docs/DESIGN-NOTES.md,
+// "Pairwise MIS").
 TEST_F(ReSTIRDIConvergenceTest, SpatiotemporalPairwiseMatchesTheReferenceWhereEveryLightIsVisible) {
     auto t0 = std::chrono::steady_clock::now();
     auto scene = unoccludedManyLightScene(device);
@@ -523,7 +524,7 @@ INSTANTIATE_TEST_SUITE_P(
                     ConfigurationCase{"SubgroupTracing", "Orbit", true, "RayTraced", true, false, true, "Subgroup"},
                     ConfigurationCase{"PerLaneTracing", "Pillars", false, "RayTraced", true, false, true, "PerLane"},
                     // The cache on candidate visibility too: untested samples stay in the reservoirs
-                    // and reach neighbours and the history (docs/DESIGN.md derives why ray-traced
+                    // and reach neighbours and the history (docs/DESIGN-NOTES.md derives why ray-traced
                     // bias correction keeps that unbiased).
                     ConfigurationCase{"CachedCandidates", "Pillars", false, "RayTraced", true, false, true, "Compacted", "Full", false, true},
                     ConfigurationCase{"CachedCandidates", "Orbit", true, "RayTraced", true, false, true, "Compacted", "Full", false, true},

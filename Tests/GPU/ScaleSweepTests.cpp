@@ -10,7 +10,7 @@
 // What it catches: any length constant in the shaders (ray offsets, shortening, cell sizes,
 // distance bins, guards) that does not scale with the scene. An absolute ray offset of 2^-16
 // made ×0.01 lose 42 % of an emitter-lit scene's light. `ScaleSweepBench` prints the same
-// table with translations pushed until shadows break (docs/DESIGN.md, "Scale-free numerics").
+// table with translations pushed until shadows break (docs/DESIGN-NOTES.md, "Scale-free numerics").
 #include "Scene/SceneImporter.h"
 #include "Support/GpuTest.h"
 #include "Support/ScaleSweep.h"

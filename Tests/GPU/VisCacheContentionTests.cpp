@@ -167,7 +167,7 @@ TEST_F(VisCacheContentionWithEvictionTest, RacingEvictionsKeepEachKeyInOneSlotAn
     // The cases above never fill a bucket. Here 48 keys, drawn at random, share 4 buckets (32
     // slots), so most inserts of a new key evict, with combining on (a combined batch makes a
     // new entry that need not be its bucket's weakest, which the race that puts one key in two
-    // slots needs: docs/DESIGN.md, "Concurrency and pressure"). Every claim and eviction
+    // slots needs: docs/DESIGN-NOTES.md, "Concurrency and pressure"). Every claim and eviction
     // re-checks its bucket and merges a second copy (Table.glsl's mergeDuplicate), the step
     // this run takes through the GPU build.
     constexpr uint32_t kBuckets = 4, kKeys = 48;

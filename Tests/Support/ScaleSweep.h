@@ -1,5 +1,5 @@
 #pragma once
-// The scale and translation sweep (docs/DESIGN.md, "Scale-free numerics"): one seeded scene,
+// The scale and translation sweep (docs/DESIGN-NOTES.md, "Scale-free numerics"): one seeded scene,
 // uniformly scaled with its camera and lights, or moved far from the origin, rendered by each
 // lighting pipeline and compared with the untransformed render. A renderer whose numerics are
 // scale-free renders every copy alike, up to the noise between seeds, which the sweep measures
@@ -95,7 +95,7 @@ struct SweepResult {
 SweepResult runSweep(const std::shared_ptr<Device>& device, RenderContext& ctx, const SceneData& data,
                      SweepPipeline pipeline, const SweepSettings& settings, const std::vector<SweepCopy>& copies,
                      uint32_t seeds);
-/// The row as docs/DESIGN.md's sweep table prints it (markdown).
+/// The row as docs/DESIGN-NOTES.md's sweep table prints it (markdown).
 std::string formatSweepRow(SweepPipeline pipeline, const SweepRow& row);
 std::string sweepTableHeader();
 

@@ -273,7 +273,7 @@ TEST(VisCacheTable, RacingInsertsWithEvictionKeepEachKeyInOneSlotAndAccountForEv
     // bucket scan can miss a copy of its key that another thread just put into a slot it had
     // read already, and evict a later slot for the same key; every claim and eviction therefore
     // re-checks the bucket and merges a second copy (Table.glsl's mergeDuplicate). Between CPU
-    // threads that gap is rare (docs/DESIGN.md, "Concurrency and pressure"), so the next two
+    // threads that gap is rare (docs/DESIGN-NOTES.md, "Concurrency and pressure"), so the next two
     // tests make it happen step by step; this one holds the invariants to real races of
     // claims, updates, evictions and merges. After each round, with no thread running:
     //  - no entry is torn, no key sits in two slots of its bucket;

@@ -39,7 +39,7 @@ float targetVisibilityFactor(Surface s, LightPoint lp) {
 /// candidate the cache believes visible (µ >= 0.5) is tested with the cache's probability p
 /// (one number per subgroup, so skipped tests skip together); one it believes occluded, or
 /// knows nothing about, is always tested, since removing occluded samples before reuse is what
-/// the test is for (skipping those too measured 1.2-3x the relMSE: docs/DESIGN.md). Every
+/// the test is for (skipping those too measured 1.2-3x the relMSE: docs/DESIGN-NOTES.md). Every
 /// traced test is recorded into the table; an untested sample stays in the reservoir and the
 /// final visibility estimate decides. No 1/p weight is needed: the test only ever removes a
 /// sample it found occluded, whose contribution f·V is zero here, and the ray-traced bias
