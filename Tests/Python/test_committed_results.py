@@ -83,6 +83,23 @@ class CommittedResults(unittest.TestCase):
                 f.write(text.replace(row, edited, 1))
             self.assertTrue(results_data.readme_differs(readme, DATA))
 
+    def test_results_md_is_regenerated_byte_for_byte_from_the_committed_runs(self):
+        """docs/RESULTS.md is what report.py makes of docs/data/ alone (results/ plays no part),
+        and one figure edited by hand is seen."""
+        path = os.path.join(SOURCE_DIR, "docs", "RESULTS.md")
+        self.assertFalse(results_data.results_differ(path, DATA),
+                         f"docs/RESULTS.md is not what docs/data/ gives: run `/usr/bin/python3 scripts/bench/report.py`")
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+        for folder in results_data.folders(DATA):
+            self.assertIn(f"data: [docs/data/{os.path.basename(folder)}]", text, "every committed run has its section")
+        with tempfile.TemporaryDirectory(prefix="viscache-results-") as tmp:
+            edited = os.path.join(tmp, "RESULTS.md")
+            row = next(line for line in text.splitlines() if line.startswith("| Canopy"))
+            with open(edited, "w", encoding="utf-8") as f:
+                f.write(text.replace(row, row.replace("0.", "0.9", 1), 1))
+            self.assertTrue(results_data.results_differ(edited, DATA))
+
     def test_adding_a_run_gives_its_committed_folder(self):
         """`add` of a committed run's JSON writes the same data bytes and the same report."""
         folder = results_data.folders(DATA)[0]

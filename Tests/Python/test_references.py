@@ -18,7 +18,7 @@ literals only for the docs and sections they cite) and its `#include "..."` line
   assimp-testmodels package), and ALLOWED, each entry with its reason.
 - A cited section must be a Markdown heading of the doc named: docs/DESIGN.md, "Measuring";
   docs/USAGE.md "RTXDIPass"; docs/DESIGN.md ("Scale-free numerics"); the section "Unbiasedness
-  at full power" of docs/RESULTS.md; with no doc named, the section "Unbiasedness at full
+  at full power" of docs/RESULTS-ARCHIVE.md; with no doc named, the section "Unbiasedness at full
   power" is a heading of docs/ or README.md. It matches ignoring case, formatting and
   surrounding punctuation, or as the heading's beginning up to a word boundary ("What the cache
   costs" cites "What the cache costs: tracing suite"). A paragraph's bold lead is no heading:
@@ -397,7 +397,7 @@ class References(unittest.TestCase):
         # A scan that reads nothing passes everything: it must see the docs and their headings.
         self.assertIn("docs/DESIGN.md", self.repository.texts)
         self.assertIn("what the cache costs", self.repository.headings["docs/DESIGN.md"])
-        self.assertTrue(cites_heading("What the cache costs", self.repository.headings["docs/RESULTS.md"]))
+        self.assertTrue(cites_heading("What the cache costs", self.repository.headings["docs/RESULTS-ARCHIVE.md"]))
         self.assertGreater(len(self.repository.segments), 200)
 
     def test_every_named_file_exists(self):

@@ -1,9 +1,16 @@
 #!/usr/bin/python3
-"""Writes docs/RESULTS.md and its plots (docs/images/*.png) from the results of
-scripts/bench/run.py; nothing in either is typed by hand: rerun both to change them.
+"""Writes the measured results' Markdown; nothing in it is typed by hand.
 
-    /usr/bin/python3 scripts/bench/report.py [--results results/bench] [--modes-results results/bench-modes256]
-                                             [-o docs/RESULTS.md] [--images docs/images]
+    /usr/bin/python3 scripts/bench/report.py     # docs/RESULTS.md and README.md's table, from docs/data/ alone
+
+With no option it writes docs/RESULTS.md and README.md's headline table from the runs committed
+under docs/data/ (scripts/bench/results_data.py; the test test_committed_results checks that this
+regenerates both byte for byte). With --results (or --section) it writes the sections of
+uncommitted runs under results/ and their plots (docs/images/*.png), by default into
+docs/RESULTS-ARCHIVE.md, which holds the sections measured before runs were committed:
+
+    /usr/bin/python3 scripts/bench/report.py --results results/bench [--modes-results results/bench-modes256]
+                                             [-o docs/RESULTS-ARCHIVE.md] [--images docs/images]
 
 Every number is a value or a stated mean of rows of the run's CSV files (summary.py holds the
 rules); the section "ReSTIR modes at 256×256" comes from the run.py --suite modes256 results when
@@ -304,12 +311,16 @@ def load_run(json_path):
 def main():
     start = time.monotonic()
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--results", default=os.path.join(ROOT, "results", "bench"),
-                        help="run.py's --output-dir (default results/bench)")
+    parser.add_argument("--results", default=None,
+                        help="run.py's --output-dir: write the sections of its run (and the runs below) to -o "
+                             "(default results/bench); without --results or --section, docs/RESULTS.md and "
+                             "README.md's headline table are written from the committed runs of docs/data/")
     parser.add_argument("--modes-results", default=os.path.join(ROOT, "results", "bench-modes256"),
                         help="run.py --suite modes256's --output-dir (default results/bench-modes256; "
                              "without a run.json there the section names the command that makes it)")
-    parser.add_argument("-o", "--output", default=os.path.join(ROOT, "docs", "RESULTS.md"))
+    parser.add_argument("-o", "--output", default=os.path.join(ROOT, "docs", "RESULTS-ARCHIVE.md"),
+                        help="the file --results and --section write (default docs/RESULTS-ARCHIVE.md, the sections "
+                             "measured before runs were committed)")
     parser.add_argument("--images", default=None, help="plot folder (default: images/ beside the output)")
     parser.add_argument("--no-dynamic", action="store_true", help="leave out report_dynamic.py's sections")
     parser.add_argument("--hard-results", default=os.path.join(ROOT, "results", "bench-hard"),
@@ -322,6 +333,13 @@ def main():
                         help="regenerate only this section of the existing output from its run (the others "
                              "stay as they were generated, each naming its own run)")
     args = parser.parse_args()
+    if args.results is None and args.section is None:
+        # The committed runs alone: what a clone regenerates with results/ deleted (CI checks it).
+        import results_data
+        results_data.write_results()
+        results_data.write_readme()
+        return
+    args.results = args.results or os.path.join(ROOT, "results", "bench")
     section_results = {"hard": args.hard_results, "power": args.power_results,
                        "hard-foliage": os.path.join(args.cost_results, "bench-hard-foliage"),
                        "alpha-cost": os.path.join(args.cost_results, "bench-alpha"),

@@ -32,6 +32,7 @@ DATA_DIR = os.path.join(ROOT, "docs", "data")
 sys.path.insert(0, HERE)
 import alpha_cost  # noqa: E402
 import cost  # noqa: E402
+import report_fallback  # noqa: E402
 import report_hard  # noqa: E402
 from run import MEASURED_TREES  # noqa: E402
 
@@ -40,7 +41,7 @@ RENDERERS = {"run.json.gz": report_hard.markdown_section, "cost.json.gz": cost.m
              "alpha.json.gz": alpha_cost.markdown_section}
 # The suites each of those scripts reports (run.py's default suites need report.py's plots and
 # its whole RESULTS.md: not a section of their own).
-SUITES = {"run.json.gz": ("hard", "hard_quick", "hard_power", "pmin", "target"),
+SUITES = {"run.json.gz": ("hard", "hard_quick", "hard_power", "pmin", "target", "headline", "fallback"),
           "cost.json.gz": ("tracing", "shipped", "capacity", "quick"), "alpha.json.gz": ("alpha",)}
 REPORT = "report.md"
 INDEX = "README.md"
@@ -75,9 +76,17 @@ def load(folder):
         return json.load(f)
 
 
+# run.py's suites whose report is not report_hard's.
+RUN_RENDERERS = {"fallback": report_fallback.markdown_section}
+
+
 def report_text(folder, data=None):
     """What the folder's report script makes of its data (no plots: those are not committed)."""
-    return RENDERERS[data_file(folder)](load(folder) if data is None else data)
+    data = load(folder) if data is None else data
+    name = data_file(folder)
+    if name == "run.json.gz" and suite_of(data) in RUN_RENDERERS:
+        return RUN_RENDERERS[suite_of(data)](data)
+    return RENDERERS[name](data)
 
 
 def suite_of(data):
@@ -131,6 +140,17 @@ def staleness(data, current):
     return f"code unchanged since `{commit}`"
 
 
+def unchanged_text(data, current):
+    """README's "code unchanged since": yes, or no and which measured folders changed. It depends
+    on the tree it is generated in, so the byte check fails once the code changes: regenerating
+    (`readme`) then says "no" until the headline suite is run again."""
+    trees, dirty = current
+    recorded = data.get("git", {}).get("trees") or {}
+    changed = [f"{t}/" for t in MEASURED_TREES if recorded.get(t) != trees[t] or t in dirty or
+               t in data.get("git", {}).get("dirtyTrees", [])]
+    return "yes" if not changed else f"no ({', '.join(changed)} changed)"
+
+
 def status_lines(data_dir=DATA_DIR, root=ROOT):
     current = current_trees(root)
     return [f"{os.path.basename(folder)}: {staleness(load(folder), current)}" for folder in folders(data_dir)]
@@ -170,6 +190,7 @@ def headline_table(data_dir=DATA_DIR):
     prints them, rounded), beside the same pipeline without the cache and the previous default,
     and the bias verdict of report_hard's Holm-corrected tests; then each run's commit and data."""
     rows, runs = [], []
+    current = current_trees()
     for name in HEADLINE_RUNS:
         folder = os.path.join(data_dir, name)
         data = load(folder)
@@ -197,14 +218,75 @@ def headline_table(data_dir=DATA_DIR):
         s, git = data["settings"], data["git"]
         runs.append(f"{', '.join(scenes)}: {s['width']}×{s['height']}, {s['seeds']} repeats of {s['frames']} frames, "
                     f"commit `{git['commit'][:12]}`" + (" with local changes" if git.get("dirtyFiles") else "")
-                    + f", [docs/data/{name}](docs/data/{name}/{REPORT})")
+                    + f", [docs/data/{name}](docs/data/{name}/{REPORT}); code unchanged since: "
+                    + unchanged_text(data, current))
     out = [HEADLINE_BEGIN,
            "| scene | triangles | shadow rays/px (Full's) | ms/frame ratio | equal-time relMSE ratio | "
            "no cache | previous default | bias (90 %-power detectable) |",
            "|---|---:|---:|---:|---:|---:|---:|---|"] + rows
-    out += ["", "Measured on " + "; ".join(runs) + ". Whether that code is still the current code: "
-            f"`{COMMAND} status`.", HEADLINE_END]
+    out += ["", "Measured on " + "; ".join(runs) + ".", HEADLINE_END]
     return "\n".join(out) + "\n"
+
+
+# docs/RESULTS.md: the committed runs' reports, in this order, each under its own title (a run
+# not listed here follows, titled by its folder's name). Sections measured before runs were
+# committed, with no data behind them, are docs/RESULTS-ARCHIVE.md.
+RESULTS = os.path.join(ROOT, "docs", "RESULTS.md")
+RESULTS_SECTIONS = (("headline", "Headline: the shipped graph against unbiased Full"),
+                    ("fallback-validation", "The fallback on scenes it was not tuned on"),
+                    ("hard-cached-target", "µ in the RIS target: the pipelines side by side on the hard scenes"),
+                    ("cornellbox-cached-target", "The default scene, CornellBox"))
+
+
+def results_text(data_dir=DATA_DIR):
+    """docs/RESULTS.md from the committed runs alone: per run its title, the commit it measured,
+    its run time, whether the code is unchanged since (against this tree: see unchanged_text)
+    and its report, whose own headings move one level down."""
+    current = current_trees()
+    present = {os.path.basename(f): f for f in folders(data_dir)}
+    titled = [(name, title) for name, title in RESULTS_SECTIONS if name in present]
+    titled += [(name, name) for name in sorted(present) if name not in dict(RESULTS_SECTIONS)]
+    out = ["# Measured results", "",
+           f"Generated by `/usr/bin/python3 scripts/bench/report.py` (`{COMMAND} results`) from the committed runs "
+           "in [docs/data/](data/" + INDEX + ") alone, each section from one run's data; do not edit. Every section "
+           "says the commit it measured and whether the code it measured (the tree hashes of "
+           + ", ".join(f"`{t}/`" for t in MEASURED_TREES) + ") is unchanged in this commit. Sections measured "
+           "before runs were committed, with no data behind them, are in [RESULTS-ARCHIVE.md](RESULTS-ARCHIVE.md).",
+           "", "Contents:", ""]
+    out += [f"- [{title}](#{anchor(title)})" for _, title in titled]
+    for name, title in titled:
+        data = load(present[name])
+        git, s = data.get("git", {}), data.get("settings", {})
+        report = report_text(present[name], data)
+        body = "\n".join(("#" + line if line.startswith("#") else line) for line in report.split("\n")[1:])
+        out += ["", f"## {title}", "",
+                f"Measured at commit `{git.get('commit', '?')[:12]}`"
+                + (" with local changes" if git.get("dirtyFiles") else "")
+                + f" (suite `{s.get('suite', '?')}`, run time {data.get('seconds', float('nan')) / 60:.1f} min on "
+                f"{data.get('machine', {}).get('cpu', 'this machine')}); code unchanged since: "
+                + unchanged_text(data, current) + f"; data: [docs/data/{name}](data/{name}/{REPORT}).",
+                body.rstrip("\n")]
+    return "\n".join(out) + "\n"
+
+
+def anchor(title):
+    """GitHub's anchor of a heading: lower case, spaces to hyphens, punctuation dropped."""
+    kept = "".join(c for c in title.lower() if c.isalnum() or c in " -_")
+    return kept.replace(" ", "-")
+
+
+def write_results(path=RESULTS, data_dir=DATA_DIR):
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(results_text(data_dir))
+    print(f"wrote {os.path.relpath(path, ROOT)}")
+
+
+def results_differ(path=RESULTS, data_dir=DATA_DIR):
+    try:
+        with open(path, encoding="utf-8") as f:
+            return f.read() != results_text(data_dir)
+    except OSError:
+        return True
 
 
 def readme_block(text):
@@ -268,6 +350,7 @@ def main(argv):
     sub.add_parser("check", help="exit 1 when a generated file differs from what its data gives")
     sub.add_parser("status", help="per run: has the code it measured changed since?")
     sub.add_parser("readme", help="rewrite README.md's headline table from HEADLINE_RUNS")
+    sub.add_parser("results", help="rewrite docs/RESULTS.md from the committed runs")
     args = parser.parse_args(argv)
     try:
         if args.command == "add":
@@ -276,12 +359,14 @@ def main(argv):
             regenerate()
         elif args.command == "readme":
             write_readme()
+        elif args.command == "results":
+            write_results()
         elif args.command == "check":
             print("\n".join(status_lines()))
-            stale = differences() + ([README] if readme_differs() else [])
+            stale = differences() + ([README] if readme_differs() else []) + ([RESULTS] if results_differ() else [])
             if stale:
                 sys.exit("error: not what the committed data gives (run `" + COMMAND + " regenerate`, for "
-                         "README.md `" + COMMAND + " readme`): "
+                         "README.md `" + COMMAND + " readme`, for docs/RESULTS.md `" + COMMAND + " results`): "
                          + ", ".join(os.path.relpath(p, ROOT) for p in stale))
         else:
             print("\n".join(status_lines()))

@@ -61,6 +61,16 @@ REFERENCE_SEED = make_references.DEFAULT_SEED
 # The hard scenes (Scenes/generate_scenes.py --hard): generated here, never committed.
 HARD_SCENES = ["Canopy", "NightCity", "Gratings", "Fans", "Foliage"]
 HARD_SCENE_DIR = os.path.join(RESULTS, "scenes", "hard")
+# The fallback's check (scripts/bench/report_fallback.py): generated variants of other sizes
+# (City's facade detail: 7.7k to 62k triangles) and light counts, each in a folder of its own
+# under results/ (folder, scene, generate_scenes.py option, value), and committed scenes the
+# rule was not tuned on.
+FALLBACK_SCENE_DIR = os.path.join(RESULTS, "scenes", "fallback")
+FALLBACK_VARIANTS = [("City.detail0.1", "City", "--city-detail", "0.1"), ("City.detail0.2", "City", "--city-detail", "0.2"),
+                     ("City.detail0.4", "City", "--city-detail", "0.4"), ("City.detail0.7", "City", "--city-detail", "0.7"),
+                     ("Pillars.lights1024", "Pillars", "--pillars-lights", "1024")]
+FALLBACK_SCENES = [os.path.relpath(os.path.join(FALLBACK_SCENE_DIR, folder, scene + ".gltf"), ROOT)
+                   for folder, scene, _, _ in FALLBACK_VARIANTS] + ["Sun", "CornellLights", "CornellBox"]
 VISCACHE_LEVELS = 8
 RESTIR_STATS = ["shadowRays", "shadowRays.candidates", "shadowRays.temporal", "shadowRays.spatial",
                 "shadowRays.final", "brdfRays", "sameFrameSkips", "reusedVisibility"]
@@ -105,6 +115,20 @@ SUITES = {
     "pmin": {"scenes": ["Pillars", "Blinds", "City"], "modes": ["Spatiotemporal"], "size": 128, "frames": 32,
              "warmup": 2, "seeds": 3, "ref_spp": 1024, "configs": None, "grid_frames": 0, "scaling": None,
              "output_dir": os.path.join(RESULTS, "bench-pmin")},
+    # The README's headline and the first section of docs/RESULTS.md (committed as docs/data/headline): the
+    # shipped graph against unbiased Full, the same pipeline without the cache, the previous
+    # default (the cache on final visibility only) and RTXDI's final-visibility reuse, on the hard
+    # scenes and the default scene; short enough (about 15 minutes on the 2-core machine) to be
+    # rerun at the end of every change to the renderer.
+    "headline": {"scenes": HARD_SCENES + ["CornellBox"], "modes": ["Spatiotemporal"], "size": 128, "frames": 16,
+                 "warmup": 2, "seeds": 5, "ref_spp": 1024,
+                 "configs": ["Full", "Full.unshadowed", "VisCache", "Reuse", "Shipped"], "grid_frames": 0, "scaling": None,
+                 "output_dir": os.path.join(RESULTS, "bench-headline")},
+    # The fallback rule on scenes it was not tuned on: the cache's pipeline with and without the
+    # cache, and the shipped graph, whose rule picks one (scripts/bench/report_fallback.py).
+    "fallback": {"scenes": FALLBACK_SCENES, "modes": ["Spatiotemporal"], "size": 128, "frames": 16, "warmup": 2,
+                 "seeds": 3, "ref_spp": 1024, "configs": ["Full", "Full.unshadowed", "VisCache.target", "Shipped"],
+                 "grid_frames": 0, "scaling": None, "output_dir": os.path.join(RESULTS, "bench-fallback")},
     # The hard suite's harness test: every scene but Canopy (a million triangles), tiny.
     "hard_quick": {"scenes": ["NightCity", "Gratings", "Fans"], "modes": ["Spatiotemporal"], "size": 32, "frames": 4,
                    "warmup": 1, "seeds": 2, "ref_spp": 32, "configs": None, "grid_frames": 0, "scaling": None,
@@ -169,7 +193,7 @@ def all_configs(graphs, suite="default"):
                 # the shipped graph's shadow rays), in both pipelines.
                 ("Full.unshadowed.noBrdf", "Full", "default", "Pairwise", {"restir": {**unshadowed, "initialBrdfSamples": 0}}),
                 ("VisCache.target.noBrdf", "VisCache", "cached_target", "Pairwise", {"restir": {"initialBrdfSamples": 0}})]
-    if suite.startswith("hard"):
+    if suite.startswith("hard") or suite in ("fallback", "headline"):
         # Unbiased Full traces every final ray; "Full.skip" is Full with only the exact same-frame
         # skip (ReSTIRDI's default, which every other configuration has too); Reuse is RTXDI's
         # final-visibility reuse with its defaults (max age 4 frames, max distance 16 px), alone
@@ -646,7 +670,8 @@ def scene_path(scene):
     """A suite scene name (a hard scene is generated under results/), or a path to a .gltf
     (scaling variants)."""
     if scene.endswith(".gltf"):
-        return scene
+        # A path from the working folder, else from the repository (the fallback suite's).
+        return scene if os.path.isabs(scene) or os.path.exists(scene) else os.path.join(ROOT, scene)
     if scene in HARD_SCENES:
         return os.path.join(HARD_SCENE_DIR, scene + ".gltf")
     return os.path.join(ROOT, "Scenes", scene + ".gltf")
@@ -675,6 +700,16 @@ def generate_hard_scenes(scenes):
                     os.remove(scene_path(s))
         with open(stamp, "w") as f:
             f.write(digest + "\n")
+
+
+def generate_fallback_scenes(scenes):
+    """Writes the fallback suite's variants the run needs and does not have yet (deterministic:
+    an existing file is the file the generator writes)."""
+    for folder, scene, option, value in FALLBACK_VARIANTS:
+        path = os.path.join(FALLBACK_SCENE_DIR, folder, scene + ".gltf")
+        if os.path.relpath(path, ROOT) in scenes and not os.path.exists(path):
+            subprocess.run([sys.executable, os.path.join(ROOT, "Scenes", "generate_scenes.py"), scene, option, value,
+                            "--output-dir", os.path.dirname(path)], check=True, capture_output=True, text=True)
 
 
 def generate_variant(kind, value, directory):
@@ -826,7 +861,7 @@ def parse_args(argv):
     if len(set(args.modes)) != len(args.modes):
         parser.error(f"--modes: a mode named twice in {' '.join(args.modes)}")
     for scene in args.scenes:
-        if scene not in HARD_SCENES and not os.path.exists(scene_path(scene)):
+        if scene not in HARD_SCENES and scene not in FALLBACK_SCENES and not os.path.exists(scene_path(scene)):
             parser.error(f"--scenes: no scene '{scene}' (expected a name of Scenes/*.gltf or a hard scene: "
                          f"{', '.join(HARD_SCENES)})")
     args.output_dir = os.path.abspath(args.output_dir)
@@ -856,6 +891,7 @@ def main(argv):
     import falcor
     start = time.monotonic()
     generate_hard_scenes(args.scenes)
+    generate_fallback_scenes(args.scenes)
     started = time.strftime("%Y-%m-%dT%H:%M:%S%z")
     load_before = load_average()
     git = git_info()  # recorded before rendering: the tree may move on while a long run goes
