@@ -80,16 +80,8 @@ TEST_F(VisCacheDecayTest, AFullPeriodHalvesEveryEntryLikeTheCpuAndClearedEntries
     EXPECT_EQ(clearedKeys, clearedCpu);
 
     // A cleared entry misses on lookup; a halved one is found with its new counts.
-    auto found = Buffer::create(device, uint64_t(kKeys) * 8);
     VisCacheKernels kernels(device);
-    SyntheticRun lookups;
-    lookups.threads = kKeys;
-    lookups.keyCount = kKeys;
-    lookups.salt = kSalt;
-    ctx->begin();
-    kernels.recordLookups(*ctx, *table, lookups, found);
-    ctx->submit();
-    std::vector<uint64_t> words = found->read<uint64_t>();
+    std::vector<uint64_t> words = kernels.lookUpEach(*ctx, *table, kKeys, kSalt);
     uint32_t misses = 0, hits = 0;
     for (uint32_t k = 0; k < kKeys; ++k) {
         uint64_t e = findSyntheticEntry(decayed, k, kSalt, params);

@@ -30,7 +30,7 @@ public:
     static constexpr uint32_t kThreadsPerDispatch = 1u << 21;
 
     explicit VisCacheKernels(std::shared_ptr<Device> device)
-        : mInsert(ComputePass::create(device, "Tests/VisCache/Insert.comp")),
+        : mDevice(device), mInsert(ComputePass::create(device, "Tests/VisCache/Insert.comp")),
           mLookup(ComputePass::create(device, "Tests/VisCache/Lookup.comp")) {}
 
     /// Records one sample per thread of `run` into `table` (as many dispatches as it takes).
@@ -49,6 +49,20 @@ public:
 
     static uint64_t resultWords(const SyntheticRun& run) { return std::min<uint64_t>(run.threads, kThreadsPerDispatch); }
 
+    /// The entry words lookups find for keys 0..keys-1 of key set `salt`, one thread per key
+    /// (at most one dispatch), submitted and read back.
+    std::vector<uint64_t> lookUpEach(RenderContext& ctx, const VisCacheTable& table, uint32_t keys, uint32_t salt) {
+        SyntheticRun run;
+        run.threads = keys;
+        run.keyCount = keys;
+        run.salt = salt;
+        auto found = Buffer::create(mDevice, resultWords(run) * 8);
+        ctx.begin();
+        recordLookups(ctx, table, run, found);
+        ctx.submit();
+        return found->read<uint64_t>();
+    }
+
 private:
     static void record(RenderContext& ctx, ComputePass& pass, const VisCacheTable& table, const SyntheticRun& run) {
         auto& vars = pass.vars();
@@ -64,6 +78,7 @@ private:
         }
     }
 
+    std::shared_ptr<Device> mDevice;
     std::shared_ptr<ComputePass> mInsert;
     std::shared_ptr<ComputePass> mLookup;
 };

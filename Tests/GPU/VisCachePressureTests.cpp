@@ -100,15 +100,7 @@ TEST_P(VisCachePressureTest, BoundedProbingCountedEvictionsAndStrongEntriesSurvi
     EXPECT_EQ(strongIntact, kStrongKeys);
 
     // And they are what lookups find (misses: none).
-    auto found = Buffer::create(device, uint64_t(kStrongKeys) * 8);
-    SyntheticRun lookups;
-    lookups.threads = kStrongKeys;
-    lookups.keyCount = kStrongKeys;
-    lookups.salt = kStrongSalt;
-    ctx->begin();
-    kernels.recordLookups(*ctx, *table, lookups, found);
-    ctx->submit();
-    std::vector<uint64_t> words = found->read<uint64_t>();
+    std::vector<uint64_t> words = kernels.lookUpEach(*ctx, *table, kStrongKeys, kStrongSalt);
     uint32_t hits = 0;
     for (uint32_t k = 0; k < kStrongKeys; ++k) hits += entryTotal(words[k]) == kStrongSamples;
     EXPECT_EQ(hits, kStrongKeys);
