@@ -116,13 +116,12 @@ SUITES = {
              "warmup": 2, "seeds": 3, "ref_spp": 1024, "configs": None, "grid_frames": 0, "scaling": None,
              "output_dir": os.path.join(RESULTS, "bench-pmin")},
     # The README's headline and the first section of docs/RESULTS.md (committed as docs/data/headline): the
-    # shipped graph against unbiased Full, the same pipeline without the cache, the previous
-    # default (the cache on final visibility only) and RTXDI's final-visibility reuse, on the hard
-    # scenes and the default scene; short enough (about 15 minutes on the 2-core machine) to be
-    # rerun at the end of every change to the renderer.
+    # shipped graph against unbiased Full (all_configs says which rows), on the hard scenes and
+    # the default scene; short enough (about 15 minutes on the 2-core machine) to be rerun at the
+    # end of every change to the renderer.
     "headline": {"scenes": HARD_SCENES + ["CornellBox"], "modes": ["Spatiotemporal"], "size": 128, "frames": 16,
                  "warmup": 2, "seeds": 5, "ref_spp": 1024,
-                 "configs": ["Full", "Full.unshadowed", "VisCache", "Reuse", "Shipped"], "grid_frames": 0, "scaling": None,
+                 "configs": None, "grid_frames": 0, "scaling": None,
                  "output_dir": os.path.join(RESULTS, "bench-headline")},
     # The fallback rule on scenes it was not tuned on: the cache's pipeline with and without the
     # cache, and the shipped graph, whose rule picks one (scripts/bench/report_fallback.py).
@@ -193,7 +192,20 @@ def all_configs(graphs, suite="default"):
                 # the shipped graph's shadow rays), in both pipelines.
                 ("Full.unshadowed.noBrdf", "Full", "default", "Pairwise", {"restir": {**unshadowed, "initialBrdfSamples": 0}}),
                 ("VisCache.target.noBrdf", "VisCache", "cached_target", "Pairwise", {"restir": {"initialBrdfSamples": 0}})]
-    if suite.startswith("hard") or suite in ("fallback", "headline"):
+    if suite == "headline":
+        # Every row as a user runs it: the cache's counters off (their cost would be in the
+        # timings). The shipped graph with its fallback (Shipped) and without it (VisCache.target:
+        # the cache kept on every scene); the previous default (the cache on final visibility in
+        # the candidate-test pipeline, its fallback off too); the strongest cache-free unbiased
+        # pipeline; RTXDI's final-visibility reuse (biased).
+        quiet = {"statistics": False}
+        return [("Full", "Full", "default", "RayTraced", {"restir": {"sameFrameSkip": False}}),
+                ("Full.unshadowed", "Full", "default", "Pairwise", {"restir": dict(graphs.UNSHADOWED)}),
+                ("Reuse", "Reuse", "default", "RayTraced"),
+                ("VisCache", "VisCache", "no_cache_selection", "RayTraced", quiet),
+                ("VisCache.target", "VisCache", "cached_target", "Pairwise", quiet),
+                ("Shipped", "VisCache", graphs.SHIPPED["preset"], graphs.SHIPPED["bias_correction"], {"shipped": True})]
+    if suite.startswith("hard") or suite == "fallback":
         # Unbiased Full traces every final ray; "Full.skip" is Full with only the exact same-frame
         # skip (ReSTIRDI's default, which every other configuration has too); Reuse is RTXDI's
         # final-visibility reuse with its defaults (max age 4 frames, max distance 16 px), alone
