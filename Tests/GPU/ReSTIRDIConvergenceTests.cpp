@@ -512,8 +512,9 @@ INSTANTIATE_TEST_SUITE_P(
     // rays' noise is new every frame, so the mean of 12 helps most there (CachedCandidates: 0.86 %
     // for the 24th frame alone). A late frame is what helps elsewhere: once ReSTIR's history
     // is full a frame is half as noisy as the 8th (VisCacheWithCandidateTest: 0.28 % at frame 24, 0.55 %
-    // at frame 8). A run's first frame (its pipelines are created) costs 0.5-0.8 s, a later one
-    // 4-6 ms, so the 16 frames more cost 4-8 s a case. Orbit's, in motion: 0.22-0.57 %.
+    // at frame 8). A frame costs 4-6 ms, so the 16 frames more cost 4-8 s a case
+    // (setting the scene again for a run keeps ReSTIRDI's pipelines: CachedTarget on Pillars
+    // takes 9 s where rebuilding them for every run took 94 s). Orbit's, in motion: 0.22-0.57 %.
     testing::Values(ConfigurationCase{"UnbiasedFull", "Pillars", false, "RayTraced", false, false, true},
                     ConfigurationCase{"UnbiasedFull", "Orbit", true, "RayTraced", false, false, true},
                     ConfigurationCase{"VisCacheWithCandidateTest", "Pillars", false, "RayTraced", true, false, true},

@@ -69,8 +69,10 @@ RenderPassReflection ReSTIRDI::reflect(const CompileData& compileData) {
 
 void ReSTIRDI::setScene(RenderContext&, const std::shared_ptr<Scene>& scene) {
     mScene = scene;
-    for (auto& stage : mStages) stage.pass = nullptr;
-    mStageDefines.clear();
+    // The stages' programs stay: specializeStages rebuilds them where the new scene's defines
+    // differ (its lights, textures, ...), and every resource they read is bound again each frame
+    // (bindStage). A scene set again, as each independent run of the tests does, then costs no
+    // pipeline compile.
     mFrameCount = 0; // reservoirs of another scene mean nothing here
     if (scene) buildEmissiveInstanceMap();
 }
