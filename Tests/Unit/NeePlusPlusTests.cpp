@@ -14,6 +14,22 @@ using namespace viscache::shader;
 
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 
+// NEE++'s matrix is symmetric: a shadow ray from voxel A to voxel B and one from B to A name
+// one pair, in one order.
+TEST(NeePlusPlusRule, APairIsOneEntryFromEitherEnd) {
+    const float n = 16.0f;
+    const vec3 voxels[] = {vec3(0, 0, 0), vec3(15, 15, 15), vec3(3, 7, 1), vec3(7, 3, 1), vec3(1, 0, 2), vec3(0, 1, 2)};
+    for (vec3 a : voxels)
+        for (vec3 b : voxels) {
+            vec3 a1 = a, b1 = b, a2 = b, b2 = a;
+            neePlusPlusOrderPair(a1, b1, n);
+            neePlusPlusOrderPair(a2, b2, n);
+            EXPECT_TRUE(a1 == a2 && b1 == b2) << "(" << a.x << "," << a.y << "," << a.z << ") and (" << b.x << "," << b.y
+                                              << "," << b.z << ") are one pair";
+            EXPECT_TRUE((a1 == a && b1 == b) || (a1 == b && b1 == a)) << "ordering keeps the pair's voxels";
+        }
+}
+
 // NEE++'s rule: p = 1 for a pair without samples or with visible fraction v >= 0.025, else p = v,
 // and the estimate V/p when traced, 0 when not (µ = 0).
 TEST(NeePlusPlusRule, TracesAlwaysAboveItsThresholdAndWithTheVisibleFractionBelow) {

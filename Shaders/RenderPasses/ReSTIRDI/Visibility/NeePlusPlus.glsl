@@ -9,7 +9,8 @@
 /// voxel where the ray leaves the grid, NEE++'s boundary layer). Points outside the bounds
 /// clamp to the boundary voxels. The table quantizes positions at its level-0 cell size (the
 /// VisCache pass runs one level, no jitter, no distance LOD for this rule: ReSTIRDI checks), so
-/// the query carries voxel coordinates scaled by that size, from the table's grid origin.
+/// the query carries voxel centres scaled by that size, from the table's grid origin, the
+/// pair's lower voxel first.
 VisCacheQuery tableRuleQuery(vec3 posW, vec3 N, vec3 dir, float lightDistance) {
     vec3 a = (posW - gNeeGridOrigin.xyz) * gNeeGridScale.xyz;
     vec3 b;
@@ -28,8 +29,10 @@ VisCacheQuery tableRuleQuery(vec3 posW, vec3 N, vec3 dir, float lightDistance) {
     VisCacheQuery q;
     // Voxel centres, one cell apart from the table's grid origin (which it subtracts again).
     vec3 gridOrigin = gVisCacheParams.gridOriginW.xyz;
-    q.posW = gridOrigin + clamp(a, vec3(0.5), last) * cell;
-    q.posB = gridOrigin + clamp(b, vec3(0.5), last) * cell;
+    vec3 va = floor(clamp(a, vec3(0.5), last)), vb = floor(clamp(b, vec3(0.5), last));
+    neePlusPlusOrderPair(va, vb, n); // one entry for both directions
+    q.posW = gridOrigin + (va + 0.5) * cell;
+    q.posB = gridOrigin + (vb + 0.5) * cell;
     q.normalW = N;
     q.dirW = dir;
     q.distance = lightDistance >= FLT_MAX ? kInfiniteDistance : lightDistance;

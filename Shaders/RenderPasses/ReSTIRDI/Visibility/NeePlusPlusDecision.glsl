@@ -32,6 +32,18 @@ VC_FUNC VisCacheDecision neePlusPlusDecide(uint visible, uint total, float u) {
     return d;
 }
 
+/// NEE++'s matrix is symmetric: the voxel pair (A, B) and the pair (B, A) are one entry, so a ray
+/// from either end counts for both. Orders a pair of voxels (integer coordinates in a grid of n
+/// per axis) so that the one of lower linear index comes first.
+VC_FUNC void neePlusPlusOrderPair(VC_INOUT(vec3) a, VC_INOUT(vec3) b, float n) {
+    float ia = a.x + n * (a.y + n * a.z), ib = b.x + n * (b.y + n * b.z);
+    if (ib < ia) {
+        vec3 t = a;
+        a = b;
+        b = t;
+    }
+}
+
 VC_END_NAMESPACE
 
 #endif
