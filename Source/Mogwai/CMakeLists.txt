@@ -8,12 +8,14 @@ set(MOGWAI_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/FrameCapture.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/Mogwai.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/PythonJson.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/FalcorBindings.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/FalcorBindings.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/FalcorSceneBindings.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/MogwaiOptions.cpp)
 
 # pybind11 code must be hidden-visibility (its own requirement for mixing modules), so the
 # shared sources are compiled once per target rather than into a library with other flags.
 add_executable(mogwai ${MOGWAI_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/MogwaiMain.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/MogwaiOptions.cpp ${CMAKE_CURRENT_SOURCE_DIR}/Interrupt.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/Interrupt.cpp)
 target_link_libraries(mogwai PRIVATE VisCacheFramework pybind11::embed)
 set_target_properties(mogwai PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${VISCACHE_BIN_DIR} BUILD_RPATH "$ORIGIN" CXX_VISIBILITY_PRESET hidden)

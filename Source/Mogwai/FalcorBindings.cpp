@@ -2,11 +2,14 @@
 #include "Core/Device.h"
 #include "Core/ImageIO.h"
 #include "Core/Log.h"
+#include "Mogwai/FalcorSceneBindings.h"
 #include "Mogwai/Mogwai.h"
+#include "Mogwai/MogwaiOptions.h"
 #include "Mogwai/PythonJson.h"
 #include "RenderGraph/PluginRegistry.h"
 #include "RenderGraph/RenderGraph.h"
 #include "Scene/Scene.h"
+#include <pybind11/eval.h>
 #include <pybind11/stl.h>
 #include <algorithm>
 #include <cstring>
@@ -42,6 +45,14 @@ Properties toProperties(const py::object& dict, const std::string& owner) {
     return Properties(pythonToJson(dict, owner));
 }
 
+/// Only True or False: pybind11 would also take None or any object with __bool__ for a bool.
+bool boolArgument(const py::object& value, const char* where) {
+    if (!py::isinstance<py::bool_>(value))
+        throw py::type_error(concat(where, ": expected True or False, got '",
+                                    py::str(value.get_type().attr("__name__")).cast<std::string>(), "'"));
+    return value.cast<bool>();
+}
+
 std::string graphName(const py::object& graph, const char* where) {
     if (py::isinstance<RenderGraph>(graph)) return graph.cast<RenderGraph&>().getName();
     if (py::isinstance<py::str>(graph)) return graph.cast<std::string>();
@@ -59,6 +70,18 @@ std::vector<uint64_t> frameList(const py::iterable& frames, const char* where) {
         list.push_back(uint64_t(frame));
     }
     return list;
+}
+
+/// markOutput's mask: a TextureChannelFlags (any int; the graph checks the value), None for RGB.
+TextureChannelFlags channelMask(const py::object& mask, const std::string& output) {
+    if (mask.is_none()) return TextureChannelFlags::RGB;
+    if (!py::isinstance<py::int_>(mask) || py::isinstance<py::bool_>(mask))
+        throw py::type_error(concat("markOutput('", output, "'): mask: expected TextureChannelFlags, got '",
+                                    py::str(mask.get_type().attr("__name__")).cast<std::string>(), "'"));
+    const long long value = mask.cast<long long>();
+    if (value < 0 || value > 0xff)
+        throw py::value_error(concat("markOutput('", output, "'): mask ", value, " is no TextureChannelFlags value"));
+    return static_cast<TextureChannelFlags>(value);
 }
 
 py::dict statisticsToPython(const Mogwai& mogwai) {
@@ -210,7 +233,9 @@ void bindRenderGraph(py::module_& module) {
     }, "name"_a);
     defAliased(graph, "add_edge", "addEdge", &RenderGraph::addEdge, "src"_a, "dst"_a);
     defAliased(graph, "remove_edge", "removeEdge", &RenderGraph::removeEdge, "src"_a, "dst"_a);
-    defAliased(graph, "mark_output", "markOutput", &RenderGraph::markOutput, "name"_a);
+    defAliased(graph, "mark_output", "markOutput", [](RenderGraph& g, const std::string& name, const py::object& mask) {
+        g.markOutput(name, channelMask(mask, name));
+    }, "name"_a, "mask"_a = py::none(), "Marks an output; `mask` (TextureChannelFlags, default RGB) picks what a capture writes.");
     defAliased(graph, "unmark_output", "unmarkOutput", &RenderGraph::unmarkOutput, "name"_a);
     graph.def_property_readonly("passes", &RenderGraph::getPassNames);
     graph.def_property_readonly("outputs", &RenderGraph::getOutputs);
@@ -248,11 +273,26 @@ void bindRunner(py::module_& module) {
     }, "graph"_a);
     capture.def("capture", [](FrameCaptureView& v) { return v.owner->capture(); },
                 "Captures the active graph's marked outputs of the last rendered frame now; returns the paths.");
+    // Falcor 4's name of addFrames.
+    capture.def("frames", [](FrameCaptureView& v, const py::object& graph, const py::iterable& frames) {
+        v.owner->frameCapture().addFrames(graphName(graph, "frameCapture.frames"), frameList(frames, "frameCapture.frames"));
+    }, "graph"_a, "frames"_a, "Falcor 4's name of addFrames.");
+    capture.def_property("captureAllOutputs", [](const FrameCaptureView& v) { return v.owner->frameCapture().captureAllOutputs(); },
+                         [](FrameCaptureView& v, const py::object& all) {
+                             v.owner->frameCapture().setCaptureAllOutputs(boolArgument(all, "frameCapture.captureAllOutputs"));
+                         }, "Also capture every unmarked output of the executed passes (as RGB).");
 
     py::class_<Mogwai, std::shared_ptr<Mogwai>> mogwai(module, "Mogwai",
         "The headless runner; in a mogwai script it is the predefined `m`.");
     mogwai.def(py::init(&createMogwai), "width"_a = 256, "height"_a = 256, "validation"_a = false);
-    defAliased(mogwai, "load_scene", "loadScene", &Mogwai::loadScene, "path"_a);
+    defAliased(mogwai, "load_scene", "loadScene", &loadSceneWithFlags, "path"_a,
+               "buildFlags"_a = py::int_(0), "Loads a glTF scene; buildFlags (SceneBuilderFlags) change nothing here.");
+    defAliased(mogwai, "unload_scene", "unloadScene", &Mogwai::unloadScene);
+    mogwai.def_property_readonly("scene", &sceneView, "The loaded scene (its `camera`), None without one.");
+    mogwai.def("script", [](Mogwai&, const std::string& path) { runScriptFile(path); }, "path"_a, "Runs a Python script file in the script namespace (Falcor's m.script).");
+    mogwai.def_property("ui", &Mogwai::uiEnabled, [](Mogwai& m, const py::object& show) {
+        m.setUiEnabled(boolArgument(show, "m.ui"));
+    }, "Falcor's UI switch: there is no window here, so it is only remembered (default False).");
     defAliased(mogwai, "add_graph", "addGraph", &Mogwai::addGraph, "graph"_a);
     defAliased(mogwai, "remove_graph", "removeGraph", [](Mogwai& m, const py::object& graph) {
         m.removeGraph(graphName(graph, "removeGraph"));
@@ -347,6 +387,21 @@ std::shared_ptr<Device> currentDevice() {
     return device;
 }
 
+void runScriptFile(const std::string& path) {
+    checkScriptFile(path);
+    py::dict globals = py::module_::import("__main__").attr("__dict__");
+    // A nested script sees its own __file__; the outer script's is back once it returns.
+    py::object outerFile = globals.contains("__file__") ? py::object(globals["__file__"]) : py::object();
+    globals["__file__"] = path;
+    try {
+        py::eval_file(path, globals);
+    } catch (...) {
+        if (outerFile) globals["__file__"] = outerFile;
+        throw;
+    }
+    if (outerFile) globals["__file__"] = outerFile;
+}
+
 void bindFalcor(py::module_& module) {
     module.doc() = "VisCache's Falcor-compatible render-graph API.";
     // viscache errors become falcor.FalcorError (a RuntimeError) with their context message,
@@ -354,6 +409,7 @@ void bindFalcor(py::module_& module) {
     py::register_exception<Exception>(module, "FalcorError", PyExc_RuntimeError);
     module.attr(kDeviceAttribute) = py::none();
     bindDevice(module);
+    bindFalcorScene(module);
     bindRenderGraph(module);
     bindRunner(module);
     bindUtilities(module);

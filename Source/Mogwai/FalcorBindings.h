@@ -4,6 +4,7 @@
 // importable extension module built into bin/.
 #include <pybind11/pybind11.h>
 #include <memory>
+#include <string>
 
 namespace viscache {
 
@@ -19,5 +20,11 @@ void bindFalcor(pybind11::module_& module);
 void setCurrentDevice(const std::shared_ptr<Device>& device);
 /// The current device; without one, creates a default device (validation from VISCACHE_VALIDATION).
 std::shared_ptr<Device> currentDevice();
+
+/// Runs the Python file `path` in __main__'s namespace with __file__ set to it (the runner's
+/// -s and Falcor's m.script(path), which runs a script from within another). Throws
+/// viscache::Exception for a path that is no readable file, py::error_already_set for what
+/// the script raises (SystemExit included: a nested exit() ends the run).
+void runScriptFile(const std::string& path);
 
 } // namespace viscache

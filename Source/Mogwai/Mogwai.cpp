@@ -35,8 +35,18 @@ void Mogwai::loadScene(const std::string& path) {
     std::shared_ptr<Scene> scene = Scene::load(mDevice, path, mImportOptions);
     mScene = scene;
     mScenePath = path;
+    mCameraLens = CameraLens{};
     for (const auto& graph : mGraphs) graph->setScene(*mContext, mScene);
     logInfo("loaded scene ", path, " (", scene->triangleCount(), " triangles, ", scene->loadMs(), " ms)");
+}
+
+void Mogwai::unloadScene() {
+    // A frame still in flight may read the scene's buffers.
+    mDevice->waitIdle();
+    mScene = nullptr;
+    mScenePath.clear();
+    mCameraLens = CameraLens{};
+    for (const auto& graph : mGraphs) graph->setScene(*mContext, nullptr);
 }
 
 void Mogwai::addGraph(const std::shared_ptr<RenderGraph>& graph) {

@@ -25,6 +25,16 @@ struct FrameStatistics {
     double shadowRays = 0.0;
 };
 
+/// What Falcor's camera has and this renderer's pinhole camera does not model: kept per loaded
+/// scene so that scripts read back what they set (m.scene.camera), with Falcor's defaults.
+struct CameraLens {
+    float frameHeight = 24.0f;       ///< film height in mm: with the focal length, the field of view
+    float focalDistance = 10000.0f;  ///< scene units; no depth of field here
+    float apertureRadius = 0.0f;     ///< scene units; 0 is the pinhole that is rendered
+    float shutterSpeed = 0.004f;     ///< seconds; exposure is the ToneMapper's
+    float isoSpeed = 100.0f;
+};
+
 /// The headless runner (Falcor's Mogwai without a window): one device and render context, an
 /// optional scene, the graphs added by scripts (one of them active), a clock and frame capture.
 /// The `mogwai` executable and the Python type falcor.Mogwai both drive this class.
@@ -42,7 +52,15 @@ public:
     /// How later loadScene() calls import (e.g. allowFilesOutsideSceneFolder, --allow-outside-files).
     void setImportOptions(const ImportOptions& options) { mImportOptions = options; }
     void loadScene(const std::string& path);
+    /// Falcor's unloadScene: the graphs render without a scene (their outputs cleared).
+    void unloadScene();
     std::shared_ptr<Scene> scene() const { return mScene; }
+    /// The loaded scene's camera lens (reset to Falcor's defaults by each loadScene).
+    CameraLens& cameraLens() { return mCameraLens; }
+
+    /// Falcor's m.ui: there is no window, so it is only remembered.
+    bool uiEnabled() const { return mUiEnabled; }
+    void setUiEnabled(bool enabled) { mUiEnabled = enabled; }
     /// The path given to loadScene ("" without a scene).
     const std::string& scenePath() const { return mScenePath; }
 
@@ -84,6 +102,8 @@ private:
     uvec2 mFrameDims;
     std::shared_ptr<Scene> mScene;
     std::string mScenePath;
+    CameraLens mCameraLens;
+    bool mUiEnabled = false;
     std::vector<std::shared_ptr<RenderGraph>> mGraphs;
     std::shared_ptr<RenderGraph> mActiveGraph;
     Clock mClock;

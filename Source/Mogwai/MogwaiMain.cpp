@@ -4,6 +4,7 @@
 // stderr (a full traceback for Python errors) and exit code 1; bad flags exit with 2.
 #include "Core/Device.h"
 #include "Core/Log.h"
+#include "Core/LogOutput.h"
 #include "Mogwai/FalcorBindings.h"
 #include "Mogwai/Interrupt.h"
 #include "Mogwai/Mogwai.h"
@@ -61,6 +62,15 @@ int exitStatusOfCode(py::handle code, const std::string& path) {
     return status;
 }
 
+/// Falcor runs scripts with the working directory on the import path, so that a test run in
+/// its own folder imports its neighbours (`from graphs.X import ...`); the embedded interpreter
+/// does not put it there by itself.
+void putWorkingDirectoryOnImportPath() {
+    py::list path = py::module_::import("sys").attr("path");
+    py::object cwd = py::module_::import("os").attr("getcwd")();
+    if (!path.contains(cwd)) path.insert(0, cwd);
+}
+
 /// Runs the script in __main__ with `m` defined. Python errors print their traceback and
 /// become exit code 1; SystemExit ends the run with the status python3 would give (Falcor
 /// scripts end with exit()).
@@ -71,8 +81,8 @@ ScriptResult runScript(const std::string& path, const std::shared_ptr<Mogwai>& m
         setCurrentDevice(mogwai->device());
         py::dict globals = py::module_::import("__main__").attr("__dict__");
         globals["m"] = py::cast(mogwai);
-        globals["__file__"] = path;
-        py::eval_file(path, globals);
+        putWorkingDirectoryOnImportPath();
+        runScriptFile(path);
         flushPythonStreams();
     } catch (py::error_already_set& e) {
         result.exitRequested = true;
@@ -88,7 +98,7 @@ ScriptResult runScript(const std::string& path, const std::shared_ptr<Mogwai>& m
                 result.exitCode = 1;
             }
         } else {
-            std::cerr << "error: script '" << path << "' failed:" << std::endl;
+            logAlways(concat("error: script '", path, "' failed:"));
             e.restore();  // hands the exception back to Python so PyErr_Print shows the full traceback
             PyErr_Print();
             flushPythonStreams();
@@ -197,6 +207,21 @@ int run(const MogwaiOptions& options) {
     return script.exitCode;
 }
 
+/// Opens the log file, then says which of Falcor's options were accepted without effect.
+void startLog(const MogwaiOptions& options) {
+    if (!options.logFile.empty()) setLogFile(options.logFile);
+    for (const std::string& note : options.notes) logWarning(note);
+}
+
+/// Falcor's --list-gpus: one line per device, then exit.
+int listGpus(const MogwaiOptions& options) {
+    DeviceDesc desc;
+    desc.enableValidation = options.validation;
+    std::shared_ptr<Device> device = Device::create(desc);
+    std::printf("GPU 0: %s\n", device->name().c_str());
+    return 0;
+}
+
 } // namespace
 } // namespace viscache
 
@@ -212,15 +237,17 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "mogwai: %s\n%s", e.message.c_str(), kMogwaiUsage);
         return 2;
     }
-    setLogVerbosity(static_cast<LogLevel>(options.verbosity));
+    setLogVerbosity(logLevelOfVerbosity(options.verbosity));
     try {
+        startLog(options);
+        if (options.listGpus) return listGpus(options);
         return run(options);
     } catch (const Exception& e) {
-        std::fprintf(stderr, "error: %s\n", e.what());
+        logAlways(concat("error: ", e.what()));
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "error: %s\n", e.what());
+        logAlways(concat("error: ", e.what()));
     } catch (...) {
-        std::fprintf(stderr, "error: unknown exception\n");
+        logAlways("error: unknown exception");
     }
     return 1;
 }

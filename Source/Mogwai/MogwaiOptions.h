@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace viscache {
 
@@ -14,14 +15,24 @@ struct MogwaiOptions {
     uint32_t width = 256; // small default: every pixel costs real CPU time on lavapipe
     uint32_t height = 256;
     std::optional<uint64_t> frames;
-    int verbosity = static_cast<int>(LogLevel::Warning);
+    /// Falcor's scale: 0 nothing, 1 fatal errors, 2 errors, 3 warnings, 4 info, 5 debug. The
+    /// default stays at warnings (Falcor's is 4): a headless run is quiet unless asked.
+    int verbosity = 3;
     std::string outputDir;
+    std::string logFile;        ///< -l, --logfile: every log line is also written there
     bool validation = false;
     bool allowOutsideFiles = false; ///< --allow-outside-files: a scene's files may lie outside its folder
+    bool listGpus = false;      ///< --list-gpus: print the devices and exit, as Falcor does
+    /// One line per Falcor option that was accepted but changes nothing here, saying why; the
+    /// runner logs them as warnings once the log file is open.
+    std::vector<std::string> notes;
 };
 
 /// The --help text.
 extern const char* const kMogwaiUsage;
+
+/// The log level a Falcor verbosity (0..5) stands for.
+LogLevel logLevelOfVerbosity(int verbosity);
 
 /// A bad command line: the runner prints the message and the usage, and exits with 2.
 struct UsageError {

@@ -24,6 +24,20 @@ std::string describeFields(const RenderPassReflection& reflection) {
     return list.empty() ? std::string("(it declares no fields)") : "(its fields: " + list + ")";
 }
 
+/// Falcor's frame capture writes one channel, RGB or RGBA; it skips other masks, which here are
+/// refused where they are given instead.
+bool isCapturableMask(TextureChannelFlags mask) {
+    switch (mask) {
+    case TextureChannelFlags::Red:
+    case TextureChannelFlags::Green:
+    case TextureChannelFlags::Blue:
+    case TextureChannelFlags::Alpha:
+    case TextureChannelFlags::RGB:
+    case TextureChannelFlags::RGBA: return true;
+    default: return false;
+    }
+}
+
 std::string joinArrow(const std::vector<std::string>& passes) {
     std::string joined;
     for (const std::string& pass : passes) joined += (joined.empty() ? "" : " -> ") + pass;
@@ -200,16 +214,25 @@ void RenderGraph::removeEdge(const std::string& src, const std::string& dst) {
     invalidate();
 }
 
-void RenderGraph::markOutput(const std::string& name) {
+void RenderGraph::markOutput(const std::string& name, TextureChannelFlags mask) {
     const auto [passName, fieldName] = splitName(name, true);
     const std::string context = concat("markOutput('", name, "')");
+    if (!isCapturableMask(mask))
+        fail(context, ": mask ", uint32_t(mask), " is not one a capture writes; expected TextureChannelFlags Red, Green, "
+             "Blue, Alpha, RGB or RGBA");
     findPass(passName, context.c_str());
     const RenderPassReflection& reflection = reflectForEditing(passName);
     const auto* field = reflection.findField(fieldName);
     if (!field) fail(context, ": pass '", passName, "' has no field '", fieldName, "' ", describeFields(reflection));
     if (!field->isOutput()) fail(context, ": '", name, "' is an ", kindName(field->kind), " field, not an output");
-    if (std::find(mOutputs.begin(), mOutputs.end(), name) != mOutputs.end()) return;
+    if (std::find(mOutputs.begin(), mOutputs.end(), name) != mOutputs.end()) {
+        // Another mask of a marked output: the texture is the same, nothing to recompile.
+        std::vector<TextureChannelFlags>& masks = mOutputMasks[name];
+        if (std::find(masks.begin(), masks.end(), mask) == masks.end()) masks.push_back(mask);
+        return;
+    }
     mOutputs.push_back(name);
+    mOutputMasks[name] = {mask}; // an earlier marking of the same name (since unmarked) is forgotten
     invalidate();
 }
 
@@ -217,10 +240,24 @@ void RenderGraph::unmarkOutput(const std::string& name) {
     auto it = std::find(mOutputs.begin(), mOutputs.end(), name);
     if (it == mOutputs.end()) fail("unmarkOutput('", name, "'): it is not a marked output");
     mOutputs.erase(it);
+    mOutputMasks.erase(name);
     invalidate();
 }
 
 std::vector<std::string> RenderGraph::getOutputs() const { return mOutputs; }
+
+std::vector<TextureChannelFlags> RenderGraph::getOutputMasks(const std::string& name) const {
+    auto it = mOutputMasks.find(name);
+    if (it == mOutputMasks.end() || std::find(mOutputs.begin(), mOutputs.end(), name) == mOutputs.end())
+        fail("getOutputMasks('", name, "'): it is not a marked output");
+    return it->second;
+}
+
+std::vector<std::string> RenderGraph::getAvailableOutputs() const {
+    std::vector<std::string> names;
+    for (const auto& [name, texture] : mResources) names.push_back(name);
+    return names;
+}
 
 void RenderGraph::setScene(RenderContext& ctx, const std::shared_ptr<Scene>& scene) {
     mScene = scene;

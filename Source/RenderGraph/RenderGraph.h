@@ -9,6 +9,10 @@
 
 namespace viscache {
 
+/// Falcor's TextureChannelFlags: which channels of a marked output a capture writes. Captures
+/// take one channel (Red, Green, Blue, Alpha), RGB or RGBA, as Falcor's frame capture does.
+enum class TextureChannelFlags : uint32_t { None = 0, Red = 1, Green = 2, Blue = 4, Alpha = 8, RGB = 7, RGBA = 15 };
+
 /// A graph of render passes (Falcor's RenderGraph). Data edges "A.out" -> "B.in" connect
 /// channels; execution edges "A" -> "B" only order passes. Compilation keeps the passes that
 /// feed a marked output (or are joined to those by execution edges), orders them
@@ -41,9 +45,18 @@ public:
     void addEdge(const std::string& src, const std::string& dst);
     void removeEdge(const std::string& src, const std::string& dst);
 
-    void markOutput(const std::string& name);
+    /// Marks "Pass.field" as an output; marking it again with another mask adds the mask (Falcor:
+    /// one output, captured once per mask). Throws on an unknown field or a mask other than one
+    /// channel, RGB or RGBA.
+    void markOutput(const std::string& name, TextureChannelFlags mask = TextureChannelFlags::RGB);
+    /// Unmarks the output with all its masks.
     void unmarkOutput(const std::string& name);
     std::vector<std::string> getOutputs() const;
+    /// The masks a marked output was marked with, in the order they were first given.
+    std::vector<TextureChannelFlags> getOutputMasks(const std::string& name) const;
+    /// Every output field of the passes the last compile kept, marked or not (what Falcor's
+    /// captureAllOutputs writes); empty before the first compile.
+    std::vector<std::string> getAvailableOutputs() const;
 
     void setScene(RenderContext& ctx, const std::shared_ptr<Scene>& scene);
     std::shared_ptr<Scene> getScene() const { return mScene; }
@@ -120,6 +133,7 @@ private:
     std::vector<DataEdge> mDataEdges;
     std::set<std::pair<std::string, std::string>> mExecutionEdges;
     std::vector<std::string> mOutputs;
+    std::map<std::string, std::vector<TextureChannelFlags>> mOutputMasks; ///< per marked output
     std::shared_ptr<Scene> mScene;
     /// Passes added after setScene(): they receive the scene at the next compile, which is the
     /// first point where a RenderContext is at hand.

@@ -39,7 +39,7 @@ fs::path gFixture; ///< absolute, for removal at exit; the checks use paths rela
 bool operator==(const MogwaiOptions& a, const MogwaiOptions& b) {
     return a.script == b.script && a.scene == b.scene && a.width == b.width && a.height == b.height &&
            a.frames == b.frames && a.verbosity == b.verbosity && a.outputDir == b.outputDir &&
-           a.validation == b.validation;
+           a.validation == b.validation && a.logFile == b.logFile && a.listGpus == b.listGpus;
 }
 
 /// The options as one canonical command line ("--flag=value" for every value).
@@ -51,6 +51,8 @@ std::vector<std::string> canonicalArguments(const MogwaiOptions& o) {
     if (o.frames) args.push_back("--frames=" + std::to_string(*o.frames));
     if (!o.outputDir.empty()) args.push_back("--output-dir=" + o.outputDir);
     if (o.validation) args.push_back("--validation");
+    if (!o.logFile.empty()) args.push_back("--logfile=" + o.logFile);
+    if (o.listGpus) args.push_back("--list-gpus");
     return args;
 }
 
@@ -66,7 +68,7 @@ void checkOptions(const MogwaiOptions& options) {
     if (options.width < 1 || options.width > 16384 || options.height < 1 || options.height > 16384)
         finding("frame size outside 1..16384 accepted");
     if (options.frames && *options.frames > (1u << 30)) finding("--frames above 2^30 accepted");
-    if (options.verbosity < 0 || options.verbosity > 3) finding("verbosity outside 0..3 accepted");
+    if (options.verbosity < 0 || options.verbosity > 5) finding("verbosity outside Falcor's 0..5 accepted");
     MogwaiOptions again;
     try {
         if (!parse(canonicalArguments(options), again)) finding("the canonical spelling parsed as --help");

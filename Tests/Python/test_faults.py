@@ -271,7 +271,13 @@ class BadCommandLine(unittest.TestCase):
             (["--width", "99999999999999999999999"],
              "mogwai: --width: expected an integer in 1..16384, got '99999999999999999999999'"),
             (["-s"], "mogwai: -s: missing value"),
-            (["-v", "7"], "mogwai: -v: expected an integer in 0..3, got '7'"),
+            (["-v", "7"], "mogwai: -v: expected an integer in 0..5, got '7'"),
+            (["--device-type", "metal"], "mogwai: --device-type: expected 'vulkan' or 'd3d12' (Falcor's device types), "
+                                          "got 'metal'"),
+            (["--gpu", "1"], "mogwai: --gpu: expected an integer in 0..0, got '1'"),
+            (["--logfile="], "mogwai: --logfile: empty file name"),
+            (["--precise=yes"], "mogwai: --precise: takes no value"),
+            (["--device-types", "vulkan"], "mogwai: unknown argument '--device-types'"),
             (["--headless=yes"], "mogwai: --headless: takes no value"),
             (["--output-dir="], "mogwai: --output-dir: empty directory name"),
         ]

@@ -1,0 +1,336 @@
+"""Falcor's image-test flow and the Mogwai command line and script API it relies on.
+
+The Falcor-style tests in scripts/image_tests/ (our own, in the shape of Falcor's: a helper one
+folder up, graphs imported from `graphs/`, `m.script` from a generated file) run through the
+runner with the command line Falcor's harness gives it; the other tests cover each option and
+call on its own, and the errors for values that are wrong."""
+import math
+import os
+import tempfile
+import unittest
+
+import numpy
+
+import falcor
+from mogwai_test_support import CORNELL_BOX, DIRECT_LIGHTING, SCRIPTS_DIR, describe, read_exr, run_mogwai
+
+IMAGE_TESTS = os.path.join(SCRIPTS_DIR, "image_tests", "renderpasses")
+HARNESS_FLAGS = ["--device-type", "vulkan", "--headless", "--precise"]
+
+
+def run_image_test(test_name, output_dir, run_only=False):
+    """What the harness does: a generate file that sets the capture folder and runs the test
+    with m.script, Mogwai started in the test's folder with Falcor's flags."""
+    generate = os.path.join(output_dir, "generate.py")
+    with open(generate, "w") as f:
+        if run_only:
+            f.write("import falcor\nfalcor.__dict__['IMAGE_TEST_RUN_ONLY'] = True\n")
+        f.write(f"m.frameCapture.outputDir = r'{output_dir}'\n")
+        f.write(f"m.script(r'{test_name}')\n")
+    log = os.path.join(output_dir, "log.txt")
+    result = run_mogwai(*HARNESS_FLAGS, "--script", os.path.relpath(generate, IMAGE_TESTS), "--logfile", log,
+                        cwd=IMAGE_TESTS)
+    return result, log
+
+
+def captures(folder):
+    return sorted(name for name in os.listdir(folder) if name.endswith((".exr", ".png")))
+
+
+class FalcorImageTests(unittest.TestCase):
+    def test_rtxdi_image_test_runs_and_captures_every_listed_frame(self):
+        with tempfile.TemporaryDirectory() as out:
+            result, log = run_image_test("test_RTXDI.py", out)
+            self.assertEqual(result.returncode, 0, describe(result))
+            self.assertEqual(captures(out), ["default.ToneMappingPass.dst.1.exr", "default.ToneMappingPass.dst.1.png",
+                                             "default.ToneMappingPass.dst.4.exr", "default.ToneMappingPass.dst.4.png"])
+            with open(log) as f:
+                self.assertIn("--precise: accepted without effect", f.read())
+
+    def test_gbuffer_image_test_writes_falcors_file_names_per_mask(self):
+        with tempfile.TemporaryDirectory() as out:
+            result, _ = run_image_test("test_GBufferRT.py", out)
+            self.assertEqual(result.returncode, 0, describe(result))
+            files = captures(out)
+            for run in ("default", "dof", "non-indexed"):
+                for frame in (1, 4):
+                    for name in ("posW", "posW.{}.A", "albedo.{}.RGBA", "linearZ.{}.R", "mvec", "viewW"):
+                        output = name.format(frame) if "{}" in name else f"{name}.{frame}"
+                        self.assertIn(f"{run}.GBufferRT.{output}.exr", files)
+            self.assertIn("no depth of field", result.stderr, "apertureRadius > 0 is warned about")
+            _, _, rgb = read_exr(os.path.join(out, "default.GBufferRT.posW.4.exr"))
+            _, _, alpha = read_exr(os.path.join(out, "default.GBufferRT.posW.4.A.exr"))
+            numpy.testing.assert_array_equal(alpha[..., 0], rgb[..., 3], "the .A capture is the alpha channel")
+            numpy.testing.assert_array_equal(alpha[..., 2], rgb[..., 3])
+            self.assertTrue(numpy.all(alpha[..., 3] == 1.0))
+            _, _, dof = read_exr(os.path.join(out, "dof.GBufferRT.posW.4.exr"))
+            numpy.testing.assert_array_equal(dof, rgb, "the camera stays a pinhole")
+
+    def test_run_only_mode_renders_without_writing_images(self):
+        with tempfile.TemporaryDirectory() as out:
+            result, _ = run_image_test("test_RTXDI.py", out, run_only=True)
+            self.assertEqual(result.returncode, 0, describe(result))
+            self.assertEqual(captures(out), [])
+
+
+class FalcorCommandLine(unittest.TestCase):
+    INEFFECTIVE = [["--silent"], ["--deferred"], ["--precise"], ["--fullscreen"], ["-c"], ["--use-cache"],
+                   ["--rebuild-cache"], ["--debug-shaders"], ["--enable-raytracing-validation"],
+                   ["--shadercache", "cache"], ["-a", "attributes.json"], ["--device-type", "d3d12"], ["--gpu", "0"]]
+
+    def test_options_that_change_nothing_are_accepted_with_one_warning_each(self):
+        args = [word for flag in self.INEFFECTIVE for word in flag]
+        result = run_mogwai("--headless", "-d", "vulkan", *args, "--frames", "0")
+        self.assertEqual(result.returncode, 0, describe(result))
+        warnings = [line for line in result.stderr.splitlines() if line.startswith("warning: ")]
+        self.assertEqual(len(warnings), len(self.INEFFECTIVE), describe(result))
+        for flag, line in zip(self.INEFFECTIVE, warnings):
+            self.assertTrue(line.startswith(f"warning: {flag[0]}"), line)
+
+    def test_list_gpus_prints_the_device_and_exits(self):
+        result = run_mogwai("--list-gpus")
+        self.assertEqual(result.returncode, 0, describe(result))
+        self.assertRegex(result.stdout, r"^GPU 0: \S.*\n$")
+
+    def test_logfile_gets_every_log_line_and_the_final_error(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            log = os.path.join(tmp, "log.txt")
+            with open(log, "w") as f:
+                f.write("an earlier run\n")
+            result = run_mogwai("--headless", "--precise", "-l", log, "-S", "/nonexistent/scene.gltf",
+                                "-s", DIRECT_LIGHTING)
+            self.assertEqual(result.returncode, 1, describe(result))
+            with open(log) as f:
+                lines = f.read().splitlines()
+            self.assertEqual(lines[0], "warning: --precise: accepted without effect: "
+                                       "the GLSL shaders have no relaxed-precision mode to turn off")
+            self.assertTrue(lines[-1].startswith("error: /nonexistent/scene.gltf"), lines)
+            self.assertNotIn("an earlier run", lines, "the log file is emptied first, as Falcor does")
+
+    def test_unwritable_logfile_is_one_error_naming_it(self):
+        result = run_mogwai("--headless", "--logfile", "/nonexistent/dir/log.txt", "--frames", "0")
+        self.assertEqual(result.returncode, 1, describe(result))
+        self.assertEqual(result.stderr.strip(), "error: log file '/nonexistent/dir/log.txt': cannot open it for "
+                                                "writing: No such file or directory")
+
+    def test_verbosity_takes_falcors_levels(self):
+        base = ["--headless", "-S", CORNELL_BOX, "--precise", "--frames", "0"]
+        quiet = run_mogwai(*base, "-v", "0")
+        self.assertEqual(quiet.returncode, 0, describe(quiet))
+        self.assertEqual(quiet.stderr, "", "verbosity 0 logs nothing, not even warnings")
+        errors_only = run_mogwai(*base, "-v", "2")
+        self.assertNotIn("warning:", errors_only.stderr)
+        warnings = run_mogwai(*base, "-v", "3")
+        self.assertIn("warning: --precise", warnings.stderr)
+        self.assertNotIn("loaded scene", warnings.stderr)
+        info = run_mogwai(*base, "--verbosity", "4")
+        self.assertIn("loaded scene", info.stderr)
+        self.assertNotIn("debug:", info.stderr)
+
+
+# One runner for the API tests below: creating a device costs more than the tests.
+MOGWAI = falcor.Mogwai(width=32, height=24, validation=True)
+
+
+def gbuffer_graph(name):
+    g = falcor.RenderGraph(name)
+    g.createPass("GBufferRT", "GBufferRT")
+    g.markOutput("GBufferRT.posW")
+    return g
+
+
+class ScriptApi(unittest.TestCase):
+    def setUp(self):
+        MOGWAI.loadScene(CORNELL_BOX)
+
+    def test_ui_is_settable_and_only_takes_a_bool(self):
+        MOGWAI.ui = True
+        self.assertIs(MOGWAI.ui, True)
+        MOGWAI.ui = False
+        self.assertIs(MOGWAI.ui, False)
+        with self.assertRaises(TypeError) as caught:
+            MOGWAI.ui = None
+        self.assertEqual(str(caught.exception), "m.ui: expected True or False, got 'NoneType'")
+
+    def test_script_runs_a_file_in_the_script_namespace_and_names_a_missing_one(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "nested.py")
+            with open(path, "w") as f:
+                f.write("nested_file = __file__\n")
+            MOGWAI.script(path)
+            import __main__
+            self.assertEqual(__main__.nested_file, path)
+            with self.assertRaises(falcor.FalcorError) as caught:
+                MOGWAI.script(os.path.join(tmp, "missing.py"))
+            self.assertEqual(str(caught.exception), f"script '{tmp}/missing.py': cannot open the file")
+
+    def test_camera_pose_and_lens_read_back_what_was_set(self):
+        camera = MOGWAI.scene.camera
+        camera.position = falcor.float3(0.1, 1.0, 3.0)
+        camera.target = [0.0, 1.0, 0.0]
+        camera.up = (0, 1, 0)
+        self.assertEqual(camera.position, falcor.float3(0.1, 1.0, 3.0))
+        self.assertEqual(list(camera.target), [0.0, 1.0, 0.0])
+        camera.focalLength = 35.0
+        self.assertAlmostEqual(camera.focalLength, 35.0, places=4)
+        camera.frameHeight = 12.0
+        self.assertAlmostEqual(camera.focalLength, 35.0, places=4, msg="the film changes, the focal length stays")
+        self.assertAlmostEqual(camera.frameWidth, 12.0 * 32 / 24, places=4)
+        self.assertAlmostEqual(camera.aspectRatio, 32 / 24)
+        camera.nearPlane, camera.farPlane = 0.5, 50.0
+        self.assertEqual((camera.nearPlane, camera.farPlane), (0.5, 50.0))
+        for name, value in (("focalDistance", 3.0), ("apertureRadius", 0.0), ("shutterSpeed", 0.01), ("ISOSpeed", 400.0)):
+            setattr(camera, name, value)
+            self.assertAlmostEqual(getattr(camera, name), value, places=6)
+
+    def test_a_loaded_scene_starts_with_falcors_lens_defaults(self):
+        MOGWAI.scene.camera.focalDistance = 2.0
+        MOGWAI.loadScene(CORNELL_BOX)
+        camera = MOGWAI.scene.camera
+        self.assertEqual((camera.focalDistance, camera.apertureRadius, camera.frameHeight), (10000.0, 0.0, 24.0))
+        self.assertAlmostEqual(camera.shutterSpeed, 0.004)
+        self.assertEqual(camera.ISOSpeed, 100.0)
+
+    def test_wrong_camera_values_are_clear_errors(self):
+        camera = MOGWAI.scene.camera
+        cases = [
+            (lambda: setattr(camera, "focalLength", 0), ValueError, "camera.focalLength: expected a number > 0, got 0"),
+            (lambda: setattr(camera, "apertureRadius", -1), ValueError,
+             "camera.apertureRadius: expected a number >= 0, got -1"),
+            (lambda: setattr(camera, "focalDistance", "far"), TypeError, "camera.focalDistance: expected a number, got 'str'"),
+            (lambda: setattr(camera, "position", (1, 2)), TypeError,
+             "camera.position: expected a float3 or 3 numbers, got (1, 2)"),
+            (lambda: setattr(camera, "target", (0, math.nan, 0)), ValueError,
+             "camera.target[1]: expected a finite number, got nan"),
+            (lambda: setattr(camera, "nearPlane", 5000), ValueError,
+             f"camera.nearPlane: expected less than farPlane ({camera.farPlane:g}), got 5000"),
+            (lambda: setattr(camera, "aspectRatio", 2.0), falcor.FalcorError,
+             "camera.aspectRatio: it follows the frame size here (32/24); call m.resizeFrameBuffer(width, height) "
+             "to change it"),
+        ]
+        for action, exception, message in cases:
+            with self.subTest(message=message):
+                with self.assertRaises(exception) as caught:
+                    action()
+                self.assertEqual(str(caught.exception), message)
+
+    def test_a_camera_of_an_unloaded_scene_says_so(self):
+        camera = MOGWAI.scene.camera
+        MOGWAI.unloadScene()
+        self.assertIsNone(MOGWAI.scene)
+        self.assertEqual(MOGWAI.scenePath, "")
+        with self.assertRaises(falcor.FalcorError) as caught:
+            camera.position
+        self.assertEqual(str(caught.exception),
+                         "m.scene: the scene this object belongs to was unloaded or replaced; read m.scene again")
+
+    def test_graphs_render_without_a_scene_after_unload_scene(self):
+        MOGWAI.addGraph(gbuffer_graph("Unloaded"))
+        MOGWAI.unloadScene()
+        MOGWAI.renderFrame()
+        with tempfile.TemporaryDirectory() as out:
+            MOGWAI.frameCapture.outputDir = out
+            MOGWAI.frameCapture.baseFilename = "Unloaded"
+            path, = MOGWAI.frameCapture.capture()
+            _, _, pixels = read_exr(path)
+            self.assertTrue(numpy.all(pixels == 0.0), "no scene: the G-buffer is cleared")
+        MOGWAI.removeGraph("Unloaded")
+
+    def test_load_scene_takes_scene_builder_flags(self):
+        flags = falcor.SceneBuilderFlags.NonIndexedVertices | falcor.SceneBuilderFlags.UseCache
+        MOGWAI.loadScene(CORNELL_BOX, flags)
+        MOGWAI.loadScene(CORNELL_BOX, buildFlags=falcor.SceneBuilderFlags.Default)
+        self.assertEqual(int(falcor.SceneBuilderFlags.RebuildCache), 0x20000000)
+        with self.assertRaises(ValueError) as caught:
+            MOGWAI.loadScene(CORNELL_BOX, 0x80000)
+        self.assertEqual(str(caught.exception),
+                         f"loadScene('{CORNELL_BOX}'): buildFlags 524288 has bits that are no SceneBuilderFlags")
+        with self.assertRaises(TypeError) as caught:
+            MOGWAI.loadScene(CORNELL_BOX, "NonIndexedVertices")
+        self.assertEqual(str(caught.exception),
+                         f"loadScene('{CORNELL_BOX}'): buildFlags: expected SceneBuilderFlags, got 'str'")
+
+
+class ChannelMasksAndCaptures(unittest.TestCase):
+    def test_texture_channel_flags_have_falcors_values(self):
+        flags = falcor.TextureChannelFlags
+        self.assertEqual([int(flags.Red), int(flags.Green), int(flags.Blue), int(flags.Alpha), int(flags.RGB),
+                          int(flags.RGBA)], [1, 2, 4, 8, 7, 15])
+        self.assertEqual(flags.Red | flags.Green | flags.Blue, flags.RGB)
+
+    def test_masks_other_than_one_channel_rgb_or_rgba_are_refused(self):
+        g = gbuffer_graph("Masks")
+        cases = [
+            (lambda: g.markOutput("GBufferRT.normW", falcor.TextureChannelFlags.Red | falcor.TextureChannelFlags.Green),
+             falcor.FalcorError, "RenderGraph 'Masks': markOutput('GBufferRT.normW'): mask 3 is not one a capture "
+                                 "writes; expected TextureChannelFlags Red, Green, Blue, Alpha, RGB or RGBA"),
+            (lambda: g.markOutput("GBufferRT.normW", "Alpha"), TypeError,
+             "markOutput('GBufferRT.normW'): mask: expected TextureChannelFlags, got 'str'"),
+            (lambda: g.markOutput("GBufferRT.normW", 1 << 20), ValueError,
+             "markOutput('GBufferRT.normW'): mask 1048576 is no TextureChannelFlags value"),
+        ]
+        for action, exception, message in cases:
+            with self.subTest(message=message):
+                with self.assertRaises(exception) as caught:
+                    action()
+                self.assertEqual(str(caught.exception), message)
+        self.assertEqual(g.outputs, ["GBufferRT.posW"], "a refused mask marks nothing")
+
+    def test_capture_all_outputs_and_falcor_4s_frames(self):
+        MOGWAI.loadScene(CORNELL_BOX)
+        g = gbuffer_graph("AllOutputs")
+        MOGWAI.addGraph(g)
+        self.assertIs(MOGWAI.frameCapture.captureAllOutputs, False)
+        MOGWAI.frameCapture.frames(g, [MOGWAI.clock.frame])
+        self.assertEqual(MOGWAI.frameCapture.pending_frames(g), [MOGWAI.clock.frame])
+        with tempfile.TemporaryDirectory() as out:
+            MOGWAI.frameCapture.outputDir = out
+            MOGWAI.frameCapture.baseFilename = "All"
+            frame = MOGWAI.clock.frame
+            MOGWAI.frameCapture.captureAllOutputs = True
+            try:
+                MOGWAI.renderFrame()
+            finally:
+                MOGWAI.frameCapture.captureAllOutputs = False
+            names = captures(out)
+            for channel in ("posW", "normW", "faceNormalW", "albedo", "viewW", "linearZ", "mtlParams", "emissive", "mvec"):
+                self.assertIn(f"All.GBufferRT.{channel}.{frame}.exr", names)
+        with self.assertRaises(TypeError) as caught:
+            MOGWAI.frameCapture.captureAllOutputs = 1
+        self.assertEqual(str(caught.exception), "frameCapture.captureAllOutputs: expected True or False, got 'int'")
+        MOGWAI.removeGraph(g)
+
+
+class FloatVectors(unittest.TestCase):
+    def test_constructors_components_and_arithmetic(self):
+        v = falcor.float3(1, 2, 3)
+        self.assertEqual((v.x, v.y, v.z), (1.0, 2.0, 3.0))
+        self.assertEqual(falcor.float2(), falcor.float2(0, 0))
+        self.assertEqual(falcor.float4(0.5), falcor.float4(0.5, 0.5, 0.5, 0.5))
+        self.assertEqual(falcor.float3([1, 2, 3]), v)
+        self.assertEqual(v + v, falcor.float3(2, 4, 6))
+        self.assertEqual(v * 2.0, 2.0 * v)
+        self.assertEqual(list(-v), [-1.0, -2.0, -3.0])
+        self.assertEqual((len(v), v[-1]), (3, 3.0))
+        v.y = 5
+        self.assertEqual(repr(v), "float3(1.0, 5.0, 3.0)")
+
+    def test_wrong_arguments_are_clear_errors(self):
+        cases = [
+            (lambda: falcor.float3(1, 2), TypeError,
+             "float3(): expected no argument, one number, 3 numbers or a sequence of 3, got 2 arguments"),
+            (lambda: falcor.float3((1, 2)), TypeError, "float3(): expected a float3 or 3 numbers, got (1, 2)"),
+            (lambda: falcor.float2("ab"), TypeError, "float2(): expected a float2 or 2 numbers, got 'ab'"),
+            (lambda: falcor.float4(1, 2, 3, 4, 5), TypeError,
+             "float4(): expected no argument, one number, 4 numbers or a sequence of 4, got 5 arguments"),
+            (lambda: falcor.float3(1, 2, 3)[3], IndexError, "float3 index 3 is outside 0..2"),
+        ]
+        for action, exception, message in cases:
+            with self.subTest(message=message):
+                with self.assertRaises(exception) as caught:
+                    action()
+                self.assertEqual(str(caught.exception), message)
+
+
+if __name__ == "__main__":
+    unittest.main()
