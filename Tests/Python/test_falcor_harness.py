@@ -33,6 +33,15 @@ def run_image_test(test_name, output_dir, run_only=False):
     return result, log
 
 
+def assert_errors(test, cases):
+    """Each (action, exception type, exact message) raises that exception with that message."""
+    for action, exception, message in cases:
+        with test.subTest(message=message):
+            with test.assertRaises(exception) as caught:
+                action()
+            test.assertEqual(str(caught.exception), message)
+
+
 def captures(folder):
     return sorted(name for name in os.listdir(folder) if name.endswith((".exr", ".png")))
 
@@ -208,11 +217,7 @@ class ScriptApi(unittest.TestCase):
              "camera.aspectRatio: it follows the frame size here (32/24); call m.resizeFrameBuffer(width, height) "
              "to change it"),
         ]
-        for action, exception, message in cases:
-            with self.subTest(message=message):
-                with self.assertRaises(exception) as caught:
-                    action()
-                self.assertEqual(str(caught.exception), message)
+        assert_errors(self, cases)
 
     def test_a_camera_of_an_unloaded_scene_says_so(self):
         camera = MOGWAI.scene.camera
@@ -269,11 +274,7 @@ class ChannelMasksAndCaptures(unittest.TestCase):
             (lambda: g.markOutput("GBufferRT.normW", 1 << 20), ValueError,
              "markOutput('GBufferRT.normW'): mask 1048576 is no TextureChannelFlags value"),
         ]
-        for action, exception, message in cases:
-            with self.subTest(message=message):
-                with self.assertRaises(exception) as caught:
-                    action()
-                self.assertEqual(str(caught.exception), message)
+        assert_errors(self, cases)
         self.assertEqual(g.outputs, ["GBufferRT.posW"], "a refused mask marks nothing")
 
     def test_capture_all_outputs_and_falcor_4s_frames(self):
@@ -325,11 +326,7 @@ class FloatVectors(unittest.TestCase):
              "float4(): expected no argument, one number, 4 numbers or a sequence of 4, got 5 arguments"),
             (lambda: falcor.float3(1, 2, 3)[3], IndexError, "float3 index 3 is outside 0..2"),
         ]
-        for action, exception, message in cases:
-            with self.subTest(message=message):
-                with self.assertRaises(exception) as caught:
-                    action()
-                self.assertEqual(str(caught.exception), message)
+        assert_errors(self, cases)
 
 
 if __name__ == "__main__":
