@@ -245,7 +245,7 @@ void bindRenderGraph(py::module_& module) {
     graph.def("__repr__", [](const RenderGraph& g) { return concat("<falcor.RenderGraph '", g.getName(), "'>"); });
 }
 
-void bindRunner(py::module_& module) {
+void bindClock(py::module_& module) {
     py::class_<Clock>(module, "Clock", "Scene time derived from the frame number: time = frame / framerate.")
         .def_property("frame", &Clock::frame, [](Clock& c, int64_t frame) {
             if (frame < 0) throw py::value_error(concat("clock.frame must be >= 0, got ", frame));
@@ -256,31 +256,38 @@ void bindRunner(py::module_& module) {
         .def_property_readonly("paused", &Clock::isPaused)
         .def("pause", &Clock::pause)
         .def("play", &Clock::play);
+}
 
+void bindFrameCapture(py::module_& module) {
     py::class_<FrameCaptureView> capture(module, "FrameCapture",
-                                         "Writes marked outputs to <outputDir>/<baseFilename>.<Pass.field>.<frame>.exr.");
+                                         "Writes marked outputs to <outputDir>/<baseFilename>.<Pass.field>.<frame><mask suffix>.exr.");
     for (const char* name : {"outputDir", "output_dir"})
         capture.def_property(name, [](const FrameCaptureView& v) { return v.owner->frameCapture().outputDir(); },
                              [](FrameCaptureView& v, const std::string& dir) { v.owner->frameCapture().setOutputDir(dir); });
     for (const char* name : {"baseFilename", "base_filename"})
         capture.def_property(name, [](const FrameCaptureView& v) { return v.owner->frameCapture().baseFilename(); },
                              [](FrameCaptureView& v, const std::string& base) { v.owner->frameCapture().setBaseFilename(base); });
-    defAliased(capture, "add_frames", "addFrames", [](FrameCaptureView& v, const py::object& graph, const py::iterable& frames) {
-        v.owner->frameCapture().addFrames(graphName(graph, "frameCapture.addFrames"), frameList(frames, "frameCapture.addFrames"));
-    }, "graph"_a, "frames"_a);
+    // `frames` is Falcor 4's name of addFrames.
+    for (const char* name : {"add_frames", "addFrames", "frames"}) {
+        const std::string where = concat("frameCapture.", name);
+        capture.def(name, [where](FrameCaptureView& v, const py::object& graph, const py::iterable& frames) {
+            v.owner->frameCapture().addFrames(graphName(graph, where.c_str()), frameList(frames, where.c_str()));
+        }, "graph"_a, "frames"_a);
+    }
     capture.def("pending_frames", [](const FrameCaptureView& v, const py::object& graph) {
         return v.owner->frameCapture().pendingFrames(graphName(graph, "frameCapture.pending_frames"));
     }, "graph"_a);
     capture.def("capture", [](FrameCaptureView& v) { return v.owner->capture(); },
                 "Captures the active graph's marked outputs of the last rendered frame now; returns the paths.");
-    // Falcor 4's name of addFrames.
-    capture.def("frames", [](FrameCaptureView& v, const py::object& graph, const py::iterable& frames) {
-        v.owner->frameCapture().addFrames(graphName(graph, "frameCapture.frames"), frameList(frames, "frameCapture.frames"));
-    }, "graph"_a, "frames"_a, "Falcor 4's name of addFrames.");
     capture.def_property("captureAllOutputs", [](const FrameCaptureView& v) { return v.owner->frameCapture().captureAllOutputs(); },
                          [](FrameCaptureView& v, const py::object& all) {
                              v.owner->frameCapture().setCaptureAllOutputs(boolArgument(all, "frameCapture.captureAllOutputs"));
                          }, "Also capture every unmarked output of the executed passes (as RGB).");
+}
+
+void bindRunner(py::module_& module) {
+    bindClock(module);
+    bindFrameCapture(module);
 
     py::class_<Mogwai, std::shared_ptr<Mogwai>> mogwai(module, "Mogwai",
         "The headless runner; in a mogwai script it is the predefined `m`.");
@@ -289,7 +296,8 @@ void bindRunner(py::module_& module) {
                "buildFlags"_a = py::int_(0), "Loads a glTF scene; buildFlags (SceneBuilderFlags) change nothing here.");
     defAliased(mogwai, "unload_scene", "unloadScene", &Mogwai::unloadScene);
     mogwai.def_property_readonly("scene", &sceneView, "The loaded scene (its `camera`), None without one.");
-    mogwai.def("script", [](Mogwai&, const std::string& path) { runScriptFile(path); }, "path"_a, "Runs a Python script file in the script namespace (Falcor's m.script).");
+    mogwai.def("script", [](Mogwai&, const std::string& path) { runScriptFile(path); }, "path"_a,
+               "Runs a Python script file in the script namespace (Falcor's m.script).");
     mogwai.def_property("ui", &Mogwai::uiEnabled, [](Mogwai& m, const py::object& show) {
         m.setUiEnabled(boolArgument(show, "m.ui"));
     }, "Falcor's UI switch: there is no window here, so it is only remembered (default False).");

@@ -96,6 +96,18 @@ class FalcorCommandLine(unittest.TestCase):
         for flag, line in zip(self.INEFFECTIVE, warnings):
             self.assertTrue(line.startswith(f"warning: {flag[0]}"), line)
 
+    def test_enable_debug_layer_is_the_validation_layer(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            probe = os.path.join(tmp, "probe.py")
+            with open(probe, "w") as f:
+                f.write("print('validation', m.device.validation_enabled)\n")
+            for flags, expected in (([], "False"), (["--enable-debug-layer"], "True")):
+                with self.subTest(flags=flags):
+                    result = run_mogwai("--headless", *flags, "-s", probe, "--frames", "0",
+                                        env={"VISCACHE_VALIDATION": "0"})
+                    self.assertEqual(result.returncode, 0, describe(result))
+                    self.assertIn(f"validation {expected}", result.stdout)
+
     def test_list_gpus_prints_the_device_and_exits(self):
         result = run_mogwai("--list-gpus")
         self.assertEqual(result.returncode, 0, describe(result))
