@@ -45,16 +45,26 @@ bool sameCamera(CameraData a, CameraData b) {
     return a.positionW == b.positionW && a.forwardW == b.forwardW && a.rightW == b.rightW && a.upW == b.upW;
 }
 
+/// Whether the hit's instance has the transform it had last frame (a new instance counts as
+/// static: it has no previous frame to move from).
+bool instanceStatic(HitInfo hit) {
+    uint instance = hit.instanceIndex;
+    return instance >= gPrevInstanceCount || gPrevObjectToWorld[instance] == gInstances[instance].objectToWorld;
+}
+
+/// Where the surface point at `posW` was last frame: `posW` itself on a static instance
+/// (exactly, not through a transform round trip).
+vec3 previousPosition(HitInfo hit, vec3 posW) {
+    if (instanceStatic(hit)) return posW;
+    return (gPrevObjectToWorld[hit.instanceIndex] * vec4(objectSpacePosition(hit), 1.0)).xyz;
+}
+
 /// Screen-space motion from this frame to the previous one, in pixels: previous-frame screen
 /// position of the surface point minus the current sample position. Exactly 0 where neither
 /// the camera nor the instance moved (float round-off would otherwise leave ~1e-4 px).
 vec2 motionVector(HitInfo hit, vec3 posW, vec2 samplePos, uvec2 frameDim) {
-    uint instance = hit.instanceIndex;
-    bool instanceKnown = instance < gPrevInstanceCount;
-    mat4 prevTransform = instanceKnown ? gPrevObjectToWorld[instance] : gInstances[instance].objectToWorld;
-    bool instanceStatic = prevTransform == gInstances[instance].objectToWorld;
-    if (instanceStatic && sameCamera(gPrevCamera, gSceneConstants.camera)) return vec2(0.0);
-    vec3 prevPosW = instanceStatic ? posW : (prevTransform * vec4(objectSpacePosition(hit), 1.0)).xyz;
+    if (instanceStatic(hit) && sameCamera(gPrevCamera, gSceneConstants.camera)) return vec2(0.0);
+    vec3 prevPosW = previousPosition(hit, posW);
     vec2 prevScreen;
     if (!projectToScreen(gPrevCamera, prevPosW, vec2(frameDim), prevScreen)) return vec2(kOffscreenMotion);
     return prevScreen - samplePos;

@@ -30,6 +30,8 @@ def run_image_test(test_name, output_dir, run_only=False):
     log = os.path.join(output_dir, "log.txt")
     result = run_mogwai(*HARNESS_FLAGS, "--script", os.path.relpath(generate, IMAGE_TESTS), "--logfile", log,
                         cwd=IMAGE_TESTS)
+    if "validation layer reported" in result.stderr:
+        raise AssertionError(describe(result))
     return result, log
 
 
@@ -63,7 +65,9 @@ class FalcorImageTests(unittest.TestCase):
             files = captures(out)
             for run in ("default", "dof", "non-indexed"):
                 for frame in (1, 4):
-                    for name in ("posW", "posW.{}.A", "albedo.{}.RGBA", "linearZ.{}.R", "mvec", "viewW"):
+                    for name in ("posW", "posW.{}.A", "albedo.{}.RGBA", "linearZ.{}.R", "mvec", "viewW", "texC",
+                                 "tangentW.{}.A", "depth", "mvecW", "guideNormalW", "diffuseOpacity.{}.A",
+                                 "specRough.{}.A", "disocclusion", "mask"):
                         output = name.format(frame) if "{}" in name else f"{name}.{frame}"
                         self.assertIn(f"{run}.GBufferRT.{output}.exr", files)
             self.assertIn("no depth of field", result.stderr, "apertureRadius > 0 is warned about")
@@ -151,6 +155,11 @@ class FalcorCommandLine(unittest.TestCase):
 
 # One runner for the API tests below: creating a device costs more than the tests.
 MOGWAI = falcor.Mogwai(width=32, height=24, validation=True)
+
+
+def tearDownModule():
+    if falcor.device().validation_message_count:
+        raise AssertionError(falcor.device().validation_messages)
 
 
 def gbuffer_graph(name):
@@ -312,6 +321,94 @@ class ChannelMasksAndCaptures(unittest.TestCase):
             MOGWAI.frameCapture.captureAllOutputs = 1
         self.assertEqual(str(caught.exception), "frameCapture.captureAllOutputs: expected True or False, got 'int'")
         MOGWAI.removeGraph(g)
+
+
+# Models of Debian's assimp-testmodels: a textured box, and normal-mapped spheres with tangents.
+TESTMODELS = "/usr/share/assimp/models/glTF2"
+BOX_TEXTURED = TESTMODELS + "/BoxTextured-glTF/BoxTextured.gltf"
+CLEAR_COAT = TESTMODELS + "/ClearCoat-glTF/ClearCoatTest.gltf"
+
+
+def render_outputs(scene, pass_type, outputs):
+    """One frame of `pass_type` alone with `outputs` marked; {output: float32 (h, w, 4) array}."""
+    MOGWAI.loadScene(scene)
+    g = falcor.RenderGraph(pass_type + "Channels")
+    g.createPass(pass_type, pass_type)
+    for output in outputs:
+        g.markOutput(f"{pass_type}.{output}")
+    MOGWAI.addGraph(g)
+    try:
+        MOGWAI.renderFrame()
+        with tempfile.TemporaryDirectory() as out:
+            MOGWAI.frameCapture.outputDir = out
+            MOGWAI.frameCapture.baseFilename = "Channels"
+            paths = MOGWAI.frameCapture.capture()
+            return {output: read_exr(next(p for p in paths if f".{pass_type}.{output}." in p))[2] for output in outputs}
+    finally:
+        MOGWAI.removeGraph(g)
+
+
+class FalcorGBufferChannels(unittest.TestCase):
+    """Falcor's GBufferRT channels checked against the channels they derive from."""
+    FALCOR = ["texC", "tangentW", "depth", "mvecW", "guideNormalW", "diffuseOpacity", "specRough", "disocclusion",
+              "mask"]
+    OURS = ["posW", "normW", "albedo", "linearZ", "mtlParams"]
+
+    @classmethod
+    def setUpClass(cls):
+        cls.box = render_outputs(CORNELL_BOX, "GBufferRT", cls.FALCOR + cls.OURS)
+        cls.camera = MOGWAI.scene.camera
+        cls.near, cls.far = cls.camera.nearPlane, cls.camera.farPlane
+        cls.textured = render_outputs(BOX_TEXTURED, "GBufferRT", ["texC", "mask"])
+        cls.tangents = render_outputs(CLEAR_COAT, "GBufferRT", ["tangentW", "mask"])
+
+    def test_mask_guide_normal_and_the_static_scenes_motion(self):
+        c = self.box
+        hit = c["posW"][..., 3] == 1.0
+        self.assertTrue(hit.any() and (~hit).any(), "the view shows surfaces and background")
+        numpy.testing.assert_array_equal(c["mask"][..., 0], hit.astype(numpy.float32))
+        numpy.testing.assert_array_equal(c["guideNormalW"], c["normW"])
+        numpy.testing.assert_array_equal(c["mvecW"], 0.0, "nothing moves: no world-space motion")
+        numpy.testing.assert_allclose(c["disocclusion"][..., 0], 0.0, atol=1e-4 * self.far)
+
+    def test_diffuse_and_specular_split_the_base_colour_by_metalness(self):
+        c = self.box
+        hit = c["mask"][..., 0] == 1.0
+        base, metallic, roughness = c["albedo"][..., :3], c["mtlParams"][..., :1], c["mtlParams"][..., 1]
+        numpy.testing.assert_allclose(c["diffuseOpacity"][..., :3][hit], (base * (1 - metallic))[hit], rtol=1e-6)
+        numpy.testing.assert_array_equal(c["diffuseOpacity"][..., 3], hit.astype(numpy.float32))
+        numpy.testing.assert_allclose(c["specRough"][..., :3][hit], (0.04 + (base - 0.04) * metallic)[hit], rtol=1e-5)
+        numpy.testing.assert_array_equal(c["specRough"][..., 3][hit], roughness[hit])
+
+    def test_depth_is_the_ndc_depth_of_linear_z_and_one_for_background(self):
+        c = self.box
+        hit = c["mask"][..., 0] == 1.0
+        z = c["linearZ"][..., 0][hit]
+        expected = self.far / (self.far - self.near) * (1.0 - self.near / z)
+        numpy.testing.assert_allclose(c["depth"][..., 0][hit], expected, rtol=1e-5)
+        numpy.testing.assert_array_equal(c["depth"][..., 0][~hit], 1.0)
+        self.assertTrue(numpy.all((expected > 0) & (expected < 1)))
+
+    def test_texture_coordinates_and_tangents_of_a_textured_mesh(self):
+        c = self.textured
+        hit = c["mask"][..., 0] == 1.0
+        uv = c["texC"][..., :2][hit]
+        inside = (uv >= -1e-5) & (uv <= numpy.array([6.0, 1.0]) + 1e-5)
+        self.assertTrue(numpy.all(inside), "within the TEXCOORD_0 accessor's bounds, [0, 6] x [0, 1]")
+        self.assertGreater(numpy.ptp(uv), 0.5, "they vary over the box")
+        numpy.testing.assert_array_equal(c["texC"][..., :2][~hit], 0.0)
+        t = self.tangents
+        tangent = t["tangentW"][t["mask"][..., 0] == 1.0]
+        with_tangent = tangent[:, 3] != 0.0
+        self.assertGreater(with_tangent.sum(), 20, "the normal-mapped meshes have tangents")
+        numpy.testing.assert_array_equal(numpy.abs(tangent[with_tangent, 3]), 1.0, "w is a handedness sign")
+        numpy.testing.assert_allclose(numpy.linalg.norm(tangent[with_tangent, :3], axis=1), 1.0, rtol=1e-4)
+        numpy.testing.assert_array_equal(tangent[~with_tangent], 0.0, "a mesh without tangents: zero")
+
+    def test_vbuffer_rt_mask_marks_the_hits(self):
+        c = render_outputs(CORNELL_BOX, "VBufferRT", ["mask", "depth"])
+        numpy.testing.assert_array_equal(c["mask"][..., 0], (c["depth"][..., 0] > 0).astype(numpy.float32))
+        self.assertTrue(c["mask"].any())
 
 
 class FloatVectors(unittest.TestCase):

@@ -1,6 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
-// One primary ray per pixel; writes the G-buffer channels of GBufferRT.
+// One primary ray per pixel; writes the G-buffer channels of GBufferRT: our own, and those of
+// Falcor's GBufferRT with its names, formats and meanings (texC ... mask).
 #include "Scene/PrimaryHit.glsl"
 #include "Scene/SceneHistory.glsl"
 #include "Common/Random.glsl"
@@ -15,6 +16,63 @@ layout(r32f) uniform writeonly image2D gLinearZ;
 layout(rgba32f) uniform writeonly image2D gMtlParams;
 layout(rgba32f) uniform writeonly image2D gEmissive;
 layout(rg32f) uniform writeonly image2D gMotionVector;
+layout(rg32f) uniform writeonly image2D gTexC;
+layout(rgba32f) uniform writeonly image2D gTangentW;
+layout(r32f) uniform writeonly image2D gDepth;
+layout(rgba16f) uniform writeonly image2D gMotionVectorW;
+layout(rgba32f) uniform writeonly image2D gGuideNormalW;
+layout(rgba32f) uniform writeonly image2D gDiffOpacity;
+layout(rgba32f) uniform writeonly image2D gSpecRough;
+layout(r32f) uniform writeonly image2D gDisocclusion;
+layout(r32f) uniform writeonly image2D gMask;
+
+/// The depth a rasterizer would store (Falcor's `depth`): NDC z of a [0, 1] depth range
+/// between the camera's near and far planes, for the view depth `linearZ`.
+float ndcDepth(float linearZ) {
+    vec4 nearFar = gSceneConstants.camera.nearFar;
+    return nearFar.y / (nearFar.y - nearFar.x) * (1.0 - nearFar.x / linearZ);
+}
+
+/// Falcor's `disocclusion`: last frame's view depth of the point minus this frame's.
+float disocclusion(vec3 prevPosW, float linearZ) {
+    return dot(prevPosW - gPrevCamera.positionW.xyz, gPrevCamera.forwardW.xyz) - linearZ;
+}
+
+void storeMiss(ivec2 ip, Ray ray) {
+    imageStore(gPosW, ip, vec4(0.0));
+    imageStore(gNormW, ip, vec4(0.0));
+    imageStore(gFaceNormalW, ip, vec4(0.0));
+    imageStore(gAlbedo, ip, vec4(0.0));
+    imageStore(gViewW, ip, vec4(-ray.dir, 0.0));
+    imageStore(gLinearZ, ip, vec4(0.0));
+    imageStore(gMtlParams, ip, vec4(0.0));
+    imageStore(gEmissive, ip, vec4(0.0));
+    imageStore(gMotionVector, ip, vec4(0.0));
+    imageStore(gTexC, ip, vec4(0.0));
+    imageStore(gTangentW, ip, vec4(0.0));
+    imageStore(gDepth, ip, vec4(1.0)); // the far plane, as a cleared depth buffer
+    imageStore(gMotionVectorW, ip, vec4(0.0));
+    imageStore(gGuideNormalW, ip, vec4(0.0));
+    imageStore(gDiffOpacity, ip, vec4(0.0));
+    imageStore(gSpecRough, ip, vec4(0.0));
+    imageStore(gDisocclusion, ip, vec4(0.0));
+    imageStore(gMask, ip, vec4(0.0));
+}
+
+/// Falcor's channels of a hit: the glTF metallic-roughness split into its diffuse albedo and
+/// specular reflectance at normal incidence (Common/BRDF.glsl's f0), opacity 1 as in Falcor.
+void storeFalcorChannels(ivec2 ip, HitInfo hit, SurfaceHit s, PrimaryHit p) {
+    vec3 prevPosW = previousPosition(hit, p.posW);
+    imageStore(gTexC, ip, vec4(s.uv.xy, 0.0, 0.0));
+    imageStore(gTangentW, ip, s.tangentW);
+    imageStore(gDepth, ip, vec4(ndcDepth(p.linearZ)));
+    imageStore(gMotionVectorW, ip, vec4(prevPosW - p.posW, 0.0));
+    imageStore(gGuideNormalW, ip, vec4(p.N, 0.0));
+    imageStore(gDiffOpacity, ip, vec4(p.baseColor.rgb * (1.0 - p.metallic), 1.0));
+    imageStore(gSpecRough, ip, vec4(mix(vec3(0.04), p.baseColor.rgb, p.metallic), p.roughness));
+    imageStore(gDisocclusion, ip, vec4(disocclusion(prevPosW, p.linearZ)));
+    imageStore(gMask, ip, vec4(1.0));
+}
 
 void main() {
     uvec2 pixel = gl_GlobalInvocationID.xy;
@@ -24,15 +82,7 @@ void main() {
     Ray ray = generatePrimaryRay(pixel, gFrameDim, jitter);
     HitInfo hit;
     if (!traceClosestHit(ray, hit)) {
-        imageStore(gPosW, ip, vec4(0.0));
-        imageStore(gNormW, ip, vec4(0.0));
-        imageStore(gFaceNormalW, ip, vec4(0.0));
-        imageStore(gAlbedo, ip, vec4(0.0));
-        imageStore(gViewW, ip, vec4(-ray.dir, 0.0));
-        imageStore(gLinearZ, ip, vec4(0.0));
-        imageStore(gMtlParams, ip, vec4(0.0));
-        imageStore(gEmissive, ip, vec4(0.0));
-        imageStore(gMotionVector, ip, vec4(0.0));
+        storeMiss(ip, ray);
         return;
     }
     SurfaceHit s = loadSurfaceHit(hit, ray.dir);
@@ -46,4 +96,5 @@ void main() {
     imageStore(gMtlParams, ip, vec4(p.metallic, p.roughness, float(p.materialIndex), 0.0));
     imageStore(gEmissive, ip, vec4(p.emissive, 0.0));
     imageStore(gMotionVector, ip, vec4(motionVector(hit, p.posW, vec2(pixel) + jitter, gFrameDim), 0.0, 0.0));
+    storeFalcorChannels(ip, hit, s, p);
 }

@@ -1,7 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 // One primary ray per pixel (alpha test included); writes which triangle it hit and where
-// (packVBuffer in Scene/PrimaryHit.glsl), motion, view vector and depth.
+// (packVBuffer in Scene/PrimaryHit.glsl), motion, view vector, depth and Falcor's hit mask.
 #include "Scene/PrimaryHit.glsl"
 #include "Scene/SceneHistory.glsl"
 #include "Scene/PrimaryRay.glsl"
@@ -10,6 +10,7 @@ layout(rgba32ui) uniform writeonly uimage2D gVBuffer;
 layout(rg32f) uniform writeonly image2D gMotionVector;
 layout(rgba32f) uniform writeonly image2D gViewW;
 layout(r32f) uniform writeonly image2D gDepth;
+layout(r32f) uniform writeonly image2D gMask;
 
 void main() {
     uvec2 pixel = gl_GlobalInvocationID.xy;
@@ -23,10 +24,12 @@ void main() {
         imageStore(gVBuffer, ip, uvec4(0u));
         imageStore(gMotionVector, ip, vec4(0.0));
         imageStore(gDepth, ip, vec4(0.0));
+        imageStore(gMask, ip, vec4(0.0));
         return;
     }
     imageStore(gVBuffer, ip, packVBuffer(hit));
     vec3 posW = loadSurfaceHitUnoriented(hit).posW;
     imageStore(gMotionVector, ip, vec4(motionVector(hit, posW, vec2(pixel) + jitter, gFrameDim), 0.0, 0.0));
     imageStore(gDepth, ip, vec4(hit.t * dot(ray.dir, gSceneConstants.camera.forwardW.xyz)));
+    imageStore(gMask, ip, vec4(1.0));
 }

@@ -15,6 +15,19 @@ const ChannelList kOutputChannels = {
     {"emissive", "gEmissive", "Emitted radiance of the surface", true},
     {"mvec", "gMotionVector", "Screen-space motion in pixels to the previous frame (previous position - current)", true,
      ResourceFormat::RG32Float},
+    // Falcor's GBufferRT channels, with its names, formats and meanings.
+    {"texC", "gTexC", "Texture coordinate (TEXCOORD_0)", true, ResourceFormat::RG32Float},
+    {"tangentW", "gTangentW", "Interpolated tangent in world space (xyz) and handedness sign (w); zero without one", true},
+    {"depth", "gDepth", "Depth buffer (NDC: 0 at the near plane, 1 at the far plane and for background)", true,
+     ResourceFormat::R32Float},
+    {"mvecW", "gMotionVectorW", "Motion in world space to the previous frame (previous position - current)", true,
+     ResourceFormat::RGBA16Float},
+    {"guideNormalW", "gGuideNormalW", "Guide normal in world space (the shading normal)", true},
+    {"diffuseOpacity", "gDiffOpacity", "Diffuse reflection albedo (rgb) and opacity (1)", true},
+    {"specRough", "gSpecRough", "Specular reflectance at normal incidence (rgb) and roughness (a)", true},
+    {"disocclusion", "gDisocclusion", "Previous frame's view depth of the surface point minus this frame's", true,
+     ResourceFormat::R32Float},
+    {"mask", "gMask", "1 where a surface was hit, 0 for background", true, ResourceFormat::R32Float},
 };
 const char* kShaderFile = "RenderPasses/GBufferRT/GBufferRT.comp";
 } // namespace

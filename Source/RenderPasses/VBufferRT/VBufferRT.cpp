@@ -11,6 +11,7 @@ const ChannelList kOutputChannels = {
      ResourceFormat::RG32Float},
     {"viewW", "gViewW", "Unit vector from the surface (or along the camera ray) toward the camera", true},
     {"depth", "gDepth", "Depth along the camera's forward axis (0 for background)", true, ResourceFormat::R32Float},
+    {"mask", "gMask", "1 where a surface was hit, 0 for background (Falcor's mask)", true, ResourceFormat::R32Float},
 };
 const char* kShaderFile = "RenderPasses/VBufferRT/VBufferRT.comp";
 } // namespace

@@ -15,6 +15,18 @@ def render_graph_GBufferRT():
     g.markOutput("GBufferRT.mvec")
     g.markOutput("GBufferRT.emissive")
     g.markOutput("GBufferRT.viewW")
+    g.markOutput("GBufferRT.texC")
+    g.markOutput("GBufferRT.tangentW")
+    g.markOutput("GBufferRT.tangentW", TextureChannelFlags.Alpha)
+    g.markOutput("GBufferRT.depth")
+    g.markOutput("GBufferRT.mvecW")
+    g.markOutput("GBufferRT.guideNormalW")
+    g.markOutput("GBufferRT.diffuseOpacity")
+    g.markOutput("GBufferRT.diffuseOpacity", TextureChannelFlags.Alpha)
+    g.markOutput("GBufferRT.specRough")
+    g.markOutput("GBufferRT.specRough", TextureChannelFlags.Alpha)
+    g.markOutput("GBufferRT.disocclusion")
+    g.markOutput("GBufferRT.mask")
     return g
 
 
