@@ -65,7 +65,7 @@ struct CameraData {
     vec4 forwardW;
     vec4 rightW;
     vec4 upW;
-    vec4 nearFar;     // x: near, y: far
+    vec4 nearFar;     // x: near, y: far, z: focal distance, w: aperture radius (0: pinhole)
 };
 
 struct SceneConstantsData {

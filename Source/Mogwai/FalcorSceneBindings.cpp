@@ -210,36 +210,35 @@ void bindCameraDepthRange(py::class_<CameraView>& camera) {
                         });
 }
 
-/// Falcor's lens values the pinhole camera does not use: kept and read back, never rendered.
-void bindUnmodelledLens(py::class_<CameraView>& camera) {
-    struct Unmodelled {
+/// Falcor's lens values kept per scene: the thin lens (focalDistance, apertureRadius), which the
+/// camera rays follow, and exposure values, which are only kept and read back.
+void bindLensValues(py::class_<CameraView>& camera) {
+    struct LensValue {
         const char* name;
         float CameraLens::*member;
         bool zeroAllowed;
+        bool rendered; ///< part of the thin lens, handed to the scene
         const char* doc;
     };
-    const Unmodelled values[] = {
-        {"focalDistance", &CameraLens::focalDistance, false, "Kept and read back; no depth of field here."},
-        {"apertureRadius", &CameraLens::apertureRadius, true,
-         "Kept and read back; the camera stays a pinhole (a value > 0 is warned about once)."},
-        {"shutterSpeed", &CameraLens::shutterSpeed, false, "Kept and read back; exposure is the ToneMapper's."},
-        {"ISOSpeed", &CameraLens::isoSpeed, false, "Kept and read back; exposure is the ToneMapper's."},
+    const LensValue values[] = {
+        {"focalDistance", &CameraLens::focalDistance, false, true, "View depth that stays in focus, scene units."},
+        {"apertureRadius", &CameraLens::apertureRadius, true, true, "Lens radius, scene units; 0 is a pinhole."},
+        {"shutterSpeed", &CameraLens::shutterSpeed, false, false, "Kept and read back; exposure is the ToneMapper's."},
+        {"ISOSpeed", &CameraLens::isoSpeed, false, false, "Kept and read back; exposure is the ToneMapper's."},
     };
-    for (const Unmodelled& u : values) {
-        const std::string where = concat("camera.", u.name);
-        camera.def_property(u.name, [member = u.member](const CameraView& v) { liveScene(v); return v.owner->cameraLens().*member; },
-                            [u, where](const CameraView& v, const py::object& value) {
-                                liveScene(v);
-                                const float f = u.zeroAllowed ? finiteFloat(value, where) : positive(value, where);
-                                if (f < 0.0f) throw py::value_error(concat(where, ": expected a number >= 0, got ", f));
-                                static bool warned = false;
-                                if (u.member == &CameraLens::apertureRadius && f > 0.0f && !warned) {
-                                    warned = true;
-                                    logWarning(where, " = ", f, ": the camera is a pinhole here, there is no depth of field "
-                                               "(the value is kept and reads back)");
-                                }
-                                v.owner->cameraLens().*(u.member) = f;
-                            }, u.doc);
+    for (const LensValue& lensValue : values) {
+        const std::string where = concat("camera.", lensValue.name);
+        camera.def_property(lensValue.name, [member = lensValue.member](const CameraView& v) {
+            liveScene(v);
+            return v.owner->cameraLens().*member;
+        }, [lensValue, where](const CameraView& v, const py::object& value) {
+            Scene& scene = liveScene(v);
+            const float f = lensValue.zeroAllowed ? finiteFloat(value, where) : positive(value, where);
+            if (f < 0.0f) throw py::value_error(concat(where, ": expected a number >= 0, got ", f));
+            CameraLens& lens = v.owner->cameraLens();
+            lens.*(lensValue.member) = f;
+            if (lensValue.rendered) scene.setLens(lens.focalDistance, lens.apertureRadius);
+        }, lensValue.doc);
     }
 }
 
@@ -275,7 +274,7 @@ void bindFalcorScene(py::module_& module) {
     bindCameraPose(camera);
     bindCameraLens(camera);
     bindCameraDepthRange(camera);
-    bindUnmodelledLens(camera);
+    bindLensValues(camera);
     py::class_<SceneView>(module, "Scene", "The loaded scene (Falcor's m.scene); None without one.")
         .def_property_readonly("camera", [](const SceneView& v) {
             liveScene(v);

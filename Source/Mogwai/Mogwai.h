@@ -25,14 +25,14 @@ struct FrameStatistics {
     double shadowRays = 0.0;
 };
 
-/// What Falcor's camera has and this renderer's pinhole camera does not model: kept per loaded
+/// Falcor's camera values beyond the scene camera's pose and field of view, kept per loaded
 /// scene so that scripts read back what they set (m.scene.camera), with Falcor's defaults.
 struct CameraLens {
     float frameHeight = 24.0f;       ///< film height in mm: with the focal length, the field of view
-    float focalDistance = 10000.0f;  ///< scene units; no depth of field here
-    float apertureRadius = 0.0f;     ///< scene units; 0 is the pinhole that is rendered
-    float shutterSpeed = 0.004f;     ///< seconds; exposure is the ToneMapper's
-    float isoSpeed = 100.0f;
+    float focalDistance = 10000.0f;  ///< scene units; the scene's thin lens (Scene::setLens)
+    float apertureRadius = 0.0f;     ///< scene units; 0 is a pinhole
+    float shutterSpeed = 0.004f;     ///< seconds; only kept: exposure is the ToneMapper's
+    float isoSpeed = 100.0f;         ///< only kept
 };
 
 /// The headless runner (Falcor's Mogwai without a window): one device and render context, an

@@ -320,13 +320,19 @@ void Scene::updateCamera() {
     c.camera.forwardW = vec4(forward, 0.0f);
     c.camera.rightW = vec4(right, 0.0f);
     c.camera.upW = vec4(up, 0.0f);
-    c.camera.nearFar = vec4(mCamera.nearZ, mCamera.farZ, 0.0f, 0.0f);
+    c.camera.nearFar = vec4(mCamera.nearZ, mCamera.farZ, mFocalDistance, mApertureRadius);
     c.lightCount = mLightCount;
     c.instanceCount = uint32_t(mData.instances.size());
     c.emissiveTriangleCount = mEmissiveTriangleCount;
     c.punctualLightCount = mLightCount - mEmissiveTriangleCount;
     c.positionMagnitude = mPositionMagnitude;
     mConstantsBuffer->setData(&c, sizeof(c));
+}
+
+void Scene::setLens(float focalDistance, float apertureRadius) {
+    mFocalDistance = focalDistance;
+    mApertureRadius = apertureRadius;
+    updateCamera();
 }
 
 void Scene::setCamera(const std::string& name) {

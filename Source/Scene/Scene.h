@@ -97,6 +97,10 @@ public:
     bool hasAlphaTest() const { return mHasAlphaTest; }
     /// Writes the camera into the constants buffer (after camera() was changed).
     void updateCamera();
+    /// Falcor's thin lens: camera rays start on a disk of `apertureRadius` around the camera
+    /// position and meet at `focalDistance` along the pinhole ray's view depth; a radius of 0
+    /// (the default) is the pinhole. Both in scene units, written with the camera.
+    void setLens(float focalDistance, float apertureRadius);
 
 private:
     Scene() = default;
@@ -126,6 +130,8 @@ private:
     SceneData mData;
     Camera mCamera;
     uint32_t mActiveCamera = 0;
+    float mFocalDistance = 10000.0f; ///< Falcor's defaults: in focus far away, no aperture
+    float mApertureRadius = 0.0f;
     bool mCameraSwitched = false; ///< setCamera() since the last update()
     SceneUpdateFlags mLastUpdateFlags;
     NodeAnimator mAnimator;

@@ -70,14 +70,13 @@ class FalcorImageTests(unittest.TestCase):
                                  "specRough.{}.A", "disocclusion", "mask"):
                         output = name.format(frame) if "{}" in name else f"{name}.{frame}"
                         self.assertIn(f"{run}.GBufferRT.{output}.exr", files)
-            self.assertIn("no depth of field", result.stderr, "apertureRadius > 0 is warned about")
             _, _, rgb = read_exr(os.path.join(out, "default.GBufferRT.posW.4.exr"))
             _, _, alpha = read_exr(os.path.join(out, "default.GBufferRT.posW.4.A.exr"))
             numpy.testing.assert_array_equal(alpha[..., 0], rgb[..., 3], "the .A capture is the alpha channel")
             numpy.testing.assert_array_equal(alpha[..., 2], rgb[..., 3])
             self.assertTrue(numpy.all(alpha[..., 3] == 1.0))
             _, _, dof = read_exr(os.path.join(out, "dof.GBufferRT.posW.4.exr"))
-            numpy.testing.assert_array_equal(dof, rgb, "the camera stays a pinhole")
+            self.assertFalse(numpy.array_equal(dof, rgb), "the rays leave from the lens")
 
     def test_run_only_mode_renders_without_writing_images(self):
         with tempfile.TemporaryDirectory() as out:
@@ -409,6 +408,51 @@ class FalcorGBufferChannels(unittest.TestCase):
         c = render_outputs(CORNELL_BOX, "VBufferRT", ["mask", "depth"])
         numpy.testing.assert_array_equal(c["mask"][..., 0], (c["depth"][..., 0] > 0).astype(numpy.float32))
         self.assertTrue(c["mask"].any())
+
+
+class ThinLens(unittest.TestCase):
+    """Falcor's thin lens: apertureRadius and focalDistance move where GBufferRT's rays start."""
+
+    def render(self, aperture, focal_distance=None, properties=None):
+        MOGWAI.loadScene(CORNELL_BOX)
+        camera = MOGWAI.scene.camera
+        camera.apertureRadius = aperture
+        if focal_distance is not None:
+            camera.focalDistance = focal_distance
+        g = falcor.RenderGraph("Lens")
+        g.createPass("GBufferRT", "GBufferRT", properties or {})
+        for output in ("posW", "linearZ", "viewW"):
+            g.markOutput("GBufferRT." + output)
+        MOGWAI.addGraph(g)
+        try:
+            MOGWAI.renderFrame()
+            with tempfile.TemporaryDirectory() as out:
+                MOGWAI.frameCapture.outputDir = out
+                MOGWAI.frameCapture.baseFilename = "Lens"
+                paths = MOGWAI.frameCapture.capture()
+                return {name: read_exr(next(p for p in paths if f".GBufferRT.{name}." in p))[2]
+                        for name in ("posW", "linearZ", "viewW")}
+        finally:
+            MOGWAI.removeGraph(g)
+
+    def test_the_focal_plane_stays_sharp_and_the_rest_moves(self):
+        pinhole = self.render(0.0)
+        centre = (pinhole["posW"].shape[0] // 2, pinhole["posW"].shape[1] // 2)
+        depth = float(pinhole["linearZ"][centre][0])
+        lens = self.render(0.2, focal_distance=depth)
+        numpy.testing.assert_allclose(lens["posW"][centre][:3], pinhole["posW"][centre][:3], atol=1e-4 * depth,
+                                      err_msg="a surface at the focal distance is hit where the pinhole hits it")
+        moved = numpy.abs(lens["linearZ"][..., 0] - pinhole["linearZ"][..., 0]) > 1e-3 * depth
+        self.assertTrue(moved.any(), "away from the focal plane the rays hit elsewhere")
+        hit = lens["posW"][..., 3] == 1.0
+        numpy.testing.assert_allclose(numpy.linalg.norm(lens["viewW"][..., :3][hit], axis=-1), 1.0, rtol=1e-5)
+
+    def test_use_dof_false_and_a_zero_aperture_keep_the_pinhole(self):
+        pinhole = self.render(0.0)
+        for name, image in (("useDOF False", self.render(0.2, 1.0, {"useDOF": False})["posW"]),
+                            ("aperture 0", self.render(0.0, 1.0)["posW"])):
+            with self.subTest(name):
+                numpy.testing.assert_array_equal(image, pinhole["posW"])
 
 
 class FloatVectors(unittest.TestCase):

@@ -79,7 +79,7 @@ void main() {
     if (any(greaterThanEqual(pixel, gFrameDim))) return;
     ivec2 ip = ivec2(pixel);
     vec2 jitter = primaryRayJitter(pixel);
-    Ray ray = generatePrimaryRay(pixel, gFrameDim, jitter);
+    Ray ray = generateCameraRay(pixel, jitter);
     HitInfo hit;
     if (!traceClosestHit(ray, hit)) {
         storeMiss(ip, ray);

@@ -17,7 +17,7 @@ void main() {
     if (any(greaterThanEqual(pixel, gFrameDim))) return;
     ivec2 ip = ivec2(pixel);
     vec2 jitter = primaryRayJitter(pixel);
-    Ray ray = generatePrimaryRay(pixel, gFrameDim, jitter);
+    Ray ray = generateCameraRay(pixel, jitter);
     HitInfo hit;
     imageStore(gViewW, ip, vec4(-ray.dir, 0.0));
     if (!traceClosestHit(ray, hit)) {

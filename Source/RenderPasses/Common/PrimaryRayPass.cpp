@@ -28,7 +28,7 @@ PrimaryRayOptions PrimaryRayOptions::fromProperties(const Properties& props, con
         logWarning(passType, ": property 'cull' = \"", cull, "\" is not modelled (Falcor's option); every surface is two-sided, nothing is culled");
     props.noteUnmodelled(passType, "texLOD", "Mip0", "texture levels come from ray cones");
     props.noteUnmodelled(passType, "useTraceRayInline", false, "rays are always traced with ray queries");
-    props.noteUnmodelled(passType, "useDOF", true, "the camera is a pinhole");
+    o.useDof = props.get<bool>("useDOF", true);
     props.noteUnmodelled(passType, "outputSize", "Default", "the outputs have the frame's size");
     props.noteUnmodelled(passType, "fixedOutputSize", Properties::json::array({512, 512}), "the outputs have the frame's size");
     return o;
@@ -37,6 +37,7 @@ PrimaryRayOptions PrimaryRayOptions::fromProperties(const Properties& props, con
 void PrimaryRayOptions::addToProperties(Properties& props) const {
     props.set("samplePattern", samplePattern == SamplePattern::Center ? "Center" : "Uniform");
     props.set("seed", seed);
+    if (!useDof) props.set("useDOF", false); // Falcor's default (true) stays implicit
 }
 
 void PrimaryRayOptions::bind(ComputeVars& vars, uvec2 frameDim, uint64_t frameIndex) const {
@@ -44,6 +45,7 @@ void PrimaryRayOptions::bind(ComputeVars& vars, uvec2 frameDim, uint64_t frameIn
     vars.set("gFrameIndex", uint32_t(frameIndex));
     vars.set("gSeed", seed);
     vars.set("gJitter", uint32_t(samplePattern == SamplePattern::Uniform ? 1 : 0));
+    vars.set("gUseDof", uint32_t(useDof ? 1 : 0));
 }
 
 PrimaryRayPass::PrimaryRayPass(std::shared_ptr<Device> device, const Properties& props, const char* type, const char* shaderFile,

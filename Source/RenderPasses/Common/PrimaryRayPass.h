@@ -16,13 +16,16 @@ namespace viscache {
 ///                  under accumulation). Falcor's "DirectX", "Halton" and "Stratified" jitter
 ///                  too: they are warned about and run as "Uniform".
 ///   seed           integer, default 0: separates independent runs when the rays jitter.
+///   useDOF         Falcor's, default true: rays leave from the camera's lens where it has an
+///                  aperture (Scene::setLens); false keeps the pinhole.
 /// Falcor's other G-buffer options (sampleCount, useAlphaTest, adjustShadingNormals, cull,
-/// forceCullMode, texLOD, useTraceRayInline, useDOF, outputSize, fixedOutputSize) are read and
-/// warned about where a script sets them to something other than Falcor's default.
+/// forceCullMode, texLOD, useTraceRayInline, outputSize, fixedOutputSize) are read and warned
+/// about where a script sets them to something other than Falcor's default.
 struct PrimaryRayOptions {
     enum class SamplePattern { Center, Uniform };
     SamplePattern samplePattern = SamplePattern::Center;
     uint32_t seed = 0;
+    bool useDof = true;
 
     static PrimaryRayOptions fromProperties(const Properties& props, const std::string& passType);
     void addToProperties(Properties& props) const;

@@ -2,9 +2,8 @@ IMAGE_TEST = {
     "device_types": ["vulkan"]
 }
 
-# A Falcor-style image test of the G-buffer: the default camera, then Falcor's thin-lens
-# settings (kept, not rendered: the camera is a pinhole here), then the scene loaded again
-# with a SceneBuilder flag.
+# A Falcor-style image test of the G-buffer: the default camera, then with Falcor's thin lens,
+# then the scene loaded again with a SceneBuilder flag.
 import sys
 sys.path.append('..')
 from helpers import render_frames
