@@ -328,11 +328,11 @@ BOX_TEXTURED = TESTMODELS + "/BoxTextured-glTF/BoxTextured.gltf"
 CLEAR_COAT = TESTMODELS + "/ClearCoat-glTF/ClearCoatTest.gltf"
 
 
-def render_outputs(scene, pass_type, outputs):
-    """One frame of `pass_type` alone with `outputs` marked; {output: float32 (h, w, 4) array}."""
-    MOGWAI.loadScene(scene)
+def render_outputs(pass_type, outputs, properties=None):
+    """One frame of the loaded scene through `pass_type` alone with `outputs` marked;
+    {output: float32 (h, w, 4) array}."""
     g = falcor.RenderGraph(pass_type + "Channels")
-    g.createPass(pass_type, pass_type)
+    g.createPass(pass_type, pass_type, properties or {})
     for output in outputs:
         g.markOutput(f"{pass_type}.{output}")
     MOGWAI.addGraph(g)
@@ -355,11 +355,14 @@ class FalcorGBufferChannels(unittest.TestCase):
 
     @classmethod
     def setUpClass(cls):
-        cls.box = render_outputs(CORNELL_BOX, "GBufferRT", cls.FALCOR + cls.OURS)
+        MOGWAI.loadScene(CORNELL_BOX)
+        cls.box = render_outputs("GBufferRT", cls.FALCOR + cls.OURS)
         cls.camera = MOGWAI.scene.camera
         cls.near, cls.far = cls.camera.nearPlane, cls.camera.farPlane
-        cls.textured = render_outputs(BOX_TEXTURED, "GBufferRT", ["texC", "mask"])
-        cls.tangents = render_outputs(CLEAR_COAT, "GBufferRT", ["tangentW", "mask"])
+        MOGWAI.loadScene(BOX_TEXTURED)
+        cls.textured = render_outputs("GBufferRT", ["texC", "mask"])
+        MOGWAI.loadScene(CLEAR_COAT)
+        cls.tangents = render_outputs("GBufferRT", ["tangentW", "mask"])
 
     def test_mask_guide_normal_and_the_static_scenes_motion(self):
         c = self.box
@@ -405,7 +408,8 @@ class FalcorGBufferChannels(unittest.TestCase):
         numpy.testing.assert_array_equal(tangent[~with_tangent], 0.0, "a mesh without tangents: zero")
 
     def test_vbuffer_rt_mask_marks_the_hits(self):
-        c = render_outputs(CORNELL_BOX, "VBufferRT", ["mask", "depth"])
+        MOGWAI.loadScene(CORNELL_BOX)
+        c = render_outputs("VBufferRT", ["mask", "depth"])
         numpy.testing.assert_array_equal(c["mask"][..., 0], (c["depth"][..., 0] > 0).astype(numpy.float32))
         self.assertTrue(c["mask"].any())
 
@@ -419,21 +423,7 @@ class ThinLens(unittest.TestCase):
         camera.apertureRadius = aperture
         if focal_distance is not None:
             camera.focalDistance = focal_distance
-        g = falcor.RenderGraph("Lens")
-        g.createPass("GBufferRT", "GBufferRT", properties or {})
-        for output in ("posW", "linearZ", "viewW"):
-            g.markOutput("GBufferRT." + output)
-        MOGWAI.addGraph(g)
-        try:
-            MOGWAI.renderFrame()
-            with tempfile.TemporaryDirectory() as out:
-                MOGWAI.frameCapture.outputDir = out
-                MOGWAI.frameCapture.baseFilename = "Lens"
-                paths = MOGWAI.frameCapture.capture()
-                return {name: read_exr(next(p for p in paths if f".GBufferRT.{name}." in p))[2]
-                        for name in ("posW", "linearZ", "viewW")}
-        finally:
-            MOGWAI.removeGraph(g)
+        return render_outputs("GBufferRT", ["posW", "linearZ", "viewW"], properties)
 
     def test_the_focal_plane_stays_sharp_and_the_rest_moves(self):
         pinhole = self.render(0.0)
