@@ -350,7 +350,7 @@ def render_outputs(pass_type, outputs, properties=None):
 class FalcorGBufferChannels(unittest.TestCase):
     """Falcor's GBufferRT channels checked against the channels they derive from."""
     FALCOR = ["texC", "tangentW", "depth", "mvecW", "guideNormalW", "diffuseOpacity", "specRough", "disocclusion",
-              "mask"]
+              "mask", "vbuffer", "texGrads", "mtlData", "normWRoughnessMaterialID"]
     OURS = ["posW", "normW", "albedo", "linearZ", "mtlParams"]
 
     @classmethod
@@ -406,6 +406,23 @@ class FalcorGBufferChannels(unittest.TestCase):
         numpy.testing.assert_array_equal(numpy.abs(tangent[with_tangent, 3]), 1.0, "w is a handedness sign")
         numpy.testing.assert_allclose(numpy.linalg.norm(tangent[with_tangent, :3], axis=1), 1.0, rtol=1e-4)
         numpy.testing.assert_array_equal(tangent[~with_tangent], 0.0, "a mesh without tangents: zero")
+
+    def test_packed_channels_hold_the_vbuffer_material_and_octahedral_normal(self):
+        c = self.box
+        hit = c["mask"][..., 0] == 1.0
+        vbuffer, material = c["vbuffer"], c["mtlData"]
+        numpy.testing.assert_array_equal(vbuffer[..., 0] > 0, hit, "instance + 1 on every hit, 0 for background")
+        numpy.testing.assert_array_equal(material[..., 0][hit], c["mtlParams"][..., 2][hit], "the material index")
+        numpy.testing.assert_array_equal(material[..., 3][hit], 3.0, "diffuse and specular reflection lobes")
+        numpy.testing.assert_array_equal(c["texGrads"], 0.0, "no gradients, as Falcor's default texLOD Mip0")
+        packed = c["normWRoughnessMaterialID"]
+        n = c["normW"][..., :3][hit]
+        p = n[:, :2] / numpy.abs(n).sum(axis=1, keepdims=True)
+        below = n[:, 2] < 0
+        p[below] = (1 - numpy.abs(p[below][:, ::-1])) * numpy.where(p[below] >= 0, 1.0, -1.0)
+        numpy.testing.assert_allclose(packed[..., :2][hit], p * 0.5 + 0.5, atol=1e-3, err_msg="half floats")
+        numpy.testing.assert_allclose(packed[..., 2][hit], c["mtlParams"][..., 1][hit], atol=1e-3)
+        numpy.testing.assert_array_equal(packed[..., 3], 0.0, "material ID 0, as Falcor writes")
 
     def test_vbuffer_rt_mask_marks_the_hits(self):
         MOGWAI.loadScene(CORNELL_BOX)

@@ -25,6 +25,21 @@ layout(rgba32f) uniform writeonly image2D gDiffOpacity;
 layout(rgba32f) uniform writeonly image2D gSpecRough;
 layout(r32f) uniform writeonly image2D gDisocclusion;
 layout(r32f) uniform writeonly image2D gMask;
+layout(rgba32ui) uniform writeonly uimage2D gVBuffer;
+layout(rgba16f) uniform writeonly image2D gTexGrads;
+layout(rgba32ui) uniform writeonly uimage2D gMaterialData;
+layout(rgba16f) uniform writeonly image2D gNormalWRoughnessMaterialID;
+
+// Falcor's LobeType bits of the lobes the glTF BRDF has (Common/BRDF.glsl): Lambert diffuse and
+// GGX specular reflection.
+const uint kLobesDiffuseAndSpecularReflection = 0x01u | 0x02u;
+
+/// A unit direction on the octahedral map, in [0, 1]^2 (Falcor's ndir_to_oct_unorm).
+vec2 octahedralUnorm(vec3 n) {
+    vec2 p = n.xy / (abs(n.x) + abs(n.y) + abs(n.z));
+    if (n.z < 0.0) p = (1.0 - abs(p.yx)) * vec2(p.x >= 0.0 ? 1.0 : -1.0, p.y >= 0.0 ? 1.0 : -1.0);
+    return p * 0.5 + 0.5;
+}
 
 /// The depth a rasterizer would store (Falcor's `depth`): NDC z of a [0, 1] depth range
 /// between the camera's near and far planes, for the view depth `linearZ`.
@@ -57,6 +72,10 @@ void storeMiss(ivec2 ip, Ray ray) {
     imageStore(gSpecRough, ip, vec4(0.0));
     imageStore(gDisocclusion, ip, vec4(0.0));
     imageStore(gMask, ip, vec4(0.0));
+    imageStore(gVBuffer, ip, uvec4(0u));
+    imageStore(gTexGrads, ip, vec4(0.0));
+    imageStore(gMaterialData, ip, uvec4(0u));
+    imageStore(gNormalWRoughnessMaterialID, ip, vec4(0.0));
 }
 
 /// Falcor's channels of a hit: the glTF metallic-roughness split into its diffuse albedo and
@@ -72,6 +91,13 @@ void storeFalcorChannels(ivec2 ip, HitInfo hit, SurfaceHit s, PrimaryHit p) {
     imageStore(gSpecRough, ip, vec4(mix(vec3(0.04), p.baseColor.rgb, p.metallic), p.roughness));
     imageStore(gDisocclusion, ip, vec4(disocclusion(prevPosW, p.linearZ)));
     imageStore(gMask, ip, vec4(1.0));
+    imageStore(gVBuffer, ip, packVBuffer(hit));
+    // Falcor's default texLOD (Mip0) writes no gradients; the textures here are filtered by ray
+    // cones, which have none either.
+    imageStore(gTexGrads, ip, vec4(0.0));
+    imageStore(gMaterialData, ip, uvec4(p.materialIndex, 0u, 0u, kLobesDiffuseAndSpecularReflection));
+    // Falcor writes material ID 0 into this channel.
+    imageStore(gNormalWRoughnessMaterialID, ip, vec4(octahedralUnorm(p.N), p.roughness, 0.0));
 }
 
 void main() {

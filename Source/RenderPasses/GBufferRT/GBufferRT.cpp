@@ -28,6 +28,15 @@ const ChannelList kOutputChannels = {
     {"disocclusion", "gDisocclusion", "Previous frame's view depth of the surface point minus this frame's", true,
      ResourceFormat::R32Float},
     {"mask", "gMask", "1 where a surface was hit, 0 for background", true, ResourceFormat::R32Float},
+    {"vbuffer", "gVBuffer", "VBufferRT's visibility buffer (our packing: instance + 1, primitive, barycentrics)", true,
+     ResourceFormat::RGBA32Uint},
+    {"texGrads", "gTexGrads", "Texture gradients (ddx, ddy): 0, as Falcor's default texLOD Mip0 writes", true,
+     ResourceFormat::RGBA16Float},
+    {"mtlData", "gMaterialData", "Material index, 0, 0 (no Falcor material header), Falcor's lobe-type bits", true,
+     ResourceFormat::RGBA32Uint},
+    {"normWRoughnessMaterialID", "gNormalWRoughnessMaterialID",
+     "Guide normal on the octahedral map in [0, 1]^2, roughness, material ID 0 (as Falcor)", true,
+     ResourceFormat::RGBA16Float},
 };
 const char* kShaderFile = "RenderPasses/GBufferRT/GBufferRT.comp";
 } // namespace

@@ -27,6 +27,10 @@ def render_graph_GBufferRT():
     g.markOutput("GBufferRT.specRough", TextureChannelFlags.Alpha)
     g.markOutput("GBufferRT.disocclusion")
     g.markOutput("GBufferRT.mask")
+    g.markOutput("GBufferRT.vbuffer")
+    g.markOutput("GBufferRT.texGrads")
+    g.markOutput("GBufferRT.mtlData")
+    g.markOutput("GBufferRT.normWRoughnessMaterialID")
     return g
 
 
