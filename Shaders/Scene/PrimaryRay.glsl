@@ -22,6 +22,13 @@ vec2 primaryRayJitter(uvec2 pixel) {
     return sampleNext2D(sg);
 }
 
+/// The depth a rasterizer would store (Falcor's `depth`): NDC z of a [0, 1] depth range
+/// between the camera's near and far planes, for the view depth `linearZ`.
+float ndcDepth(float linearZ) {
+    vec4 nearFar = gSceneConstants.camera.nearFar;
+    return nearFar.y / (nearFar.y - nearFar.x) * (1.0 - nearFar.x / linearZ);
+}
+
 /// The camera ray through `pixel` + `jitter`. With an aperture radius r > 0 (and useDOF) it
 /// starts at a uniform point of the disk of radius r around the camera position, in the image
 /// plane's right/up directions, and goes through the point the pinhole ray reaches at view depth

@@ -391,6 +391,17 @@ class FalcorGBufferChannels(unittest.TestCase):
         numpy.testing.assert_array_equal(c["depth"][..., 0][~hit], 1.0)
         self.assertTrue(numpy.all((expected > 0) & (expected < 1)))
 
+    def test_linear_z_has_falcors_slope_and_background_depth(self):
+        c = self.box
+        hit = c["mask"][..., 0] == 1.0
+        numpy.testing.assert_array_equal(c["linearZ"][..., 0][~hit], 1.0e8)
+        numpy.testing.assert_array_equal(c["linearZ"][..., 1][~hit], 0.0)
+        slope, z = c["linearZ"][..., 1][hit], c["linearZ"][..., 0][hit]
+        self.assertTrue(numpy.all(numpy.isfinite(slope) & (slope >= 0) & (slope <= z)))
+        # One pixel of a 32x24 frame spans a few hundredths of the depth on surfaces not seen edge-on.
+        self.assertLess(numpy.median(slope / z), 0.2)
+        self.assertGreater(numpy.median(slope), 0.0)
+
     def test_texture_coordinates_and_tangents_of_a_textured_mesh(self):
         c = self.textured
         hit = c["mask"][..., 0] == 1.0
@@ -427,7 +438,7 @@ class FalcorGBufferChannels(unittest.TestCase):
     def test_vbuffer_rt_mask_marks_the_hits(self):
         MOGWAI.loadScene(CORNELL_BOX)
         c = render_outputs("VBufferRT", ["mask", "depth"])
-        numpy.testing.assert_array_equal(c["mask"][..., 0], (c["depth"][..., 0] > 0).astype(numpy.float32))
+        numpy.testing.assert_array_equal(c["mask"][..., 0], (c["depth"][..., 0] < 1).astype(numpy.float32))
         self.assertTrue(c["mask"].any())
 
 

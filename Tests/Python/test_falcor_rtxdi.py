@@ -215,15 +215,15 @@ class VBufferAsTheGBuffersAlternative(unittest.TestCase):
 
     def test_vbuffer_outputs(self):
         images, _ = render("g.addPass(createPass('VBufferRT'), 'V')\ng.addPass(createPass('GBufferRT'), 'G')\n"
-                           "for o in ['V.vbuffer', 'V.viewW', 'V.depth', 'V.mvec', 'G.viewW', 'G.linearZ', 'G.mtlParams']:\n"
-                           "    g.markOutput(o)", ["V.vbuffer", "V.viewW", "V.depth", "G.viewW", "G.linearZ", "G.mtlParams"],
+                           "for o in ['V.vbuffer', 'V.viewW', 'V.depth', 'V.mvec', 'G.viewW', 'G.depth', 'G.mtlParams']:\n"
+                           "    g.markOutput(o)", ["V.vbuffer", "V.viewW", "V.depth", "G.viewW", "G.depth", "G.mtlParams"],
                            frames=1, size=16)
         vbuffer = images["V.vbuffer"]  # integers as floats: instance + 1, primitive
         hit = vbuffer[..., 0] > 0
         self.assertEqual(hit.mean(), 1.0, "the Cornell box fills the frame")
         self.assertGreater(len(numpy.unique(vbuffer[..., 0])), 3, "several instances are seen")
         numpy.testing.assert_allclose(images["V.viewW"], images["G.viewW"], atol=1e-6)
-        numpy.testing.assert_allclose(images["V.depth"][..., 0], images["G.linearZ"][..., 0], rtol=1e-5)
+        numpy.testing.assert_allclose(images["V.depth"][..., 0], images["G.depth"][..., 0], rtol=1e-5)
 
 
 class PropertiesSetInPlace(unittest.TestCase):

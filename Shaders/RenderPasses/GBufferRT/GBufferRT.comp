@@ -12,7 +12,7 @@ layout(rgba32f) uniform writeonly image2D gNormW;
 layout(rgba32f) uniform writeonly image2D gFaceNormalW;
 layout(rgba32f) uniform writeonly image2D gAlbedo;
 layout(rgba32f) uniform writeonly image2D gViewW;
-layout(r32f) uniform writeonly image2D gLinearZ;
+layout(rg32f) uniform writeonly image2D gLinearZ;
 layout(rgba32f) uniform writeonly image2D gMtlParams;
 layout(rgba32f) uniform writeonly image2D gEmissive;
 layout(rg32f) uniform writeonly image2D gMotionVector;
@@ -41,11 +41,23 @@ vec2 octahedralUnorm(vec3 n) {
     return p * 0.5 + 0.5;
 }
 
-/// The depth a rasterizer would store (Falcor's `depth`): NDC z of a [0, 1] depth range
-/// between the camera's near and far planes, for the view depth `linearZ`.
-float ndcDepth(float linearZ) {
-    vec4 nearFar = gSceneConstants.camera.nearFar;
-    return nearFar.y / (nearFar.y - nearFar.x) * (1.0 - nearFar.x / linearZ);
+// Falcor's linearZ of background: an arbitrary depth far beyond any scene.
+const float kBackgroundLinearZ = 1.0e8;
+
+/// Falcor's linearZ slope: how much the view depth changes to the neighbouring pixels' rays on
+/// the plane of the hit triangle (the larger of the steps right and down). A plane seen edge-on
+/// from a neighbour's ray gets the pixel's own depth, a step as large as a discontinuity.
+float linearZSlope(uvec2 pixel, vec2 jitter, vec3 posW, vec3 faceNormalW, float linearZ) {
+    vec3 forward = gSceneConstants.camera.forwardW.xyz;
+    float slope = 0.0;
+    for (int axis = 0; axis < 2; ++axis) {
+        Ray neighbour = generatePrimaryRay(pixel, gFrameDim, jitter + (axis == 0 ? vec2(1.0, 0.0) : vec2(0.0, 1.0)));
+        float facing = dot(neighbour.dir, faceNormalW);
+        if (abs(facing) < 1.0e-6) return linearZ;
+        float t = dot(posW - neighbour.origin, faceNormalW) / facing;
+        slope = max(slope, abs(t * dot(neighbour.dir, forward) - linearZ));
+    }
+    return slope;
 }
 
 /// Falcor's `disocclusion`: last frame's view depth of the point minus this frame's.
@@ -59,7 +71,7 @@ void storeMiss(ivec2 ip, Ray ray) {
     imageStore(gFaceNormalW, ip, vec4(0.0));
     imageStore(gAlbedo, ip, vec4(0.0));
     imageStore(gViewW, ip, vec4(-ray.dir, 0.0));
-    imageStore(gLinearZ, ip, vec4(0.0));
+    imageStore(gLinearZ, ip, vec4(kBackgroundLinearZ, 0.0, 0.0, 0.0));
     imageStore(gMtlParams, ip, vec4(0.0));
     imageStore(gEmissive, ip, vec4(0.0));
     imageStore(gMotionVector, ip, vec4(0.0));
@@ -118,7 +130,7 @@ void main() {
     imageStore(gFaceNormalW, ip, vec4(p.faceNormalW, 0.0));
     imageStore(gAlbedo, ip, p.baseColor);
     imageStore(gViewW, ip, vec4(p.viewW, 0.0));
-    imageStore(gLinearZ, ip, vec4(p.linearZ));
+    imageStore(gLinearZ, ip, vec4(p.linearZ, linearZSlope(pixel, jitter, p.posW, p.faceNormalW, p.linearZ), 0.0, 0.0));
     imageStore(gMtlParams, ip, vec4(p.metallic, p.roughness, float(p.materialIndex), 0.0));
     imageStore(gEmissive, ip, vec4(p.emissive, 0.0));
     imageStore(gMotionVector, ip, vec4(motionVector(hit, p.posW, vec2(pixel) + jitter, gFrameDim), 0.0, 0.0));

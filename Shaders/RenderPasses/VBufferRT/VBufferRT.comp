@@ -23,13 +23,13 @@ void main() {
     if (!traceClosestHit(ray, hit)) {
         imageStore(gVBuffer, ip, uvec4(0u));
         imageStore(gMotionVector, ip, vec4(0.0));
-        imageStore(gDepth, ip, vec4(0.0));
+        imageStore(gDepth, ip, vec4(1.0)); // the far plane, as a cleared depth buffer
         imageStore(gMask, ip, vec4(0.0));
         return;
     }
     imageStore(gVBuffer, ip, packVBuffer(hit));
     vec3 posW = loadSurfaceHitUnoriented(hit).posW;
     imageStore(gMotionVector, ip, vec4(motionVector(hit, posW, vec2(pixel) + jitter, gFrameDim), 0.0, 0.0));
-    imageStore(gDepth, ip, vec4(hit.t * dot(ray.dir, gSceneConstants.camera.forwardW.xyz)));
+    imageStore(gDepth, ip, vec4(ndcDepth(hit.t * dot(ray.dir, gSceneConstants.camera.forwardW.xyz))));
     imageStore(gMask, ip, vec4(1.0));
 }

@@ -10,7 +10,8 @@ const ChannelList kOutputChannels = {
     {"mvec", "gMotionVector", "Screen-space motion in pixels to the previous frame (previous position - current)", true,
      ResourceFormat::RG32Float},
     {"viewW", "gViewW", "Unit vector from the surface (or along the camera ray) toward the camera", true},
-    {"depth", "gDepth", "Depth along the camera's forward axis (0 for background)", true, ResourceFormat::R32Float},
+    {"depth", "gDepth", "Depth buffer (NDC: 0 at the near plane, 1 at the far plane and for background)", true,
+     ResourceFormat::R32Float},
     {"mask", "gMask", "1 where a surface was hit, 0 for background (Falcor's mask)", true, ResourceFormat::R32Float},
 };
 const char* kShaderFile = "RenderPasses/VBufferRT/VBufferRT.comp";
